@@ -1,0 +1,248 @@
+//! The scenario's tables and keys, with their defaults.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario file.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Free text describing the case (its source in the thesis, say).
+    #[serde(default)]
+    pub description: Option<String>,
+    /// `[bridge]`.
+    pub bridge: Bridge,
+    /// `[train]`.
+    pub train: Train,
+    /// `[run]`.
+    #[serde(default)]
+    pub run: Run,
+    /// `[reference]`: settings of the independent reference solution.
+    #[serde(default)]
+    pub reference: ReferenceSettings,
+}
+
+/// Which bridge model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BridgeModel {
+    /// A simply supported Euler–Bernoulli beam by modal superposition.
+    #[default]
+    Beam,
+    /// The 2D tied-arch model of the Kuilenburgse spoorbrug (thesis App. M).
+    Arch2d,
+    /// The 3D tied-arch model (thesis App. N).
+    Arch3d,
+}
+
+/// `[bridge]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bridge {
+    /// `model`: beam | arch2d | arch3d.
+    #[serde(default)]
+    pub model: BridgeModel,
+    /// `length`, m (beam).
+    pub length: Option<f64>,
+    /// `EI`, N m² (beam); or give `E` and `I`.
+    #[serde(rename = "EI")]
+    pub bending_stiffness: Option<f64>,
+    /// `E`, Young's modulus, N/m².
+    #[serde(rename = "E")]
+    pub youngs_modulus: Option<f64>,
+    /// `I`, second moment of area, m⁴.
+    #[serde(rename = "I")]
+    pub second_moment: Option<f64>,
+    /// `mass_per_length`, kg/m (beam).
+    pub mass_per_length: Option<f64>,
+    /// `modes`: modes kept by modal models (default 10).
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// `damping_ratio`: modal damping ratio (default 0).
+    #[serde(default)]
+    pub damping_ratio: f64,
+}
+
+fn default_modes() -> usize {
+    10
+}
+
+impl Bridge {
+    /// EI, from `EI` or from `E` · `I`.
+    pub fn ei(&self) -> Option<f64> {
+        self.bending_stiffness
+            .or(match (self.youngs_modulus, self.second_moment) {
+                (Some(e), Some(i)) => Some(e * i),
+                _ => None,
+            })
+    }
+}
+
+/// Which vehicle model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+pub enum TrainModel {
+    /// Each bogie a 1-DOF sprung mass (thesis App. C.3.2).
+    #[default]
+    #[serde(rename = "1dof")]
+    OneDof,
+    /// Each bogie a 2-DOF sprung mass (App. C.3.1).
+    #[serde(rename = "2dof")]
+    TwoDof,
+    /// Full coaches with bounce and pitch (App. C.3.3).
+    #[serde(rename = "coach")]
+    Coach,
+}
+
+/// `[train]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Train {
+    /// `speed`, m/s.
+    pub speed: Option<f64>,
+    /// `speed_kmh`, km/h (instead of `speed`).
+    pub speed_kmh: Option<f64>,
+    /// `model`: 1dof | 2dof | coach.
+    #[serde(default)]
+    pub model: TrainModel,
+    /// `preset`: a built-in train (e.g. `virm6`).
+    pub preset: Option<String>,
+    /// `[[train.vehicle]]`: explicit 1-DOF sprung masses.
+    #[serde(default)]
+    pub vehicle: Vec<Vehicle>,
+    /// `[[train.force]]`: moving constant forces (no vehicle dynamics).
+    #[serde(default)]
+    pub force: Vec<Force>,
+}
+
+impl Train {
+    /// The speed in m/s (valid after validation).
+    pub fn speed_ms(&self) -> f64 {
+        self.speed
+            .unwrap_or_else(|| self.speed_kmh.unwrap_or(f64::NAN) / 3.6)
+    }
+}
+
+/// `[[train.vehicle]]`: one 1-DOF sprung mass.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// `offset`: m behind the first vehicle.
+    #[serde(default)]
+    pub offset: f64,
+    /// `mass`, kg.
+    pub mass: f64,
+    /// `stiffness`, N/m.
+    pub stiffness: f64,
+    /// `damping`, N s/m (default 0).
+    #[serde(default)]
+    pub damping: f64,
+}
+
+/// `[[train.force]]`: a constant force moving with the train, downward positive.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Force {
+    /// `offset`: m behind the first vehicle.
+    #[serde(default)]
+    pub offset: f64,
+    /// `force`, N (downward positive).
+    pub force: f64,
+}
+
+/// `coupling`: the co-simulation scheme.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Coupling {
+    /// Both FMUs step in parallel on extrapolated inputs.
+    Jacobi,
+    /// One FMU steps first, the other uses its new outputs.
+    #[default]
+    GaussSeidel,
+    /// Each macro step iterated to convergence with rollback.
+    Implicit,
+}
+
+/// `first`: which FMU steps first in Gauss–Seidel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FirstFmu {
+    /// The vehicle.
+    #[default]
+    Vehicle,
+    /// The bridge.
+    Bridge,
+}
+
+/// `acceleration`: how the implicit scheme's fixed-point iteration is accelerated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Acceleration {
+    /// Constant under-relaxation.
+    Constant,
+    /// Aitken's dynamic relaxation.
+    Aitken,
+    /// Interface quasi-Newton with inverse Jacobian from a least-squares model.
+    #[default]
+    IqnIls,
+}
+
+/// `[run]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Run {
+    /// `step`: macro (communication) step and output interval, s.
+    pub step: f64,
+    /// `end`, s; default: when the last vehicle has left the bridge.
+    pub end: Option<f64>,
+    /// `coupling`.
+    pub coupling: Coupling,
+    /// `extrapolation`: degree of input extrapolation, 0 | 1 | 2.
+    pub extrapolation: u8,
+    /// `first`.
+    pub first: FirstFmu,
+    /// `acceleration`.
+    pub acceleration: Acceleration,
+    /// `relaxation`: (initial) relaxation factor of the implicit scheme, in (0, 1].
+    pub relaxation: f64,
+    /// `tolerance`: convergence tolerance of the implicit scheme.
+    pub tolerance: f64,
+    /// `max_iterations` of the implicit scheme per macro step.
+    pub max_iterations: usize,
+    /// `gravity`, m/s² (default 9.81).
+    pub gravity: f64,
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        Run {
+            step: 0.001,
+            end: None,
+            coupling: Coupling::default(),
+            extrapolation: 1,
+            first: FirstFmu::default(),
+            acceleration: Acceleration::default(),
+            relaxation: 0.5,
+            tolerance: 1e-10,
+            max_iterations: 50,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// `[reference]`: tolerances of the reference solution's integrator.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReferenceSettings {
+    /// `rtol`: relative tolerance (default 1e-10).
+    pub rtol: f64,
+    /// `atol`: absolute tolerance (default 1e-14, in m and m/s).
+    pub atol: f64,
+}
+
+impl Default for ReferenceSettings {
+    fn default() -> Self {
+        ReferenceSettings {
+            rtol: 1e-10,
+            atol: 1e-14,
+        }
+    }
+}

@@ -1,0 +1,73 @@
+//! The vbi scenario file (TOML): the bridge, the train and how to run them.
+//!
+//! The keys are a contract (../shared/DESIGN.md, "Scenario file"); this crate parses them, fills in
+//! the defaults and refuses unknown keys and non-physical values with a message that names the key.
+
+mod file;
+mod validate;
+
+pub use file::{
+    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel,
+    Vehicle,
+};
+
+use std::path::Path;
+
+/// A scenario that could not be read, with the key or line at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML for a scenario (syntax, a wrong type, an unknown key).
+    #[error("{origin}: {message}")]
+    Syntax {
+        /// The file, or "scenario" for a string.
+        origin: String,
+        /// The parser's message, with line and column.
+        message: String,
+    },
+    /// A value outside its allowed range, or a missing or conflicting key.
+    #[error("{origin}: {key}: {reason}")]
+    Invalid {
+        /// The file, or "scenario" for a string.
+        origin: String,
+        /// The key, as a dotted path (e.g. `train.vehicle[2].mass`).
+        key: String,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text; `origin` names it in error messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+            origin: origin.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        scenario
+            .validate()
+            .map_err(|(key, reason)| ScenarioError::Invalid {
+                origin: origin.to_string(),
+                key,
+                reason,
+            })?;
+        Ok(scenario)
+    }
+
+    /// Reads, parses and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: origin.clone(),
+            source,
+        })?;
+        Scenario::parse(&text, &origin)
+    }
+}

@@ -1,0 +1,185 @@
+//! Range and consistency checks; each error names the key.
+
+use crate::file::{BridgeModel, Scenario, TrainModel};
+
+type Check = Result<(), (String, String)>;
+
+fn fail(key: impl Into<String>, reason: impl Into<String>) -> Check {
+    Err((key.into(), reason.into()))
+}
+
+fn positive(key: &str, value: f64) -> Check {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be a number > 0, got {value}"))
+    }
+}
+
+fn non_negative(key: &str, value: f64) -> Check {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be a number >= 0, got {value}"))
+    }
+}
+
+fn required(key: &str, value: Option<f64>) -> Result<f64, (String, String)> {
+    value.ok_or_else(|| {
+        (
+            key.to_string(),
+            "is required for bridge.model = \"beam\"".to_string(),
+        )
+    })
+}
+
+impl Scenario {
+    /// Checks every value; the error is (dotted key, reason).
+    pub(crate) fn validate(&self) -> Check {
+        self.validate_bridge()?;
+        self.validate_train()?;
+        self.validate_run()
+    }
+
+    fn validate_bridge(&self) -> Check {
+        let b = &self.bridge;
+        if b.bending_stiffness.is_some()
+            && (b.youngs_modulus.is_some() || b.second_moment.is_some())
+        {
+            return fail("bridge.EI", "give either EI or both E and I, not both");
+        }
+        if b.youngs_modulus.is_some() != b.second_moment.is_some() {
+            let missing = if b.youngs_modulus.is_some() {
+                "bridge.I"
+            } else {
+                "bridge.E"
+            };
+            return fail(missing, "E and I go together (or give EI)");
+        }
+        if b.model == BridgeModel::Beam {
+            positive("bridge.length", required("bridge.length", b.length)?)?;
+            if let (Some(e), Some(i)) = (b.youngs_modulus, b.second_moment) {
+                positive("bridge.E", e)?;
+                positive("bridge.I", i)?;
+            } else {
+                positive("bridge.EI", required("bridge.EI", b.bending_stiffness)?)?;
+            }
+            positive(
+                "bridge.mass_per_length",
+                required("bridge.mass_per_length", b.mass_per_length)?,
+            )?;
+        }
+        if b.modes == 0 {
+            return fail("bridge.modes", "must be at least 1, got 0");
+        }
+        non_negative("bridge.damping_ratio", b.damping_ratio)?;
+        if b.damping_ratio >= 1.0 {
+            return fail(
+                "bridge.damping_ratio",
+                format!("must be < 1 (underdamped modes), got {}", b.damping_ratio),
+            );
+        }
+        Ok(())
+    }
+
+    fn validate_train(&self) -> Check {
+        let t = &self.train;
+        match (t.speed, t.speed_kmh) {
+            (Some(_), Some(_)) => {
+                return fail(
+                    "train.speed",
+                    "give either speed (m/s) or speed_kmh, not both",
+                );
+            }
+            (None, None) => return fail("train.speed", "is required (m/s), or give speed_kmh"),
+            (Some(v), None) => positive("train.speed", v)?,
+            (None, Some(v)) => positive("train.speed_kmh", v)?,
+        }
+        if let Some(preset) = &t.preset {
+            return fail(
+                "train.preset",
+                format!(
+                    "unknown preset `{preset}`: no train presets are built in yet; list the bogies with [[train.vehicle]]"
+                ),
+            );
+        }
+        if t.model != TrainModel::OneDof {
+            return fail(
+                "train.model",
+                "only \"1dof\" trains can be described with [[train.vehicle]]; 2dof and coach models need a preset",
+            );
+        }
+        if t.vehicle.is_empty() && t.force.is_empty() {
+            return fail(
+                "train",
+                "has nothing on it: add [[train.vehicle]] or [[train.force]] entries",
+            );
+        }
+        for (i, v) in t.vehicle.iter().enumerate() {
+            let key = |k: &str| format!("train.vehicle[{}].{k}", i + 1);
+            non_negative(&key("offset"), v.offset)?;
+            positive(&key("mass"), v.mass)?;
+            positive(&key("stiffness"), v.stiffness)?;
+            non_negative(&key("damping"), v.damping)?;
+        }
+        for (i, f) in t.force.iter().enumerate() {
+            let key = |k: &str| format!("train.force[{}].{k}", i + 1);
+            non_negative(&key("offset"), f.offset)?;
+            if !f.force.is_finite() {
+                return fail(
+                    key("force"),
+                    format!("must be a finite number, got {}", f.force),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_run(&self) -> Check {
+        let r = &self.run;
+        positive("run.step", r.step)?;
+        if let Some(end) = r.end {
+            positive("run.end", end)?;
+            if end < r.step {
+                return fail(
+                    "run.end",
+                    format!("must be at least one step ({} s), got {end}", r.step),
+                );
+            }
+        }
+        if r.extrapolation > 2 {
+            return fail(
+                "run.extrapolation",
+                format!("must be 0, 1 or 2, got {}", r.extrapolation),
+            );
+        }
+        positive("run.relaxation", r.relaxation)?;
+        if r.relaxation > 1.0 {
+            return fail(
+                "run.relaxation",
+                format!("must be in (0, 1], got {}", r.relaxation),
+            );
+        }
+        positive("run.tolerance", r.tolerance)?;
+        if r.max_iterations == 0 {
+            return fail("run.max_iterations", "must be at least 1, got 0");
+        }
+        non_negative("run.gravity", r.gravity)?;
+        positive("reference.rtol", self.reference.rtol)?;
+        positive("reference.atol", self.reference.atol)
+    }
+
+    /// The end time: `run.end`, or when the last vehicle or force has left the bridge.
+    pub fn end_time(&self) -> f64 {
+        self.run.end.unwrap_or_else(|| {
+            let last = self
+                .train
+                .vehicle
+                .iter()
+                .map(|v| v.offset)
+                .chain(self.train.force.iter().map(|f| f.offset))
+                .fold(0.0, f64::max);
+            (last + self.bridge.length.unwrap_or(0.0)) / self.train.speed_ms()
+        })
+    }
+}

@@ -1,0 +1,55 @@
+//! `vbi reference SCENARIO [--out FILE.csv]`.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use vbi::reference_table::reference_table;
+use vbi::summary::reference_summary;
+use vbi_reference::{Solution, solve};
+use vbi_scenario::Scenario;
+use vbi_verification::scenario_reference::reference_problem;
+
+/// Solves the reference problem of a parsed scenario.
+pub fn solve_scenario(scenario: &Scenario, origin: &str) -> Result<Solution> {
+    let (crossing, options) = reference_problem(scenario)
+        .with_context(|| format!("{origin}: no reference solution for this scenario"))?;
+    solve(&crossing, &options).with_context(|| format!("{origin}: the reference solution failed"))
+}
+
+/// Writes the solution's table as CSV to `out`, or to standard output.
+pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
+    let table = reference_table(solution);
+    match out {
+        Some(path) => {
+            let file =
+                File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            table
+                .write_csv(BufWriter::new(file))
+                .with_context(|| format!("cannot write {}", path.display()))
+        }
+        None => table
+            .write_csv(std::io::stdout().lock())
+            .context("cannot write the CSV to standard output"),
+    }
+}
+
+/// The subcommand.
+pub fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<()> {
+    let scenario = Scenario::load(path)?;
+    let started = std::time::Instant::now();
+    let solution = solve_scenario(&scenario, &path.display().to_string())?;
+    let elapsed = started.elapsed();
+    write_results(&solution, out)?;
+    if !quiet {
+        let summary = reference_summary(&solution);
+        let timing = format!("solved in {:.2} ms", elapsed.as_secs_f64() * 1e3);
+        // The CSV may be on standard output: keep the summary out of it.
+        match out {
+            Some(p) => print!("{summary}{timing}\nwrote {}\n", p.display()),
+            None => eprintln!("{summary}{timing}"),
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,6 @@
+//! vbi: vehicle–bridge interaction by FMI co-simulation. This crate holds the command line and what
+//! it shares: results tables and the presentation of the reference solution.
+
+pub mod reference_table;
+pub mod summary;
+pub mod table;

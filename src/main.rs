@@ -1,0 +1,101 @@
+//! The `vbi` command line (DESIGN.md, "Command line").
+
+mod commands;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Vehicle–bridge interaction by FMI co-simulation.
+#[derive(Parser)]
+#[command(name = "vbi", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the built-in default scenario (the thesis's 25 m beam with one sprung mass) and write its
+    /// results.
+    Demo {
+        /// Folder for the results.
+        #[arg(long, default_value = "vbi-demo")]
+        out_dir: PathBuf,
+    },
+    /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
+    Reference {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Write the CSV here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No summary.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// The bridge's lowest natural frequencies, Hz, ascending.
+    Modes {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// How many.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The verification report: the reference against the thesis's published results, and studies.
+    Verify {
+        /// Which part (default: all).
+        #[arg(value_enum, default_value_t = Study::All)]
+        study: Study,
+        /// The scenario of the mode-convergence study.
+        #[arg(long, default_value = "scenarios/thesis-e1-single-25m.toml")]
+        scenario: PathBuf,
+    },
+}
+
+/// Parts of the verification report.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Study {
+    /// Everything below.
+    All,
+    /// The reference against the thesis author's Matlab results.
+    Matlab,
+    /// Peak responses against the number of modes kept.
+    Modes,
+    /// Dynamic amplification of a moving force against the speed parameter.
+    Amplification,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Demo { out_dir } => commands::demo::run(&out_dir),
+        Command::Reference {
+            scenario,
+            out,
+            quiet,
+        } => commands::reference::run(&scenario, out.as_deref(), quiet),
+        Command::Modes {
+            scenario,
+            count,
+            json,
+        } => commands::modes::run(&scenario, count, json),
+        Command::Verify { study, scenario } => commands::verify::run(
+            matches!(study, Study::All | Study::Matlab),
+            matches!(study, Study::All | Study::Modes),
+            matches!(study, Study::All | Study::Amplification),
+            &scenario,
+        ),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

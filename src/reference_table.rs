@@ -1,0 +1,23 @@
+//! The reference solution as a results table with the contract's column names (DESIGN.md, "vbi run").
+
+use vbi_reference::Solution;
+
+use crate::table::SeriesTable;
+
+/// `time`, `bridge.midspan.u`, `bridge.quarter.u`, `bridge.midspan.a`, then for each sprung mass i
+/// (1-based) `vehicle.body[i].u`, `vehicle.body[i].a` and `vehicle.contact[i].force`.
+pub fn reference_table(solution: &Solution) -> SeriesTable {
+    let mut t = SeriesTable::new(solution.time.clone());
+    t.push("bridge.midspan.u", solution.midspan_u.clone());
+    t.push("bridge.quarter.u", solution.quarter_u.clone());
+    t.push("bridge.midspan.a", solution.midspan_a.clone());
+    for (i, body) in solution.bodies.iter().enumerate() {
+        t.push(format!("vehicle.body[{}].u", i + 1), body.u.clone());
+        t.push(format!("vehicle.body[{}].a", i + 1), body.a.clone());
+        t.push(
+            format!("vehicle.contact[{}].force", i + 1),
+            body.contact_force.clone(),
+        );
+    }
+    t
+}
