@@ -103,9 +103,9 @@ mod tests {
             bending_stiffness: 2.87e9 * 1.63 * 2.77f64.powi(3) / 12.0,
             ..thesis_25m()
         };
-        assert!((beam.circular_frequency(1) - 29.95).abs() < 0.005);
-        assert!((beam.natural_frequency(1) - 4.77).abs() < 0.005);
-        assert!((thesis_25m().natural_frequency(1) - 4.78).abs() < 0.005);
+        approx::assert_abs_diff_eq!(beam.circular_frequency(1), 29.95, epsilon = 0.005);
+        approx::assert_abs_diff_eq!(beam.natural_frequency(1), 4.77, epsilon = 0.005);
+        approx::assert_abs_diff_eq!(thesis_25m().natural_frequency(1), 4.78, epsilon = 0.005);
     }
 
     /// The modal sum of the static deflection converges to P L³/48EI (error ∝ n⁻³).
@@ -114,6 +114,6 @@ mod tests {
         let b = thesis_25m();
         let exact = b.static_midspan_deflection_exact(1e5);
         let modal = b.static_deflection(1e5, 12.5, 12.5);
-        assert!(((modal - exact) / exact).abs() < 2e-6, "{modal} vs {exact}");
+        approx::assert_relative_eq!(modal, exact, max_relative = 2e-6);
     }
 }

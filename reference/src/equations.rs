@@ -16,6 +16,33 @@
 use crate::crossing::Crossing;
 use crate::dop853::OdeSystem;
 
+/// q̈_n = Q_n / M − 2ζω_n q̇_n − ω_n² q_n (elementwise; compiled also for wider vector units, with
+/// the same arithmetic in each).
+#[allow(clippy::too_many_arguments)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx2", "x86_64+avx2", "aarch64+neon"))]
+fn update_modes(
+    dq: &mut [f64],
+    dqd: &mut [f64],
+    q: &[f64],
+    qd: &[f64],
+    omegas: &[f64],
+    force: &[f64],
+    zeta: f64,
+    inverse_mass: f64,
+) {
+    for (((((dq, dqd), q), qd), w), f) in dq
+        .iter_mut()
+        .zip(dqd.iter_mut())
+        .zip(q)
+        .zip(qd)
+        .zip(omegas)
+        .zip(force)
+    {
+        *dq = *qd;
+        *dqd = f * inverse_mass - 2.0 * zeta * w * qd - w * w * q;
+    }
+}
+
 /// Index ranges of the state vector: [q (M), q̇ (M), u (N), u̇ (N), work, vehicle loss, beam loss].
 #[derive(Clone, Copy, Debug)]
 pub struct StateLayout {
@@ -142,9 +169,9 @@ impl<'a> CrossingOde<'a> {
         let theta = self.betas[0] * x;
         let (s1, c1) = theta.sin_cos();
         let (mut s, mut c) = (s1, c1);
-        for n in 0..self.layout.modes {
-            self.shape[n] = s;
-            self.shape_cos[n] = c;
+        for (shape, shape_cos) in self.shape.iter_mut().zip(self.shape_cos.iter_mut()) {
+            *shape = s;
+            *shape_cos = c;
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
     }
@@ -152,11 +179,19 @@ impl<'a> CrossingOde<'a> {
     /// The rail at x from the modal state; `shape` must hold the shapes at x.
     fn rail_from_shapes(&self, y: &[f64]) -> RailState {
         let l = self.layout;
+        let q = &y[l.q()..l.q() + l.modes];
+        let qd = &y[l.q_rate()..l.q_rate() + l.modes];
         let mut rail = RailState::default();
-        for n in 0..l.modes {
-            rail.deflection += y[l.q() + n] * self.shape[n];
-            rail.rate += y[l.q_rate() + n] * self.shape[n];
-            rail.slope += y[l.q() + n] * self.betas[n] * self.shape_cos[n];
+        for ((((q, qd), s), c), b) in q
+            .iter()
+            .zip(qd)
+            .zip(&self.shape)
+            .zip(&self.shape_cos)
+            .zip(&self.betas)
+        {
+            rail.deflection += q * s;
+            rail.rate += qd * s;
+            rail.slope += q * b * c;
         }
         rail
     }
@@ -203,8 +238,8 @@ impl OdeSystem for CrossingOde<'_> {
             vehicle_loss += vehicle.damping * rate * rate;
             if on_span {
                 let force = -vehicle.mass * g + spring;
-                for n in 0..l.modes {
-                    self.modal_force[n] += force * self.shape[n];
+                for (f, s) in self.modal_force.iter_mut().zip(&self.shape) {
+                    *f += force * s;
                 }
                 drive_power -= force * speed * rail.slope;
             }
@@ -215,20 +250,32 @@ impl OdeSystem for CrossingOde<'_> {
             }
             let load = &self.crossing.forces[j];
             let rail = self.rail_at(self.crossing.position(load.offset, t), true, y);
-            for n in 0..l.modes {
-                self.modal_force[n] -= load.force * self.shape[n];
+            for (f, s) in self.modal_force.iter_mut().zip(&self.shape) {
+                *f -= load.force * s;
             }
             drive_power += load.force * speed * rail.slope;
         }
         let zeta = self.crossing.beam.damping_ratio;
         let mut beam_loss = 0.0;
-        for n in 0..l.modes {
-            let (q, qd, w) = (y[l.q() + n], y[l.q_rate() + n], self.omegas[n]);
-            let damping = 2.0 * zeta * w * qd;
-            dydt[l.q() + n] = qd;
-            dydt[l.q_rate() + n] = self.modal_force[n] / self.modal_mass - damping - w * w * q;
-            beam_loss += self.modal_mass * damping * qd;
+        let (q, rest) = y.split_at(l.modes);
+        let qd = &rest[..l.modes];
+        let (dq, rest) = dydt.split_at_mut(l.modes);
+        let dqd = &mut rest[..l.modes];
+        let inverse_mass = 1.0 / self.modal_mass;
+        update_modes(
+            dq,
+            dqd,
+            q,
+            qd,
+            &self.omegas,
+            &self.modal_force,
+            zeta,
+            inverse_mass,
+        );
+        for (w, qd) in self.omegas.iter().zip(qd) {
+            beam_loss += 2.0 * zeta * w * qd * qd;
         }
+        beam_loss *= self.modal_mass;
         dydt[l.drive_work()] = drive_power;
         dydt[l.vehicle_loss()] = vehicle_loss;
         dydt[l.beam_loss()] = beam_loss;

@@ -72,13 +72,11 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
         }
         let inner_end = times[next..].partition_point(|&t| t < t1);
         let inner = &times[next..next + inner_end];
-        let mut samples = Vec::with_capacity(inner.len());
+        // A second copy of the interval's equations evaluates the outputs while the first is stepped.
+        let mut probe = CrossingOde::new(crossing, 0.5 * (t0 + t1));
         integrator.integrate(&mut ode, t0, &mut y, t1, inner, |_, t, state| {
-            samples.push((t, state.to_vec()))
+            recorder.record(&mut probe, t, state)
         })?;
-        for (t, state) in &samples {
-            recorder.record(&mut ode, *t, state);
-        }
         next += inner_end;
         if t1 == t_final {
             while next < times.len() {
@@ -124,6 +122,7 @@ struct Recorder<'a> {
     layout: StateLayout,
     midspan_shape: Vec<f64>,
     quarter_shape: Vec<f64>,
+    omegas: Vec<f64>,
     dydt: Vec<f64>,
     solution: Solution,
 }
@@ -140,6 +139,9 @@ impl<'a> Recorder<'a> {
             layout,
             midspan_shape: shape(0.5 * beam.length),
             quarter_shape: shape(0.25 * beam.length),
+            omegas: (1..=beam.modes)
+                .map(|n| beam.circular_frequency(n))
+                .collect(),
             dydt: vec![0.0; layout.dimension()],
             solution: Solution {
                 time: Vec::with_capacity(capacity),
@@ -168,7 +170,7 @@ impl<'a> Recorder<'a> {
         let beam = &c.beam;
         let beam_energy: f64 = (0..l.modes)
             .map(|n| {
-                let w = beam.circular_frequency(n + 1);
+                let w = self.omegas[n];
                 0.5 * beam.modal_mass() * (y[l.q_rate() + n].powi(2) + (w * y[l.q() + n]).powi(2))
             })
             .sum();

@@ -100,6 +100,9 @@ pub struct Dop853 {
     weights: Vec<f64>,
     /// Per-component error scale of the current step.
     scale: Vec<f64>,
+    /// Error estimates of the current step (scratch).
+    err5: Vec<f64>,
+    err3: Vec<f64>,
 }
 
 impl Dop853 {
@@ -118,6 +121,8 @@ impl Dop853 {
             groups: (0..n).map(|i| i..i + 1).collect(),
             weights: vec![1.0; n],
             scale: vec![0.0; n],
+            err5: vec![0.0; n],
+            err3: vec![0.0; n],
         }
     }
 
@@ -281,15 +286,13 @@ impl Dop853 {
                 self.scale[i] = self.weights[i] * (tol.atol + tol.rtol * magnitude);
             }
         }
+        self.err5.fill(0.0);
+        self.err3.fill(0.0);
+        add_stages(&mut self.err5, &self.k, &E5, 1.0);
+        add_stages(&mut self.err3, &self.k, &E3, 1.0);
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..n {
-            let scale = self.scale[i];
-            let (mut e5, mut e3) = (0.0, 0.0);
-            for j in 0..=STAGES {
-                let kj = self.k[j * n + i];
-                e5 += E5[j] * kj;
-                e3 += E3[j] * kj;
-            }
+            let (scale, e5, e3) = (self.scale[i], self.err5[i], self.err3[i]);
             if scale > 0.0 {
                 err5 += (e5 / scale).powi(2);
                 err3 += (e3 / scale).powi(2);
@@ -306,18 +309,8 @@ impl Dop853 {
 
     /// y_stage = y + h Σ_{j<stages} A[row][j] k_j.
     fn combine(&mut self, y: &[f64], h: f64, row: usize, stages: usize) {
-        let n = self.n;
         self.y_stage.copy_from_slice(y);
-        for j in 0..stages {
-            let a = A[row][j];
-            if a != 0.0 {
-                let ha = h * a;
-                let kj = &self.k[j * n..(j + 1) * n];
-                for (ys, k) in self.y_stage.iter_mut().zip(kj) {
-                    *ys += ha * k;
-                }
-            }
-        }
+        add_stages(&mut self.y_stage, &self.k, &A[row][..stages], h);
     }
 
     /// Computes the three extra stages and the dense-output coefficients of the accepted step.
@@ -336,15 +329,11 @@ impl Dop853 {
             self.dense[i] = dy;
             self.dense[n + i] = h * f_old - dy;
             self.dense[2 * n + i] = 2.0 * dy - h * (f_new + f_old);
-            for (r, d) in D.iter().enumerate() {
-                let mut acc = 0.0;
-                for (j, dj) in d.iter().enumerate() {
-                    if *dj != 0.0 {
-                        acc += dj * self.k[j * n + i];
-                    }
-                }
-                self.dense[(3 + r) * n + i] = h * acc;
-            }
+        }
+        for (r, d) in D.iter().enumerate() {
+            let row = &mut self.dense[(3 + r) * n..(4 + r) * n];
+            row.fill(0.0);
+            add_stages(row, &self.k, d, h);
         }
     }
 
@@ -390,6 +379,22 @@ impl Dop853 {
             (0.01 / d1.max(d2)).powf(1.0 / 8.0)
         };
         (100.0 * h0).min(h1).min(span)
+    }
+}
+
+/// out += h Σ_j c_j k_j over the stages with c_j ≠ 0 (`k` holds the stages one after the other).
+/// Compiled also for wider vector units, chosen at run time; the arithmetic is the same in each (no
+/// reassociation, no fused multiply-add), so the results are too.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx2", "x86_64+avx2", "aarch64+neon"))]
+fn add_stages(out: &mut [f64], k: &[f64], coefficients: &[f64], h: f64) {
+    let n = out.len();
+    for (j, &c) in coefficients.iter().enumerate() {
+        if c != 0.0 {
+            let hc = h * c;
+            for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+                *o += hc * kj;
+            }
+        }
     }
 }
 

@@ -1,0 +1,191 @@
+//! End-to-end: the `vbi` binary's reference, modes and demo subcommands, and its refusal of bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn vbi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn reference_writes_the_contract_columns_one_row_per_step() {
+    let out = scratch("reference").join("e1.csv");
+    let run = vbi(&[
+        "reference",
+        "scenarios/thesis-e1-single-25m.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let (header, rows) = read_csv(&out);
+    for column in [
+        "time",
+        "bridge.midspan.u",
+        "bridge.quarter.u",
+        "vehicle.body[1].u",
+        "vehicle.body[1].a",
+    ] {
+        assert!(
+            header.iter().any(|h| h == column),
+            "missing {column} in {header:?}"
+        );
+    }
+    assert_eq!(header[0], "time");
+    assert_eq!(rows.len(), 1801);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], k as f64 * 0.001);
+    }
+    // The midspan deflects downwards (upward positive) by about 2.4 mm under the 56 kN bogie.
+    let mid = header.iter().position(|h| h == "bridge.midspan.u").unwrap();
+    let lowest = rows.iter().map(|r| r[mid]).fold(f64::INFINITY, f64::min);
+    assert!((-2.45e-3..-2.35e-3).contains(&lowest), "{lowest}");
+    let summary = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        summary.contains("peak midspan deflection") && summary.contains("energy balance"),
+        "{summary}"
+    );
+}
+
+#[test]
+fn the_same_scenario_gives_the_same_bytes() {
+    let dir = scratch("reproducible");
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    for p in [&a, &b] {
+        assert!(
+            vbi(&[
+                "reference",
+                "scenarios/thesis-k2-two-25m.toml",
+                "--quiet",
+                "--out",
+                p.to_str().unwrap()
+            ])
+            .status
+            .success()
+        );
+    }
+    assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+}
+
+#[test]
+fn csv_goes_to_standard_output_without_out() {
+    let run = vbi(&[
+        "reference",
+        "scenarios/thesis-e1-single-25m.toml",
+        "--quiet",
+    ]);
+    assert!(run.status.success());
+    let text = String::from_utf8(run.stdout).unwrap();
+    assert!(text.starts_with("time,bridge.midspan.u,"));
+    assert_eq!(text.lines().count(), 1802);
+}
+
+fn refused(scenario: &str, key: &str) {
+    let path = scratch("bad").join(format!("{}.toml", key.replace(['[', ']', '.'], "_")));
+    std::fs::write(&path, scenario).unwrap();
+    let run = vbi(&["reference", path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success(),
+        "accepted a scenario with a bad {key}"
+    );
+    assert!(
+        stderr.contains(key) && stderr.starts_with("error:"),
+        "stderr does not name {key}: {stderr}"
+    );
+    assert!(run.stdout.is_empty(), "wrote output for a refused scenario");
+}
+
+const GOOD: &str = "[bridge]\nlength = 25.0\nEI = 8.3e9\nmass_per_length = 2303.0\n[train]\nspeed = 27.78\n\
+                    [[train.vehicle]]\nmass = 5750.0\nstiffness = 1.595e6\n";
+
+#[test]
+fn bad_scenarios_are_refused_naming_the_key() {
+    refused(
+        &GOOD.replace("mass = 5750.0", "mass = -1.0"),
+        "train.vehicle[1].mass",
+    );
+    refused(
+        &GOOD.replace("length = 25.0", "length = 0.0"),
+        "bridge.length",
+    );
+    refused(
+        &GOOD.replace("[train]", "modes = 0\n[train]"),
+        "bridge.modes",
+    );
+    refused(
+        &GOOD.replace("EI = 8.3e9", "EI = 8.3e9\nstiffnes = 3.0"),
+        "stiffnes",
+    );
+}
+
+#[test]
+fn a_missing_file_is_an_error() {
+    let run = vbi(&["reference", "no/such/scenario.toml"]);
+    assert!(!run.status.success());
+    assert!(String::from_utf8_lossy(&run.stderr).contains("no/such/scenario.toml"));
+}
+
+#[test]
+fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
+    let run = vbi(&[
+        "modes",
+        "scenarios/thesis-e1-single-25m.toml",
+        "--count",
+        "5",
+        "--json",
+    ]);
+    assert!(run.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let f: Vec<f64> = v["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(f.len(), 5);
+    assert!((f[0] - 4.778).abs() < 1e-3, "{f:?}");
+    for n in 1..5 {
+        assert!(
+            (f[n] / f[0] - ((n + 1) * (n + 1)) as f64).abs() < 1e-9,
+            "f_n = n² f_1"
+        );
+    }
+}
+
+#[test]
+fn demo_runs_with_nothing_prepared() {
+    let dir = scratch("demo");
+    let run = vbi(&["demo", "--out-dir", dir.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let (header, rows) = read_csv(&dir.join("reference.csv"));
+    assert_eq!((header[0].as_str(), rows.len()), ("time", 1801));
+    assert!(dir.join("scenario.toml").exists());
+}
