@@ -135,6 +135,9 @@ pub struct Vehicle {
     /// `damping`, N s/m (default 0).
     #[serde(default)]
     pub damping: f64,
+    /// `unsprung_mass`: mass under the spring that follows the rail, kg (default 0).
+    #[serde(default)]
+    pub unsprung_mass: f64,
 }
 
 /// `[[train.force]]`: a constant force moving with the train, downward positive.

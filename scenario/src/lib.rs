@@ -3,9 +3,11 @@
 //! The keys are a contract (../shared/DESIGN.md, "Scenario file"); this crate parses them, fills in
 //! the defaults and refuses unknown keys and non-physical values with a message that names the key.
 
+mod consist;
 mod file;
 mod validate;
 
+pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
     Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel,
     Vehicle,

@@ -96,17 +96,18 @@ impl Scenario {
             (None, Some(v)) => positive("train.speed_kmh", v)?,
         }
         if let Some(preset) = &t.preset {
-            return fail(
-                "train.preset",
-                format!(
-                    "unknown preset `{preset}`: no train presets are built in yet; list the bogies with [[train.vehicle]]"
-                ),
-            );
+            if !crate::consist::PRESETS.contains(&preset.as_str()) {
+                return fail("train.preset", format!("unknown preset `{preset}`; built in: {}", crate::consist::PRESETS.join(", ")));
+            }
+            if !t.vehicle.is_empty() || !t.force.is_empty() {
+                return fail("train.preset", "a preset replaces [[train.vehicle]] and [[train.force]]: give one or the other");
+            }
+            return Ok(());
         }
         if t.model != TrainModel::OneDof {
             return fail(
                 "train.model",
-                "only \"1dof\" trains can be described with [[train.vehicle]]; 2dof and coach models need a preset",
+                "[[train.vehicle]] entries are 1-DOF sprung masses; 2dof and coach models need a preset (e.g. preset = \"virm6\")",
             );
         }
         if t.vehicle.is_empty() && t.force.is_empty() {
@@ -121,6 +122,7 @@ impl Scenario {
             positive(&key("mass"), v.mass)?;
             positive(&key("stiffness"), v.stiffness)?;
             non_negative(&key("damping"), v.damping)?;
+            non_negative(&key("unsprung_mass"), v.unsprung_mass)?;
         }
         for (i, f) in t.force.iter().enumerate() {
             let key = |k: &str| format!("train.force[{}].{k}", i + 1);
@@ -169,16 +171,10 @@ impl Scenario {
         positive("reference.atol", self.reference.atol)
     }
 
-    /// The end time: `run.end`, or when the last vehicle or force has left the bridge.
+    /// The end time: `run.end`, or when the last contact has left the bridge.
     pub fn end_time(&self) -> f64 {
         self.run.end.unwrap_or_else(|| {
-            let last = self
-                .train
-                .vehicle
-                .iter()
-                .map(|v| v.offset)
-                .chain(self.train.force.iter().map(|f| f.offset))
-                .fold(0.0, f64::max);
+            let last = self.contact_offsets().into_iter().fold(0.0, f64::max);
             (last + self.bridge.length.unwrap_or(0.0)) / self.train.speed_ms()
         })
     }

@@ -1,0 +1,324 @@
+//! One FMU instance: the model, its lifecycle, its logger. Every call is checked here against the
+//! state machine, the variable table and the values, before the model sees it.
+
+use std::ffi::{CString, c_void};
+
+use serde::{Deserialize, Serialize};
+
+use crate::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+use crate::lifecycle::{Call, Lifecycle};
+use crate::model::{MAX_INPUT_DERIVATIVE_ORDER, Model};
+use crate::variable::{Causality, Variability, Variable};
+
+/// The log categories an importer can switch with fmi2SetDebugLogging.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusError", "Calls that return fmi2Error or fmi2Fatal, with the reason (always logged)"),
+    ("logStatusWarning", "Calls that return fmi2Warning or fmi2Discard"),
+    ("logFmiCalls", "Every call of the FMI API"),
+    ("logAll", "All of the above"),
+];
+
+/// Where log messages go: the importer's logger and environment.
+#[derive(Clone, Copy)]
+pub struct Logger {
+    callback: Option<Fmi2CallbackLogger>,
+    environment: *mut c_void,
+}
+
+// SAFETY: the environment pointer is the importer's, only handed back to its own logger; the standard
+// lets the importer call an instance from any thread as long as calls do not overlap.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    /// From the callbacks of fmi2Instantiate.
+    pub fn new(functions: &Fmi2CallbackFunctions) -> Self {
+        Logger { callback: functions.logger, environment: functions.component_environment }
+    }
+
+    /// Sends one message, passed as an argument of "%s" so that no % in it is interpreted.
+    pub fn send(&self, instance: &str, status: Fmi2Status, category: &str, message: &str) {
+        let Some(callback) = self.callback else { return };
+        let clean = |s: &str| CString::new(s.replace('\0', " ")).unwrap_or_default();
+        let (name, category, message) = (clean(instance), clean(category), clean(message));
+        // SAFETY: all strings are NUL-terminated and outlive the call; the format takes one string.
+        unsafe { callback(self.environment, name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr()) }
+    }
+}
+
+/// A saved FMU state: the model and the instance's lifecycle and time.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    identifier: String,
+    model: M,
+    lifecycle: Lifecycle,
+    time: f64,
+}
+
+/// One instance of a model.
+pub struct Instance<M: Model> {
+    name: String,
+    logger: Logger,
+    logging_on: bool,
+    categories: [bool; 4],
+    lifecycle: Lifecycle,
+    time: f64,
+    pristine: M,
+    model: M,
+    variables: Vec<Variable>,
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance of `model` (already built from its configuration).
+    pub fn new(name: String, logger: Logger, logging_on: bool, model: M) -> Self {
+        let variables = model.variables();
+        Instance {
+            name,
+            logger,
+            logging_on,
+            categories: [true, false, false, false],
+            lifecycle: Lifecycle::Instantiated,
+            time: 0.0,
+            pristine: model.clone(),
+            model,
+            variables,
+        }
+    }
+
+    /// The instance's state.
+    pub fn lifecycle(&self) -> Lifecycle {
+        self.lifecycle
+    }
+
+    /// Logs a message in `category` (errors always; the rest when logging is on and enabled).
+    pub fn log(&self, status: Fmi2Status, category: usize, message: &str) {
+        let enabled = category == 0 || (self.logging_on && (self.categories[category] || self.categories[3]));
+        if enabled {
+            self.logger.send(&self.name, status, LOG_CATEGORIES[category].0, message);
+        }
+    }
+
+    /// Logs the call when logFmiCalls is on.
+    pub fn trace(&self, message: impl FnOnce() -> String) {
+        if self.logging_on && (self.categories[2] || self.categories[3]) {
+            self.logger.send(&self.name, Fmi2Status::Ok, LOG_CATEGORIES[2].0, &message());
+        }
+    }
+
+    /// Logs an error of `function` and enters the Error state.
+    pub fn fail(&mut self, function: &str, message: &str) -> Fmi2Status {
+        self.log(Fmi2Status::Error, 0, &format!("{function}: {message}"));
+        if self.lifecycle != Lifecycle::Fatal {
+            self.lifecycle = Lifecycle::Error;
+        }
+        Fmi2Status::Error
+    }
+
+    /// Marks the instance unusable after a panic.
+    pub fn fatal(&mut self, function: &str, message: &str) -> Fmi2Status {
+        self.log(Fmi2Status::Fatal, 0, &format!("{function}: internal error: {message}"));
+        self.lifecycle = Lifecycle::Fatal;
+        Fmi2Status::Fatal
+    }
+
+    /// Checks the state machine; on refusal logs "illegal call sequence" (the state is unchanged).
+    pub fn check(&self, call: Call, function: &str) -> Result<(), Fmi2Status> {
+        if call.allowed(self.lifecycle) {
+            Ok(())
+        } else {
+            self.log(
+                Fmi2Status::Error,
+                0,
+                &format!("{function}: illegal call sequence: not allowed in state {:?}", self.lifecycle),
+            );
+            Err(Fmi2Status::Error)
+        }
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Fmi2Status {
+        self.logging_on = on;
+        if categories.is_empty() {
+            self.categories = [true, on, on, on];
+            return Fmi2Status::Ok;
+        }
+        let mut flags = [true, false, false, false];
+        for c in categories {
+            match LOG_CATEGORIES.iter().position(|(name, _)| name == c) {
+                Some(i) => flags[i] = on || i == 0,
+                None => return self.fail("fmi2SetDebugLogging", &format!("unknown log category `{c}`")),
+            }
+        }
+        self.categories = flags;
+        Fmi2Status::Ok
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start_time: f64) -> Fmi2Status {
+        if !start_time.is_finite() {
+            return self.fail("fmi2SetupExperiment", &format!("startTime must be finite, got {start_time}"));
+        }
+        self.time = start_time;
+        Fmi2Status::Ok
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization(&mut self) -> Fmi2Status {
+        self.lifecycle = Lifecycle::InitializationMode;
+        Fmi2Status::Ok
+    }
+
+    /// fmi2ExitInitializationMode: the model checks its parameters here.
+    pub fn exit_initialization(&mut self) -> Fmi2Status {
+        match self.model.exit_initialization() {
+            Ok(()) => {
+                self.lifecycle = Lifecycle::StepComplete;
+                Fmi2Status::Ok
+            }
+            Err(e) => self.fail("fmi2ExitInitializationMode", &e),
+        }
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Fmi2Status {
+        self.lifecycle = Lifecycle::Terminated;
+        Fmi2Status::Ok
+    }
+
+    /// fmi2Reset: back to the state right after fmi2Instantiate.
+    pub fn reset(&mut self) -> Fmi2Status {
+        self.model = self.pristine.clone();
+        self.time = 0.0;
+        self.lifecycle = Lifecycle::Instantiated;
+        Fmi2Status::Ok
+    }
+
+    fn variable(&self, vr: u32) -> Result<usize, String> {
+        let i = vr as usize;
+        if i < self.variables.len() {
+            Ok(i)
+        } else {
+            Err(format!("unknown value reference {vr} (the model has {} Real variables)", self.variables.len()))
+        }
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Fmi2Status {
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            match self.variable(*vr) {
+                Ok(i) => *value = self.model.get_real(i),
+                Err(e) => return self.fail("fmi2GetReal", &e),
+            }
+        }
+        Fmi2Status::Ok
+    }
+
+    /// fmi2SetReal: parameters before initialization (tunable ones also between steps), inputs at any
+    /// allowed point, nothing else; every value finite.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
+        for (vr, value) in vrs.iter().zip(values) {
+            let i = match self.variable(*vr) {
+                Ok(i) => i,
+                Err(e) => return self.fail("fmi2SetReal", &e),
+            };
+            let v = &self.variables[i];
+            let settable = match v.causality {
+                Causality::Input => true,
+                Causality::Parameter => {
+                    matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode)
+                        || v.variability == Variability::Tunable
+                }
+                Causality::Output | Causality::Local => false,
+            };
+            if !settable {
+                let why = format!("`{}` ({}, {}) cannot be set now ({:?})", v.name, v.causality.as_str(), v.variability.as_str(), self.lifecycle);
+                return self.fail("fmi2SetReal", &why);
+            }
+            if !value.is_finite() {
+                let why = format!("`{}` must be a finite number, got {value}", v.name);
+                return self.fail("fmi2SetReal", &why);
+            }
+            self.model.set_real(i, *value);
+        }
+        Fmi2Status::Ok
+    }
+
+    /// fmi2SetRealInputDerivatives.
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Fmi2Status {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
+            let i = match self.variable(*vr) {
+                Ok(i) => i,
+                Err(e) => return self.fail(F, &e),
+            };
+            let v = &self.variables[i];
+            if v.causality != Causality::Input {
+                let why = format!("`{}` is not an input", v.name);
+                return self.fail(F, &why);
+            }
+            if *order < 1 || *order as usize > MAX_INPUT_DERIVATIVE_ORDER {
+                let why = format!("order {order} for `{}`: orders 1 to {MAX_INPUT_DERIVATIVE_ORDER} are accepted", v.name);
+                return self.fail(F, &why);
+            }
+            if !value.is_finite() {
+                let why = format!("derivative of order {order} of `{}` must be finite, got {value}", v.name);
+                return self.fail(F, &why);
+            }
+            self.model.set_input_derivative(i, *order as usize, *value);
+        }
+        Fmi2Status::Ok
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, communication_point: f64, step: f64) -> Fmi2Status {
+        const F: &str = "fmi2DoStep";
+        if !(step.is_finite() && step > 0.0) {
+            return self.fail(F, &format!("communicationStepSize must be a number > 0, got {step}"));
+        }
+        let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
+        if !communication_point.is_finite() || (communication_point - self.time).abs() > tolerance {
+            let why = format!("currentCommunicationPoint {communication_point} differs from the FMU's time {}", self.time);
+            return self.fail(F, &why);
+        }
+        match self.model.do_step(self.time, step) {
+            Ok(()) => {
+                self.time = communication_point + step;
+                Fmi2Status::Ok
+            }
+            Err(e) => self.fail(F, &e),
+        }
+    }
+
+    /// The FMU's current time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// fmi2GetFMUstate.
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot { identifier: M::IDENTIFIER.to_string(), model: self.model.clone(), lifecycle: self.lifecycle, time: self.time }
+    }
+
+    /// fmi2SetFMUstate.
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Fmi2Status {
+        if snapshot.identifier != M::IDENTIFIER {
+            let why = format!("the state is of model `{}`, not `{}`", snapshot.identifier, M::IDENTIFIER);
+            return self.fail("fmi2SetFMUstate", &why);
+        }
+        self.model = snapshot.model.clone();
+        self.lifecycle = snapshot.lifecycle;
+        self.time = snapshot.time;
+        Fmi2Status::Ok
+    }
+}
+
+impl<M: Model> Snapshot<M> {
+    /// The serialized bytes (postcard; f64 as their exact bits).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        postcard::to_stdvec(self).expect("a snapshot always serializes")
+    }
+
+    /// From serialized bytes.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        postcard::from_bytes(bytes).map_err(|e| format!("not a serialized state of this FMU: {e}"))
+    }
+}

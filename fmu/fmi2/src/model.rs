@@ -1,0 +1,48 @@
+//! What a model must provide to become an FMU: plain Rust, no FFI.
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::variable::Variable;
+
+/// The highest order of input derivatives accepted by fmi2SetRealInputDerivatives (the FMUs declare
+/// canInterpolateInputs).
+pub const MAX_INPUT_DERIVATIVE_ORDER: usize = 2;
+
+/// The DefaultExperiment of modelDescription.xml.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    /// startTime, s.
+    pub start: f64,
+    /// stopTime, s.
+    pub stop: f64,
+    /// stepSize, s.
+    pub step: f64,
+}
+
+/// A co-simulation model. The layer checks value references, causality, finiteness and the call
+/// sequence before it calls these, so they only do physics.
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// The modelIdentifier (also the binary's file stem).
+    const IDENTIFIER: &'static str;
+    /// One line for the modelDescription's description attribute.
+    const DESCRIPTION: &'static str;
+
+    /// Builds the model from its configuration (the text of `resources/config.toml`).
+    fn from_config(config: &str) -> Result<Self, String>;
+    /// The variable table; a variable's value reference is its index.
+    fn variables(&self) -> Vec<Variable>;
+    /// The default experiment.
+    fn default_experiment(&self) -> DefaultExperiment;
+    /// The value of variable `vr` (outputs are computed from the current state and inputs).
+    fn get_real(&mut self, vr: usize) -> f64;
+    /// Sets a parameter or an input (finite, of the right causality).
+    fn set_real(&mut self, vr: usize, value: f64);
+    /// Sets the `order`-th time derivative (1 ≤ order ≤ [`MAX_INPUT_DERIVATIVE_ORDER`]) of input `vr`
+    /// at the current communication point, valid for the next step. Derivatives not set are zero.
+    fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64);
+    /// Checks the parameters and sets up the simulation; an error names the parameter at fault.
+    fn exit_initialization(&mut self) -> Result<(), String>;
+    /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+}
