@@ -97,10 +97,19 @@ impl Scenario {
         }
         if let Some(preset) = &t.preset {
             if !crate::consist::PRESETS.contains(&preset.as_str()) {
-                return fail("train.preset", format!("unknown preset `{preset}`; built in: {}", crate::consist::PRESETS.join(", ")));
+                return fail(
+                    "train.preset",
+                    format!(
+                        "unknown preset `{preset}`; built in: {}",
+                        crate::consist::PRESETS.join(", ")
+                    ),
+                );
             }
             if !t.vehicle.is_empty() || !t.force.is_empty() {
-                return fail("train.preset", "a preset replaces [[train.vehicle]] and [[train.force]]: give one or the other");
+                return fail(
+                    "train.preset",
+                    "a preset replaces [[train.vehicle]] and [[train.force]]: give one or the other",
+                );
             }
             return Ok(());
         }

@@ -29,7 +29,12 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
             reason: "the reference covers explicit 1-DOF sprung masses ([[train.vehicle]]) and moving forces only".into(),
         });
     }
-    if let Some(i) = scenario.train.vehicle.iter().position(|v| v.unsprung_mass != 0.0) {
+    if let Some(i) = scenario
+        .train
+        .vehicle
+        .iter()
+        .position(|v| v.unsprung_mass != 0.0)
+    {
         return Err(NotCovered {
             key: format!("train.vehicle[{}].unsprung_mass", i + 1),
             reason: "the reference has no unsprung (moving) masses".into(),

@@ -21,7 +21,12 @@ macro_rules! export_fmi2 {
                 e::get_version()
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { e::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
@@ -34,14 +39,23 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                unsafe { e::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on) }
+                unsafe {
+                    e::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
                 unsafe { e::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetupExperiment(c: Fmi2Component, _tol_defined: Fmi2Boolean, _tol: f64, start: f64, _stop_defined: Fmi2Boolean, _stop: f64) -> Fmi2Status {
+            pub extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                _tol_defined: Fmi2Boolean,
+                _tol: f64,
+                start: f64,
+                _stop_defined: Fmi2Boolean,
+                _stop: f64,
+            ) -> Fmi2Status {
                 e::setup_experiment::<M>(c, start)
             }
             #[unsafe(no_mangle)]
@@ -61,59 +75,122 @@ macro_rules! export_fmi2 {
                 e::reset::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut f64,
+            ) -> Fmi2Status {
                 unsafe { e::get_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetInteger(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *mut c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *mut c_int,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2GetInteger", false)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetBoolean(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2GetBoolean", false)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetString(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *mut Fmi2String) -> Fmi2Status {
+            pub extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2GetString", false)
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const f64,
+            ) -> Fmi2Status {
                 unsafe { e::set_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetInteger(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *const c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *const c_int,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2SetInteger", true)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetBoolean(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *const Fmi2Boolean) -> Fmi2Status {
+            pub extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2SetBoolean", true)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetString(c: Fmi2Component, _vr: *const Fmi2ValueReference, n: usize, _v: *const Fmi2String) -> Fmi2Status {
+            pub extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                n: usize,
+                _v: *const Fmi2String,
+            ) -> Fmi2Status {
                 e::no_variables_of_type::<M>(c, n, "fmi2SetString", true)
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: Fmi2Component,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { e::get_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { e::set_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: Fmi2Component,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { e::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 unsafe { e::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, out: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                out: *mut Fmi2Byte,
+                size: usize,
+            ) -> Fmi2Status {
                 unsafe { e::serialize_fmu_state::<M>(c, s, out, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                bytes: *const Fmi2Byte,
+                size: usize,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { e::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
@@ -129,15 +206,32 @@ macro_rules! export_fmi2 {
                 e::get_directional_derivative::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, order: *const Fmi2Integer, v: *const f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                v: *const f64,
+            ) -> Fmi2Status {
                 unsafe { e::set_real_input_derivatives::<M>(c, vr, n, order, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const Fmi2Integer, _v: *mut f64) -> Fmi2Status {
+            pub extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const Fmi2Integer,
+                _v: *mut f64,
+            ) -> Fmi2Status {
                 e::get_real_output_derivatives::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
+            pub extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: f64,
+                h: f64,
+                _no_set_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
                 e::do_step::<M>(c, t, h)
             }
             #[unsafe(no_mangle)]
@@ -145,23 +239,43 @@ macro_rules! export_fmi2 {
                 e::cancel_step::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2Status) -> Fmi2Status {
+            pub extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                _s: Fmi2StatusKind,
+                _v: *mut Fmi2Status,
+            ) -> Fmi2Status {
                 e::get_status::<M>(c, "fmi2GetStatus")
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, s: Fmi2StatusKind, v: *mut f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                s: Fmi2StatusKind,
+                v: *mut f64,
+            ) -> Fmi2Status {
                 unsafe { e::get_real_status::<M>(c, s, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                _s: Fmi2StatusKind,
+                _v: *mut c_int,
+            ) -> Fmi2Status {
                 e::get_status::<M>(c, "fmi2GetIntegerStatus")
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, s: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                s: Fmi2StatusKind,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { e::get_boolean_status::<M>(c, s, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2String) -> Fmi2Status {
+            pub extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                _s: Fmi2StatusKind,
+                _v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 e::get_status::<M>(c, "fmi2GetStringStatus")
             }
 

@@ -39,8 +39,9 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Sets a parameter or an input (finite, of the right causality).
     fn set_real(&mut self, vr: usize, value: f64);
     /// Sets the `order`-th time derivative (1 ≤ order ≤ [`MAX_INPUT_DERIVATIVE_ORDER`]) of input `vr`
-    /// at the current communication point, valid for the next step. Derivatives not set are zero.
-    fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64);
+    /// at the current communication point, valid for the next step. Derivatives not set are zero. An
+    /// error says why the model cannot take it.
+    fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String>;
     /// Checks the parameters and sets up the simulation; an error names the parameter at fault.
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.

@@ -68,7 +68,12 @@ pub struct Variable {
 
 impl Variable {
     /// A parameter with its start value.
-    pub fn parameter(name: impl Into<String>, start: f64, unit: &'static str, description: impl Into<String>) -> Self {
+    pub fn parameter(
+        name: impl Into<String>,
+        start: f64,
+        unit: &'static str,
+        description: impl Into<String>,
+    ) -> Self {
         Variable {
             name: name.into(),
             causality: Causality::Parameter,
@@ -81,7 +86,12 @@ impl Variable {
     }
 
     /// A continuous input with its start value.
-    pub fn input(name: impl Into<String>, start: f64, unit: &'static str, description: impl Into<String>) -> Self {
+    pub fn input(
+        name: impl Into<String>,
+        start: f64,
+        unit: &'static str,
+        description: impl Into<String>,
+    ) -> Self {
         Variable {
             name: name.into(),
             causality: Causality::Input,
@@ -94,7 +104,12 @@ impl Variable {
     }
 
     /// A continuous output; `depends_on` lists the table indices of the inputs it depends on directly.
-    pub fn output(name: impl Into<String>, unit: &'static str, description: impl Into<String>, depends_on: Vec<usize>) -> Self {
+    pub fn output(
+        name: impl Into<String>,
+        unit: &'static str,
+        description: impl Into<String>,
+        depends_on: Vec<usize>,
+    ) -> Self {
         Variable {
             name: name.into(),
             causality: Causality::Output,

@@ -1,0 +1,274 @@
+//! The simply supported Euler–Bernoulli beam by modal superposition (thesis App. D.3, eqs. D.11–D.14,
+//! D.20), loaded by contacts moving along it. Plain Rust: no FFI.
+//!
+//! Over a step each contact moves at constant speed, x(τ) = x₀ + ẋ τ, and carries a force
+//! F(τ) = F₀ + F₁ τ + F₂ τ² (downward positive). A contact loads the beam only while 0 ≤ x ≤ L; the
+//! step is split at the exact times a contact enters or leaves. Within each part the modal force
+//! Q_n(τ) = −Σ F(τ) sin(β_n x(τ)) is expanded to degree 5 in τ and each mode is advanced exactly
+//! ([`crate::modal_step`]), so the only approximation is the truncation O((β_n ẋ h)⁶).
+
+use serde::{Deserialize, Serialize};
+
+use crate::modal_step::{FORCE_TERMS, ModeStep};
+
+/// A contact over one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactLoad {
+    /// Position at the start of the step, m.
+    pub x: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Force coefficients (F₀, F₁, F₂) of F(τ) = F₀ + F₁ τ + F₂ τ², N, downward positive.
+    pub force: [f64; 3],
+}
+
+/// The rail under a contact: displacement and its total first and second time derivatives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rail {
+    /// w(x, t), m.
+    pub u: f64,
+    /// dw/dt = ∂w/∂t + ẋ ∂w/∂x, m/s.
+    pub v: f64,
+    /// d²w/dt² = ∂²w/∂t² + 2ẋ ∂²w/∂x∂t + ẋ² ∂²w/∂x², m/s².
+    pub a: f64,
+}
+
+/// The beam and its modal state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModalBeam {
+    /// Span L, m.
+    pub length: f64,
+    /// EI, N m².
+    pub bending_stiffness: f64,
+    /// Mass per length, kg/m.
+    pub mass_per_length: f64,
+    /// Modal damping ratio.
+    pub damping_ratio: f64,
+    /// Modal coordinates q_n.
+    pub q: Vec<f64>,
+    /// Their rates q̇_n.
+    pub qd: Vec<f64>,
+}
+
+/// Exact steps of each mode for the last full step length.
+#[derive(Clone, Debug, Default)]
+pub struct StepCache {
+    h: f64,
+    parameters: [f64; 4],
+    steps: Vec<ModeStep>,
+}
+
+impl ModalBeam {
+    /// An unloaded beam with `modes` modes.
+    pub fn new(
+        length: f64,
+        bending_stiffness: f64,
+        mass_per_length: f64,
+        damping_ratio: f64,
+        modes: usize,
+    ) -> Self {
+        ModalBeam {
+            length,
+            bending_stiffness,
+            mass_per_length,
+            damping_ratio,
+            q: vec![0.0; modes],
+            qd: vec![0.0; modes],
+        }
+    }
+
+    /// Modes kept.
+    pub fn modes(&self) -> usize {
+        self.q.len()
+    }
+
+    /// β_1 = π/L (eq. D.13).
+    fn beta1(&self) -> f64 {
+        std::f64::consts::PI / self.length
+    }
+
+    /// ω_n = (nπ/L)² √(EI/m) (eq. D.11), n from 1.
+    pub fn circular_frequency(&self, n: usize) -> f64 {
+        (n as f64 * self.beta1()).powi(2) * (self.bending_stiffness / self.mass_per_length).sqrt()
+    }
+
+    /// m L / 2 (eq. D.20).
+    fn modal_mass(&self) -> f64 {
+        self.mass_per_length * self.length / 2.0
+    }
+
+    /// Whether x is on the span.
+    pub fn on_span(&self, x: f64) -> bool {
+        (0.0..=self.length).contains(&x)
+    }
+
+    fn parameters(&self) -> [f64; 4] {
+        [
+            self.length,
+            self.bending_stiffness,
+            self.mass_per_length,
+            self.damping_ratio,
+        ]
+    }
+
+    fn mode_steps(&self, h: f64) -> Vec<ModeStep> {
+        (1..=self.modes())
+            .map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h))
+            .collect()
+    }
+
+    /// Advances the beam by `h` under the contacts.
+    pub fn advance(&mut self, h: f64, contacts: &[ContactLoad], cache: &mut StepCache) {
+        let mut cuts = vec![0.0, h];
+        for c in contacts {
+            if c.speed != 0.0 {
+                for edge in [0.0, self.length] {
+                    let tau = (edge - c.x) / c.speed;
+                    if tau > 0.0 && tau < h {
+                        cuts.push(tau);
+                    }
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        if cuts.len() == 2 {
+            if cache.h != h
+                || cache.parameters != self.parameters()
+                || cache.steps.len() != self.modes()
+            {
+                *cache = StepCache {
+                    h,
+                    parameters: self.parameters(),
+                    steps: self.mode_steps(h),
+                };
+            }
+            let steps = std::mem::take(&mut cache.steps);
+            self.advance_part(0.0, h, contacts, &steps);
+            cache.steps = steps;
+        } else {
+            for w in cuts.windows(2) {
+                let steps = self.mode_steps(w[1] - w[0]);
+                self.advance_part(w[0], w[1], contacts, &steps);
+            }
+        }
+    }
+
+    /// One part [a, b] of the step, where no contact enters or leaves.
+    fn advance_part(&mut self, a: f64, b: f64, contacts: &[ContactLoad], steps: &[ModeStep]) {
+        let modes = self.modes();
+        let inverse_mass = 1.0 / self.modal_mass();
+        let mid = 0.5 * (a + b);
+        let mut coefficients = vec![[0.0; FORCE_TERMS]; modes];
+        for c in contacts
+            .iter()
+            .filter(|c| self.on_span(c.x + c.speed * mid))
+        {
+            // Position and force re-expanded about τ = a.
+            let x = c.x + c.speed * a;
+            let [f0, f1, f2] = c.force;
+            let g = [f0 + f1 * a + f2 * a * a, f1 + 2.0 * f2 * a, f2];
+            let (s1, c1) = (self.beta1() * x).sin_cos();
+            let kappa1 = self.beta1() * c.speed;
+            let (mut s, mut co) = (s1, c1);
+            for (n, coefficient) in coefficients.iter_mut().enumerate() {
+                // Taylor terms of sin(φ + κσ): κ^j/j! · sin(φ + jπ/2).
+                let k = kappa1 * (n + 1) as f64;
+                let t = [
+                    s,
+                    k * co,
+                    -k * k / 2.0 * s,
+                    -k.powi(3) / 6.0 * co,
+                    k.powi(4) / 24.0 * s,
+                    k.powi(5) / 120.0 * co,
+                ];
+                for (j, cj) in coefficient.iter_mut().enumerate() {
+                    let mut p = 0.0;
+                    for (m, gm) in g.iter().enumerate().take(j + 1) {
+                        p += gm * t[j - m];
+                    }
+                    *cj -= p * inverse_mass;
+                }
+                (s, co) = (s * c1 + co * s1, co * c1 - s * s1);
+            }
+        }
+        for (n, step) in steps.iter().enumerate() {
+            step.apply(&mut self.q[n], &mut self.qd[n], &coefficients[n]);
+        }
+    }
+
+    /// Modal accelerations q̈_n under the given forces at their positions now.
+    fn modal_accelerations(&self, contacts: &[ContactLoad]) -> Vec<f64> {
+        let mut force = vec![0.0; self.modes()];
+        for c in contacts.iter().filter(|c| self.on_span(c.x)) {
+            self.for_each_mode(c.x, |n, s, _| force[n] -= c.force[0] * s);
+        }
+        (0..self.modes())
+            .map(|n| {
+                let w = self.circular_frequency(n + 1);
+                force[n] / self.modal_mass()
+                    - 2.0 * self.damping_ratio * w * self.qd[n]
+                    - w * w * self.q[n]
+            })
+            .collect()
+    }
+
+    /// Calls `f(n, sin β_n x, cos β_n x)` for n = 0.. (0-based) by the rotation recurrence.
+    fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64)) {
+        let (s1, c1) = (self.beta1() * x).sin_cos();
+        let (mut s, mut c) = (s1, c1);
+        for n in 0..self.modes() {
+            f(n, s, c);
+            (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
+        }
+    }
+
+    /// Deflection at x (0 off the span).
+    pub fn deflection(&self, x: f64) -> f64 {
+        if !self.on_span(x) {
+            return 0.0;
+        }
+        let mut w = 0.0;
+        self.for_each_mode(x, |n, s, _| w += self.q[n] * s);
+        w
+    }
+
+    /// Acceleration ∂²w/∂t² at a fixed point x, under the contacts' current forces.
+    pub fn acceleration(&self, x: f64, contacts: &[ContactLoad]) -> f64 {
+        let qdd = self.modal_accelerations(contacts);
+        let mut a = 0.0;
+        self.for_each_mode(x, |n, s, _| a += qdd[n] * s);
+        a
+    }
+
+    /// The rail under each contact (all zero off the span), with the contacts' current forces.
+    pub fn rails(&self, contacts: &[ContactLoad]) -> Vec<Rail> {
+        let qdd = self.modal_accelerations(contacts);
+        let b1 = self.beta1();
+        contacts
+            .iter()
+            .map(|c| {
+                if !self.on_span(c.x) {
+                    return Rail::default();
+                }
+                let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) =
+                    (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+                self.for_each_mode(c.x, |n, s, co| {
+                    let beta = b1 * (n + 1) as f64;
+                    w += self.q[n] * s;
+                    w_t += self.qd[n] * s;
+                    w_x += self.q[n] * beta * co;
+                    w_tt += qdd[n] * s;
+                    w_xt += self.qd[n] * beta * co;
+                    w_xx -= self.q[n] * beta * beta * s;
+                });
+                let v = c.speed;
+                Rail {
+                    u: w,
+                    v: w_t + v * w_x,
+                    a: w_tt + 2.0 * v * w_xt + v * v * w_xx,
+                }
+            })
+            .collect()
+    }
+}

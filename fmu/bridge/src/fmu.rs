@@ -1,0 +1,327 @@
+//! The Bridge FMU: variable table and FMI glue around [`ModalBeam`] (DESIGN.md, "FMU variables").
+
+use serde::{Deserialize, Serialize};
+use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
+use vbi_scenario::{BridgeModel, Scenario};
+
+use crate::beam::{ContactLoad, ModalBeam, StepCache};
+
+const PARAMETERS: usize = 4;
+const PER_CONTACT: usize = 5;
+
+/// What a value reference means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Slot {
+    Parameter(usize),
+    X(usize),
+    Force(usize),
+    U(usize),
+    V(usize),
+    A(usize),
+    MidspanU,
+    QuarterU,
+    MidspanA,
+}
+
+/// The bridge FMU's model.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct BridgeFmu {
+    beam: ModalBeam,
+    contacts: usize,
+    experiment: (f64, f64, f64),
+    /// Inputs at the current communication point.
+    x: Vec<f64>,
+    force: Vec<f64>,
+    /// Input derivatives set for the next step (cleared after it).
+    x_rate: Vec<Option<f64>>,
+    force_rate: Vec<[f64; 2]>,
+    /// Positions at the previous communication point, and that step's length (for the speed when no
+    /// derivative is given).
+    previous_x: Option<(Vec<f64>, f64)>,
+    #[serde(skip)]
+    cache: StepCache,
+    /// Outputs computed from the current state and inputs (u, v, a per contact, then the three
+    /// section outputs), until an input or the state changes.
+    #[serde(skip)]
+    outputs: Option<Vec<f64>>,
+}
+
+impl BridgeFmu {
+    fn slot(&self, vr: usize) -> Slot {
+        if vr < PARAMETERS {
+            return Slot::Parameter(vr);
+        }
+        let k = vr - PARAMETERS;
+        if k < PER_CONTACT * self.contacts {
+            let i = k / PER_CONTACT;
+            return [
+                Slot::X(i),
+                Slot::Force(i),
+                Slot::U(i),
+                Slot::V(i),
+                Slot::A(i),
+            ][k % PER_CONTACT];
+        }
+        [Slot::MidspanU, Slot::QuarterU, Slot::MidspanA][k - PER_CONTACT * self.contacts]
+    }
+
+    /// The speed of contact i: its input derivative, or the change of position over the last step.
+    fn speed(&self, i: usize) -> f64 {
+        if let Some(v) = self.x_rate[i] {
+            return v;
+        }
+        match &self.previous_x {
+            Some((x, h)) => (self.x[i] - x[i]) / h,
+            None => 0.0,
+        }
+    }
+
+    fn compute_outputs(&self) -> Vec<f64> {
+        let b = &self.beam;
+        let loads = self.loads();
+        let mut out: Vec<f64> = b
+            .rails(&loads)
+            .iter()
+            .flat_map(|r| [r.u, r.v, r.a])
+            .collect();
+        out.push(b.deflection(0.5 * b.length));
+        out.push(b.deflection(0.25 * b.length));
+        out.push(b.acceleration(0.5 * b.length, &loads));
+        out
+    }
+
+    fn output(&mut self, k: usize) -> f64 {
+        if self.outputs.is_none() {
+            self.outputs = Some(self.compute_outputs());
+        }
+        self.outputs.as_ref().expect("computed")[k]
+    }
+
+    fn loads(&self) -> Vec<ContactLoad> {
+        (0..self.contacts)
+            .map(|i| ContactLoad {
+                x: self.x[i],
+                speed: self.speed(i),
+                force: [
+                    self.force[i],
+                    self.force_rate[i][0],
+                    0.5 * self.force_rate[i][1],
+                ],
+            })
+            .collect()
+    }
+}
+
+impl Model for BridgeFmu {
+    const IDENTIFIER: &'static str = "Bridge";
+    const DESCRIPTION: &'static str = "Simply supported Euler-Bernoulli beam by modal superposition (Komen 2016, App. D.3), moving contacts, exact modal steps";
+
+    fn from_config(config: &str) -> Result<Self, String> {
+        let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
+        if s.bridge.model != BridgeModel::Beam {
+            return Err("bridge.model: this Bridge FMU models the simply supported beam (model = \"beam\") only".into());
+        }
+        let n = s.contact_count();
+        let b = &s.bridge;
+        let required = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("{key} is required"));
+        Ok(BridgeFmu {
+            beam: ModalBeam::new(
+                required(b.length, "bridge.length")?,
+                required(b.ei(), "bridge.EI")?,
+                required(b.mass_per_length, "bridge.mass_per_length")?,
+                b.damping_ratio,
+                b.modes,
+            ),
+            contacts: n,
+            experiment: (0.0, s.end_time(), s.run.step),
+            x: s.contact_offsets().iter().map(|d| -d).collect(),
+            force: vec![0.0; n],
+            x_rate: vec![None; n],
+            force_rate: vec![[0.0; 2]; n],
+            previous_x: None,
+            cache: StepCache::default(),
+            outputs: None,
+        })
+    }
+
+    fn variables(&self) -> Vec<Variable> {
+        let b = &self.beam;
+        let mut v = vec![
+            Variable::parameter("length", b.length, "m", "span L"),
+            Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
+            Variable::parameter(
+                "mass_per_length",
+                b.mass_per_length,
+                "kg/m",
+                "mass per unit length",
+            ),
+            Variable::parameter(
+                "damping_ratio",
+                b.damping_ratio,
+                "1",
+                "modal damping ratio, every mode",
+            ),
+        ];
+        let x_index = |i: usize| PARAMETERS + PER_CONTACT * i;
+        let all_inputs: Vec<usize> = (0..self.contacts)
+            .flat_map(|i| [x_index(i), x_index(i) + 1])
+            .collect();
+        for i in 0..self.contacts {
+            let c = i + 1;
+            v.push(Variable::input(
+                format!("contact[{c}].x"),
+                self.x[i],
+                "m",
+                format!("position of contact {c} from the left support; its speed is the input derivative, or the change over the last step"),
+            ));
+            v.push(Variable::input(
+                format!("contact[{c}].force"),
+                0.0,
+                "N",
+                format!("wheel load of contact {c}, downward positive; acts while 0 <= x <= L"),
+            ));
+            v.push(Variable::output(
+                format!("contact[{c}].u"),
+                "m",
+                format!("rail displacement under contact {c}"),
+                vec![x_index(i)],
+            ));
+            v.push(Variable::output(
+                format!("contact[{c}].v"),
+                "m/s",
+                format!("total time derivative of the rail displacement under contact {c} (convective term included)"),
+                vec![x_index(i)],
+            ));
+            v.push(Variable::output(
+                format!("contact[{c}].a"),
+                "m/s2",
+                format!("total second time derivative of the rail displacement under contact {c}"),
+                all_inputs.clone(),
+            ));
+        }
+        v.push(Variable::output(
+            "midspan.u",
+            "m",
+            "deflection at x = L/2",
+            vec![],
+        ));
+        v.push(Variable::output(
+            "quarter.u",
+            "m",
+            "deflection at x = L/4",
+            vec![],
+        ));
+        v.push(Variable::output(
+            "midspan.a",
+            "m/s2",
+            "acceleration at x = L/2",
+            all_inputs,
+        ));
+        for p in v.iter_mut().take(PARAMETERS) {
+            p.variability = Variability::Fixed;
+        }
+        v
+    }
+
+    fn default_experiment(&self) -> DefaultExperiment {
+        DefaultExperiment {
+            start: self.experiment.0,
+            stop: self.experiment.1,
+            step: self.experiment.2,
+        }
+    }
+
+    fn get_real(&mut self, vr: usize) -> f64 {
+        let n = self.contacts;
+        let b = &self.beam;
+        match self.slot(vr) {
+            Slot::Parameter(0) => b.length,
+            Slot::Parameter(1) => b.bending_stiffness,
+            Slot::Parameter(2) => b.mass_per_length,
+            Slot::Parameter(_) => b.damping_ratio,
+            Slot::X(i) => self.x[i],
+            Slot::Force(i) => self.force[i],
+            Slot::U(i) => self.output(3 * i),
+            Slot::V(i) => self.output(3 * i + 1),
+            Slot::A(i) => self.output(3 * i + 2),
+            Slot::MidspanU => self.output(3 * n),
+            Slot::QuarterU => self.output(3 * n + 1),
+            Slot::MidspanA => self.output(3 * n + 2),
+        }
+    }
+
+    fn set_real(&mut self, vr: usize, value: f64) {
+        self.outputs = None;
+        match self.slot(vr) {
+            Slot::Parameter(0) => self.beam.length = value,
+            Slot::Parameter(1) => self.beam.bending_stiffness = value,
+            Slot::Parameter(2) => self.beam.mass_per_length = value,
+            Slot::Parameter(_) => self.beam.damping_ratio = value,
+            Slot::X(i) => self.x[i] = value,
+            Slot::Force(i) => self.force[i] = value,
+            _ => unreachable!("the layer refuses to set outputs"),
+        }
+    }
+
+    fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
+        self.outputs = None;
+        match (self.slot(vr), order) {
+            (Slot::X(i), 1) => self.x_rate[i] = Some(value),
+            (Slot::X(i), _) if value != 0.0 => {
+                return Err(format!(
+                    "contact[{}].x: contacts move at constant speed; a second derivative must be 0",
+                    i + 1
+                ));
+            }
+            (Slot::X(_), _) => {}
+            (Slot::Force(i), k) => self.force_rate[i][k - 1] = value,
+            _ => unreachable!("the layer accepts derivatives of inputs only"),
+        }
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        let b = &self.beam;
+        for (name, value) in [
+            ("length", b.length),
+            ("EI", b.bending_stiffness),
+            ("mass_per_length", b.mass_per_length),
+        ] {
+            if value <= 0.0 {
+                return Err(format!("parameter `{name}` must be > 0, got {value}"));
+            }
+        }
+        if !(0.0..1.0).contains(&b.damping_ratio) {
+            return Err(format!(
+                "parameter `damping_ratio` must be in [0, 1), got {}",
+                b.damping_ratio
+            ));
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), String> {
+        self.outputs = None;
+        let loads = self.loads();
+        self.beam.advance(step, &loads, &mut self.cache);
+        if self
+            .beam
+            .q
+            .iter()
+            .chain(&self.beam.qd)
+            .any(|v| !v.is_finite())
+        {
+            return Err("the modal state is no longer finite".into());
+        }
+        // Positions move on with the speed used; the master overwrites them with its own values.
+        self.previous_x = Some((self.x.clone(), step));
+        for (i, load) in loads.iter().enumerate() {
+            self.x[i] = load.x + load.speed * step;
+            let [f0, f1, f2] = load.force;
+            self.force[i] = f0 + f1 * step + f2 * step * step;
+        }
+        self.x_rate.iter_mut().for_each(|r| *r = None);
+        self.force_rate.iter_mut().for_each(|r| *r = [0.0; 2]);
+        Ok(())
+    }
+}

@@ -1,0 +1,407 @@
+//! The Vehicle FMU: variable table and FMI glue around the train's linear units.
+
+use serde::{Deserialize, Serialize};
+use vbi_fmi2::{DefaultExperiment, Model, Variable};
+use vbi_scenario::Scenario;
+
+use crate::step::UnitStep;
+use crate::train::{UnitSpec, units};
+use crate::unit::{LinearUnit, Matrices};
+
+/// A unit with its state.
+#[derive(Clone, Serialize, Deserialize)]
+struct Unit {
+    spec: UnitSpec,
+    built: LinearUnit,
+    /// (x, ẋ).
+    z: Vec<f64>,
+    #[serde(skip)]
+    step: Option<(f64, UnitStep)>,
+}
+
+/// What a value reference means.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+enum Slot {
+    Speed,
+    Gravity,
+    UnitParameter(usize, usize),
+    RailU(usize),
+    RailV(usize),
+    RailA(usize),
+    X(usize),
+    Force(usize),
+    BodyU(usize),
+    BodyA(usize),
+    CoachU(usize),
+    CoachA(usize),
+    CoachPitch(usize),
+}
+
+/// The vehicle FMU's model.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct VehicleFmu {
+    speed: f64,
+    gravity: f64,
+    offsets: Vec<f64>,
+    units: Vec<Unit>,
+    /// Unit and local index of each contact.
+    owner: Vec<(usize, usize)>,
+    /// Units that are coaches, by coach index.
+    coaches: Vec<usize>,
+    slots: Vec<Slot>,
+    time: f64,
+    experiment: (f64, f64, f64),
+    /// Rail inputs (u, v, a) per contact, and the derivatives of u and v set for the next step.
+    rail: Vec<[f64; 3]>,
+    rail_rates: Vec<[f64; 4]>,
+}
+
+const PER_CONTACT: [fn(usize) -> Slot; 7] = [
+    Slot::RailU,
+    Slot::RailV,
+    Slot::RailA,
+    Slot::X,
+    Slot::Force,
+    Slot::BodyU,
+    Slot::BodyA,
+];
+
+impl VehicleFmu {
+    fn rail_of(&self, unit: usize) -> Vec<(f64, f64)> {
+        self.units[unit]
+            .spec
+            .contacts
+            .iter()
+            .map(|&c| (self.rail[c][0], self.rail[c][1]))
+            .collect()
+    }
+
+    fn state(&self, unit: usize) -> (&[f64], &[f64]) {
+        let u = &self.units[unit];
+        let n = u.built.dofs();
+        (&u.z[..n], &u.z[n..])
+    }
+
+    fn accelerations(&self, unit: usize) -> Vec<f64> {
+        let (x, xd) = self.state(unit);
+        self.units[unit]
+            .built
+            .accelerations(x, xd, &self.rail_of(unit))
+    }
+
+    fn body(&self, contact: usize, acceleration: bool) -> f64 {
+        let (unit, local) = self.owner[contact];
+        let Some(point) = &self.units[unit].built.contacts[local].body else {
+            return 0.0;
+        };
+        if acceleration {
+            LinearUnit::point(point, &self.accelerations(unit))
+        } else {
+            LinearUnit::point(point, self.state(unit).0)
+        }
+    }
+}
+
+impl Model for VehicleFmu {
+    const IDENTIFIER: &'static str = "Vehicle";
+    const DESCRIPTION: &'static str = "Railway vehicle: 1-DOF sprung masses, 2-DOF bogies or full coaches (Komen 2016, App. C.3), exact steps for polynomial rail inputs";
+
+    fn from_config(config: &str) -> Result<Self, String> {
+        let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
+        let (specs, offsets) = units(&s)?;
+        let g = s.run.gravity;
+        let mut owner = vec![(0, 0); offsets.len()];
+        let mut coaches = Vec::new();
+        let units: Vec<Unit> = specs
+            .into_iter()
+            .enumerate()
+            .map(|(k, spec)| {
+                for (local, &c) in spec.contacts.iter().enumerate() {
+                    owner[c] = (k, local);
+                }
+                if spec.coach.is_some() {
+                    coaches.push(k);
+                }
+                let built = spec.build(g);
+                let z = vec![0.0; 2 * built.dofs()];
+                Unit {
+                    spec,
+                    built,
+                    z,
+                    step: None,
+                }
+            })
+            .collect();
+        let n = offsets.len();
+        let mut fmu = VehicleFmu {
+            speed: s.train.speed_ms(),
+            gravity: g,
+            offsets,
+            units,
+            owner,
+            coaches,
+            slots: vec![],
+            time: 0.0,
+            experiment: (0.0, s.end_time(), s.run.step),
+            rail: vec![[0.0; 3]; n],
+            rail_rates: vec![[0.0; 4]; n],
+        };
+        fmu.slots = fmu.variable_slots();
+        Ok(fmu)
+    }
+
+    fn variables(&self) -> Vec<Variable> {
+        let mut v = vec![
+            Variable::parameter("speed", self.speed, "m/s", "train speed (constant)"),
+            Variable::parameter(
+                "gravity",
+                self.gravity,
+                "m/s2",
+                "gravitational acceleration",
+            ),
+        ];
+        for u in &self.units {
+            for ((name, unit), value) in
+                u.spec.parameter_names().into_iter().zip(&u.spec.parameters)
+            {
+                v.push(Variable::parameter(
+                    name,
+                    *value,
+                    unit,
+                    "vehicle parameter (thesis Table C.3)",
+                ));
+            }
+        }
+        let first_contact = v.len();
+        let index = |c: usize, k: usize| first_contact + 7 * c + k;
+        for c in 0..self.offsets.len() {
+            let i = c + 1;
+            let (unit, local) = self.owner[c];
+            let built = &self.units[unit].built;
+            let rails: Vec<usize> = self.units[unit].spec.contacts.clone();
+            // A body point depends directly on the rail if a rail link acts on one of its dofs.
+            let m = built.matrices();
+            let body_feedthrough: Vec<usize> = match &built.contacts[local].body {
+                Some(point) => rails
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| point.iter().any(|(d, _)| rail_coupled(&m, *d, *j)))
+                    .flat_map(|(_, &rc)| [index(rc, 0), index(rc, 1)])
+                    .collect(),
+                None => vec![],
+            };
+            v.push(Variable::input(
+                format!("contact[{i}].u"),
+                0.0,
+                "m",
+                format!("rail displacement under contact {i}"),
+            ));
+            v.push(Variable::input(
+                format!("contact[{i}].v"),
+                0.0,
+                "m/s",
+                format!("total time derivative of the rail displacement under contact {i}"),
+            ));
+            v.push(Variable::input(
+                format!("contact[{i}].a"),
+                0.0,
+                "m/s2",
+                format!("rail acceleration under contact {i} (for the unsprung mass)"),
+            ));
+            v.push(Variable::output(
+                format!("contact[{i}].x"),
+                "m",
+                format!(
+                    "position of contact {i}: speed * t - offset ({} m)",
+                    self.offsets[c]
+                ),
+                vec![],
+            ));
+            v.push(Variable::output(
+                format!("contact[{i}].force"),
+                "N",
+                format!(
+                    "wheel load of contact {i} on the rail, downward positive (static load at rest)"
+                ),
+                vec![index(c, 0), index(c, 1), index(c, 2)],
+            ));
+            v.push(Variable::output(
+                format!("body[{i}].u"),
+                "m",
+                format!("car body displacement above contact {i} (0 for a bare force)"),
+                vec![],
+            ));
+            v.push(Variable::output(
+                format!("body[{i}].a"),
+                "m/s2",
+                format!("car body acceleration above contact {i}"),
+                body_feedthrough,
+            ));
+        }
+        for j in 0..self.coaches.len() {
+            let i = j + 1;
+            v.push(Variable::output(
+                format!("coach[{i}].u"),
+                "m",
+                format!("bounce of coach {i}'s body centre"),
+                vec![],
+            ));
+            v.push(Variable::output(
+                format!("coach[{i}].a"),
+                "m/s2",
+                format!("bounce acceleration of coach {i}"),
+                vec![],
+            ));
+            v.push(Variable::output(
+                format!("coach[{i}].pitch"),
+                "rad",
+                format!("pitch of coach {i}, front up positive"),
+                vec![],
+            ));
+        }
+        v
+    }
+
+    fn default_experiment(&self) -> DefaultExperiment {
+        DefaultExperiment {
+            start: self.experiment.0,
+            stop: self.experiment.1,
+            step: self.experiment.2,
+        }
+    }
+
+    fn get_real(&mut self, vr: usize) -> f64 {
+        match self.slots[vr] {
+            Slot::Speed => self.speed,
+            Slot::Gravity => self.gravity,
+            Slot::UnitParameter(u, k) => self.units[u].spec.parameters[k],
+            Slot::RailU(c) => self.rail[c][0],
+            Slot::RailV(c) => self.rail[c][1],
+            Slot::RailA(c) => self.rail[c][2],
+            Slot::X(c) => self.speed * self.time - self.offsets[c],
+            Slot::Force(c) => {
+                let (unit, local) = self.owner[c];
+                let (x, xd) = self.state(unit);
+                self.units[unit].built.contact_force(
+                    local,
+                    x,
+                    xd,
+                    &self.rail_of(unit),
+                    self.rail[c][2],
+                )
+            }
+            Slot::BodyU(c) => self.body(c, false),
+            Slot::BodyA(c) => self.body(c, true),
+            Slot::CoachU(j) => self.state(self.coaches[j]).0[0],
+            Slot::CoachA(j) => self.accelerations(self.coaches[j])[0],
+            Slot::CoachPitch(j) => self.state(self.coaches[j]).0[1],
+        }
+    }
+
+    fn set_real(&mut self, vr: usize, value: f64) {
+        match self.slots[vr] {
+            Slot::Speed => self.speed = value,
+            Slot::Gravity => self.gravity = value,
+            Slot::UnitParameter(u, k) => self.units[u].spec.parameters[k] = value,
+            Slot::RailU(c) => self.rail[c][0] = value,
+            Slot::RailV(c) => self.rail[c][1] = value,
+            Slot::RailA(c) => self.rail[c][2] = value,
+            _ => unreachable!("the layer refuses to set outputs"),
+        }
+    }
+
+    fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
+        match self.slots[vr] {
+            Slot::RailU(c) => self.rail_rates[c][order - 1] = value,
+            Slot::RailV(c) => self.rail_rates[c][1 + order] = value,
+            // The rail acceleration only enters the wheel load at the communication point.
+            Slot::RailA(_) => {}
+            _ => unreachable!("the layer accepts derivatives of inputs only"),
+        }
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        if self.speed < 0.0 {
+            return Err(format!(
+                "parameter `speed` must be >= 0, got {}",
+                self.speed
+            ));
+        }
+        if self.gravity < 0.0 {
+            return Err(format!(
+                "parameter `gravity` must be >= 0, got {}",
+                self.gravity
+            ));
+        }
+        for u in &mut self.units {
+            u.spec.validate()?;
+            u.built = u.spec.build(self.gravity);
+            u.step = None;
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        for k in 0..self.units.len() {
+            let contacts = self.units[k].spec.contacts.clone();
+            let unit = &mut self.units[k];
+            if unit.built.dofs() == 0 {
+                continue;
+            }
+            if unit.step.as_ref().is_none_or(|(step, _)| *step != h) {
+                let m: Matrices = unit.built.matrices();
+                unit.step = Some((h, UnitStep::new(&m, h)));
+            }
+            // [r, ṙ] and their first and second derivatives as the master gave them (0 if not given:
+            // the inputs are then held over the step).
+            let nc = contacts.len();
+            let mut w = vec![0.0; 6 * nc];
+            for (j, &c) in contacts.iter().enumerate() {
+                let [u0, v0, _] = self.rail[c];
+                let [u1, u2, v1, v2] = self.rail_rates[c];
+                w[j] = u0;
+                w[nc + j] = v0;
+                w[2 * nc + j] = u1;
+                w[3 * nc + j] = v1;
+                w[4 * nc + j] = u2;
+                w[5 * nc + j] = v2;
+            }
+            let (_, step) = unit.step.as_ref().expect("just built");
+            step.apply(&mut unit.z, &w);
+            if unit.z.iter().any(|v| !v.is_finite()) {
+                return Err(format!("the state of unit {} is no longer finite", k + 1));
+            }
+        }
+        // Rail inputs move on by their derivatives; the master overwrites them with its own values.
+        for (rail, rates) in self.rail.iter_mut().zip(&mut self.rail_rates) {
+            let [u1, u2, v1, v2] = *rates;
+            rail[0] += h * u1 + 0.5 * h * h * u2;
+            rail[1] += h * v1 + 0.5 * h * h * v2;
+            *rates = [0.0; 4];
+        }
+        self.time = time + h;
+        Ok(())
+    }
+}
+
+/// Whether dof `d` is linked to the rail of local contact `j`.
+fn rail_coupled(m: &Matrices, d: usize, j: usize) -> bool {
+    m.rail_stiffness[(d, j)] != 0.0 || m.rail_damping[(d, j)] != 0.0
+}
+
+impl VehicleFmu {
+    fn variable_slots(&self) -> Vec<Slot> {
+        let mut slots = vec![Slot::Speed, Slot::Gravity];
+        for (u, unit) in self.units.iter().enumerate() {
+            slots.extend((0..unit.spec.parameters.len()).map(|k| Slot::UnitParameter(u, k)));
+        }
+        for c in 0..self.offsets.len() {
+            slots.extend(PER_CONTACT.iter().map(|f| f(c)));
+        }
+        for j in 0..self.coaches.len() {
+            slots.extend([Slot::CoachU(j), Slot::CoachA(j), Slot::CoachPitch(j)]);
+        }
+        slots
+    }
+}
