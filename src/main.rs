@@ -35,6 +35,14 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Write Vehicle.fmu and Bridge.fmu (FMI 2.0 Co-Simulation) for a scenario.
+    Fmu {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Folder for the two .fmu files.
+        #[arg(long)]
+        out_dir: PathBuf,
+    },
     /// The bridge's lowest natural frequencies, Hz, ascending.
     Modes {
         /// The scenario file (TOML).
@@ -79,6 +87,7 @@ fn main() -> ExitCode {
             out,
             quiet,
         } => commands::reference::run(&scenario, out.as_deref(), quiet),
+        Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
         Command::Modes {
             scenario,
             count,

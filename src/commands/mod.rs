@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod demo;
+pub mod fmu;
 pub mod modes;
 pub mod reference;
 pub mod verify;

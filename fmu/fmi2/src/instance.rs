@@ -44,21 +44,23 @@ impl Logger {
         }
     }
 
-    /// Sends one message, passed as an argument of "%s" so that no % in it is interpreted.
+    /// Sends one message. The message is the printf format itself with every % doubled: importers that
+    /// format it (as the standard says) show it as written, and those that print it as it is (fmpy)
+    /// still show the text.
     pub fn send(&self, instance: &str, status: Fmi2Status, category: &str, message: &str) {
         let Some(callback) = self.callback else {
             return;
         };
         let clean = |s: &str| CString::new(s.replace('\0', " ")).unwrap_or_default();
-        let (name, category, message) = (clean(instance), clean(category), clean(message));
-        // SAFETY: all strings are NUL-terminated and outlive the call; the format takes one string.
+        let (name, category) = (clean(instance), clean(category));
+        let message = clean(&message.replace('%', "%%"));
+        // SAFETY: all strings are NUL-terminated and outlive the call; the format has no conversions.
         unsafe {
             callback(
                 self.environment,
                 name.as_ptr(),
                 status,
                 category.as_ptr(),
-                c"%s".as_ptr(),
                 message.as_ptr(),
             )
         }

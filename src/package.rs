@@ -1,0 +1,167 @@
+//! Packaging the FMUs: `vbi fmu` writes Vehicle.fmu and Bridge.fmu for a scenario.
+//!
+//! The master does not link the model crates: it loads each FMU's shared library and asks it, through
+//! its `vbi_fmu_describe` symbol, for the modelDescription.xml and documentation of the configuration,
+//! so that what the archive declares is what its binary does.
+
+use std::ffi::{CStr, CString, c_char};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+
+/// The two FMUs: modelIdentifier and the stem of the cargo library that implements it.
+pub const FMUS: [(&str, &str, &str); 2] = [
+    ("Vehicle", "vehicle", "vbi-vehicle-fmu"),
+    ("Bridge", "bridge", "vbi-bridge-fmu"),
+];
+
+/// `binaries/<platform>` folder name of FMI 2.0 for this machine.
+pub fn platform() -> &'static str {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") | ("linux", "aarch64") => "linux64",
+        ("macos", _) => "darwin64",
+        ("windows", _) => "win64",
+        _ => "linux64",
+    }
+}
+
+fn library_file(stem: &str) -> String {
+    format!(
+        "{}{stem}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    )
+}
+
+/// The FMU shared libraries: in `$VBI_FMU_LIB_DIR` if set; otherwise, when run from the source tree,
+/// built now (`cargo build` of the two FMU crates in the profile of this binary) and taken from
+/// beside the executable; otherwise beside the executable.
+pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
+    let dir = if let Some(dir) = std::env::var_os("VBI_FMU_LIB_DIR") {
+        PathBuf::from(dir)
+    } else {
+        let exe = std::env::current_exe().context("cannot find the vbi executable")?;
+        let dir = exe
+            .parent()
+            .context("the executable has no folder")?
+            .to_path_buf();
+        let dir = if dir.ends_with("deps") {
+            dir.parent().unwrap_or(&dir).to_path_buf()
+        } else {
+            dir
+        };
+        build_in_source_tree(&dir)?;
+        dir
+    };
+    FMUS.iter()
+        .map(|(id, stem, _)| {
+            let path = dir.join(library_file(stem));
+            if path.is_file() {
+                Ok((id.to_string(), path))
+            } else {
+                bail!("the {id} FMU library {} was not found; build it with `cargo build -p vbi-{stem}-fmu` or set VBI_FMU_LIB_DIR", path.display())
+            }
+        })
+        .collect()
+}
+
+/// When this binary sits in the source tree's target folder, (re)builds the FMU libraries beside it.
+fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target = exe_dir.parent().map(Path::to_path_buf);
+    if !workspace.join("Cargo.toml").is_file()
+        || target.as_deref().and_then(Path::parent) != Some(workspace)
+    {
+        return Ok(());
+    }
+    let profile = exe_dir
+        .file_name()
+        .and_then(|p| p.to_str())
+        .unwrap_or("debug");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut command = Command::new(cargo);
+    command.current_dir(workspace).args([
+        "build",
+        "--quiet",
+        "--profile",
+        if profile == "debug" { "dev" } else { profile },
+    ]);
+    for (_, _, package) in FMUS {
+        command.args(["-p", package]);
+    }
+    let status = command
+        .status()
+        .context("cannot run cargo to build the FMU libraries")?;
+    if !status.success() {
+        bail!("building the FMU libraries failed ({status})");
+    }
+    Ok(())
+}
+
+/// The modelDescription.xml and documentation of a configuration, from the library itself.
+pub fn describe(library: &Path, config: &str) -> Result<(String, String)> {
+    // SAFETY: our own FMU library; the symbol has the signature export_fmi2! gives it.
+    unsafe {
+        let lib = libloading::Library::new(library)
+            .with_context(|| format!("cannot load {}", library.display()))?;
+        let describe: libloading::Symbol<unsafe extern "C" fn(*const c_char) -> *mut c_char> = lib
+            .get(b"vbi_fmu_describe")
+            .with_context(|| format!("{} has no vbi_fmu_describe", library.display()))?;
+        let free: libloading::Symbol<unsafe extern "C" fn(*mut c_char)> =
+            lib.get(b"vbi_fmu_free_string")?;
+        let config = CString::new(config).context("the configuration contains a NUL byte")?;
+        let raw = describe(config.as_ptr());
+        let answer = CStr::from_ptr(raw).to_string_lossy().into_owned();
+        free(raw);
+        if let Some(e) = answer.strip_prefix("error: ") {
+            bail!("{e}");
+        }
+        let (xml, html) = answer
+            .split_once('\u{1e}')
+            .context("unexpected answer from vbi_fmu_describe")?;
+        Ok((xml.to_string(), html.to_string()))
+    }
+}
+
+/// Writes `<out_dir>/<identifier>.fmu` for the scenario text, returning its path.
+pub fn package(
+    identifier: &str,
+    library: &Path,
+    scenario: &str,
+    out_dir: &Path,
+) -> Result<PathBuf> {
+    let (xml, html) =
+        describe(library, scenario).with_context(|| format!("describing the {identifier} FMU"))?;
+    let binary =
+        std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
+    std::fs::create_dir_all(out_dir)
+        .with_context(|| format!("cannot create {}", out_dir.display()))?;
+    let path = out_dir.join(format!("{identifier}.fmu"));
+    let file = std::fs::File::create(&path)
+        .with_context(|| format!("cannot create {}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    let entries: [(String, &[u8]); 4] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (
+            format!(
+                "binaries/{}/{identifier}{}",
+                platform(),
+                std::env::consts::DLL_SUFFIX
+            ),
+            &binary,
+        ),
+        (format!("resources/{}", "config.toml"), scenario.as_bytes()),
+        ("documentation/index.html".into(), html.as_bytes()),
+    ];
+    for (name, data) in entries {
+        zip.start_file(name.as_str(), options)?;
+        zip.write_all(data)?;
+    }
+    zip.finish()?;
+    Ok(path)
+}
