@@ -17,6 +17,11 @@ struct Unit {
     z: Vec<f64>,
     #[serde(skip)]
     step: Option<(f64, UnitStep)>,
+    /// Inputs of the step and scratch space (no allocation per step).
+    #[serde(skip)]
+    inputs: Vec<f64>,
+    #[serde(skip)]
+    scratch: Vec<f64>,
 }
 
 /// What a value reference means.
@@ -129,6 +134,8 @@ impl Model for VehicleFmu {
                     built,
                     z,
                     step: None,
+                    inputs: vec![],
+                    scratch: vec![],
                 }
             })
             .collect();
@@ -343,32 +350,35 @@ impl Model for VehicleFmu {
     }
 
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
-        for k in 0..self.units.len() {
-            let contacts = self.units[k].spec.contacts.clone();
-            let unit = &mut self.units[k];
+        let (rail, rates) = (&self.rail, &self.rail_rates);
+        for (k, unit) in self.units.iter_mut().enumerate() {
             if unit.built.dofs() == 0 {
                 continue;
             }
             if unit.step.as_ref().is_none_or(|(step, _)| *step != h) {
                 let m: Matrices = unit.built.matrices();
                 unit.step = Some((h, UnitStep::new(&m, h)));
+                unit.inputs = vec![0.0; 6 * unit.spec.contacts.len()];
+                unit.scratch = vec![0.0; unit.z.len()];
             }
             // [r, ṙ] and their first and second derivatives as the master gave them (0 if not given:
             // the inputs are then held over the step).
-            let nc = contacts.len();
-            let mut w = vec![0.0; 6 * nc];
-            for (j, &c) in contacts.iter().enumerate() {
-                let [u0, v0, _] = self.rail[c];
-                let [u1, u2, v1, v2] = self.rail_rates[c];
-                w[j] = u0;
-                w[nc + j] = v0;
-                w[2 * nc + j] = u1;
-                w[3 * nc + j] = v1;
-                w[4 * nc + j] = u2;
-                w[5 * nc + j] = v2;
+            let nc = unit.spec.contacts.len();
+            for (j, &c) in unit.spec.contacts.iter().enumerate() {
+                let [u0, v0, _] = rail[c];
+                let [u1, u2, v1, v2] = rates[c];
+                let w = &mut unit.inputs;
+                (
+                    w[j],
+                    w[nc + j],
+                    w[2 * nc + j],
+                    w[3 * nc + j],
+                    w[4 * nc + j],
+                    w[5 * nc + j],
+                ) = (u0, v0, u1, v1, u2, v2);
             }
             let (_, step) = unit.step.as_ref().expect("just built");
-            step.apply(&mut unit.z, &w);
+            step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);
             if unit.z.iter().any(|v| !v.is_finite()) {
                 return Err(format!("the state of unit {} is no longer finite", k + 1));
             }

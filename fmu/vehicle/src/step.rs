@@ -58,13 +58,13 @@ impl UnitStep {
         }
     }
 
-    /// z ← Φ z + Ψ [w, w', w''].
-    pub fn apply(&self, z: &mut [f64], w: &[f64]) {
+    /// z ← Φ z + Ψ [w, w', w''], with `scratch` as long as z.
+    pub fn apply(&self, z: &mut [f64], w: &[f64], scratch: &mut [f64]) {
         debug_assert_eq!((z.len(), w.len()), (self.states, 3 * self.inputs));
-        let old = z.to_vec();
+        scratch.copy_from_slice(z);
         for (i, zi) in z.iter_mut().enumerate() {
             let row = &self.phi[i * self.states..(i + 1) * self.states];
-            let mut v: f64 = row.iter().zip(&old).map(|(a, b)| a * b).sum();
+            let mut v: f64 = row.iter().zip(scratch.iter()).map(|(a, b)| a * b).sum();
             let row = &self.psi[i * 3 * self.inputs..(i + 1) * 3 * self.inputs];
             v += row.iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
             *zi = v;
