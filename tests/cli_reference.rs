@@ -188,4 +188,5 @@ fn demo_runs_with_nothing_prepared() {
     let (header, rows) = read_csv(&dir.join("reference.csv"));
     assert_eq!((header[0].as_str(), rows.len()), ("time", 1801));
     assert!(dir.join("scenario.toml").exists());
+    assert!(dir.join("Vehicle.fmu").exists() && dir.join("Bridge.fmu").exists());
 }

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use vbi::package::{fmu_libraries, package};
 use vbi::summary::reference_summary;
 use vbi_scenario::Scenario;
 
@@ -34,5 +35,9 @@ pub fn run(out_dir: &Path) -> Result<()> {
         csv.display(),
         out_dir.join("scenario.toml").display()
     );
+    for (identifier, library) in fmu_libraries()? {
+        let path = package(&identifier, &library, DEMO_SCENARIO, out_dir)?;
+        println!("wrote {} (FMI 2.0 Co-Simulation; try it in fmpy)", path.display());
+    }
     Ok(())
 }
