@@ -37,23 +37,11 @@ fn main() {
     println!("fmi2DoStep, h = 1 ms, release build, median of 7 runs of 20 000 steps");
     for (identifier, path) in libraries {
         let (xml, _) = vbi::package::describe(&path, SCENARIO).expect("describe");
-        let guid = xml
-            .split("guid=\"")
-            .nth(1)
-            .and_then(|r| r.split('"').next())
-            .expect("guid")
-            .to_string();
+        let guid = xml.split("guid=\"").nth(1).and_then(|r| r.split('"').next()).expect("guid").to_string();
         let vr = |name: &str| -> u32 {
-            let at = xml
-                .find(&format!("name=\"{name}\""))
-                .unwrap_or_else(|| panic!("{name}"));
+            let at = xml.find(&format!("name=\"{name}\"")).unwrap_or_else(|| panic!("{name}"));
             let tail = &xml[at..];
-            tail.split("valueReference=\"")
-                .nth(1)
-                .and_then(|r| r.split('"').next())
-                .unwrap()
-                .parse()
-                .unwrap()
+            tail.split("valueReference=\"").nth(1).and_then(|r| r.split('"').next()).unwrap().parse().unwrap()
         };
         let fmu = Fmi2Library::open(&path).expect("load");
         let f = &fmu.functions;
@@ -64,15 +52,7 @@ fn main() {
         // SAFETY: the standard's call sequence with valid arguments.
         unsafe {
             for _ in 0..7 {
-                let c = (f.instantiate)(
-                    name.as_ptr(),
-                    1,
-                    guid.as_ptr(),
-                    location.as_ptr(),
-                    &callbacks,
-                    0,
-                    0,
-                );
+                let c = (f.instantiate)(name.as_ptr(), 1, guid.as_ptr(), location.as_ptr(), &callbacks, 0, 0);
                 assert!(!c.is_null());
                 (f.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0);
                 (f.enter_initialization_mode)(c);
@@ -89,10 +69,7 @@ fn main() {
                     }
                     (vrs, vals)
                 } else {
-                    (
-                        (1..=12).map(|i| vr(&format!("contact[{i}].u"))).collect(),
-                        vec![1e-3; 12],
-                    )
+                    ((1..=12).map(|i| vr(&format!("contact[{i}].u"))).collect(), vec![1e-3; 12])
                 };
                 let rates: Vec<u32> = if identifier == "Bridge" {
                     (1..=12).map(|i| vr(&format!("contact[{i}].x"))).collect()

@@ -10,24 +10,11 @@ use vbi::import::{Callbacks, Fmi2Library};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    assert_eq!(
-        args.len(),
-        4,
-        "usage: instantiate_cycles LIBRARY SCENARIO CYCLES"
-    );
-    let (library, scenario, cycles) = (
-        Path::new(&args[1]),
-        &args[2],
-        args[3].parse::<usize>().expect("CYCLES"),
-    );
+    assert_eq!(args.len(), 4, "usage: instantiate_cycles LIBRARY SCENARIO CYCLES");
+    let (library, scenario, cycles) = (Path::new(&args[1]), &args[2], args[3].parse::<usize>().expect("CYCLES"));
     let config = std::fs::read_to_string(scenario).expect("scenario");
     let (xml, _) = vbi::package::describe(library, &config).expect("describe");
-    let guid = xml
-        .split("guid=\"")
-        .nth(1)
-        .and_then(|r| r.split('"').next())
-        .expect("guid")
-        .to_string();
+    let guid = xml.split("guid=\"").nth(1).and_then(|r| r.split('"').next()).expect("guid").to_string();
     let resources = tempfile::tempdir().expect("temp dir");
     std::fs::write(resources.path().join("config.toml"), &config).expect("write config");
     let location = CString::new(format!("file://{}", resources.path().display())).unwrap();
@@ -44,15 +31,7 @@ fn main() {
     // SAFETY: the calls follow the standard's sequence with valid arguments.
     unsafe {
         for k in 0..cycles {
-            let c = (f.instantiate)(
-                name.as_ptr(),
-                1,
-                guid.as_ptr(),
-                location.as_ptr(),
-                &callbacks,
-                0,
-                0,
-            );
+            let c = (f.instantiate)(name.as_ptr(), 1, guid.as_ptr(), location.as_ptr(), &callbacks, 0, 0);
             assert!(!c.is_null(), "instantiate failed in cycle {k}");
             assert_eq!((f.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!((f.enter_initialization_mode)(c), 0);

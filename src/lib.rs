@@ -2,6 +2,7 @@
 //! it shares: results tables and the presentation of the reference solution.
 
 pub mod import;
+pub mod master;
 pub mod package;
 pub mod reference_table;
 pub mod summary;

@@ -24,6 +24,26 @@ enum Command {
         #[arg(long, default_value = "vbi-demo")]
         out_dir: PathBuf,
     },
+    /// The co-simulation of a scenario through Vehicle.fmu and Bridge.fmu.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Write the CSV here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Record every k-th macro step.
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// Variables to record, e.g. `bridge.midspan.u,vehicle.body[1].a` (default: the contract set).
+        #[arg(long, value_delimiter = ',')]
+        variables: Vec<String>,
+        /// No progress bar, no summary.
+        #[arg(long)]
+        quiet: bool,
+        /// Print the FMUs' log messages.
+        #[arg(long)]
+        log: bool,
+    },
     /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
     Reference {
         /// The scenario file (TOML).
@@ -82,17 +102,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Reference {
-            scenario,
-            out,
+        Command::Run { scenario, out, every, variables, quiet, log } => commands::run::run(commands::run::RunArgs {
+            scenario: &scenario,
+            out: out.as_deref(),
+            every,
+            variables,
             quiet,
-        } => commands::reference::run(&scenario, out.as_deref(), quiet),
+            log,
+        }),
+        Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
         Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
-        Command::Modes {
-            scenario,
-            count,
-            json,
-        } => commands::modes::run(&scenario, count, json),
+        Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),
         Command::Verify { study, scenario } => commands::verify::run(
             matches!(study, Study::All | Study::Matlab),
             matches!(study, Study::All | Study::Modes),

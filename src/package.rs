@@ -12,10 +12,8 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 
 /// The two FMUs: modelIdentifier and the stem of the cargo library that implements it.
-pub const FMUS: [(&str, &str, &str); 2] = [
-    ("Vehicle", "vehicle", "vbi-vehicle-fmu"),
-    ("Bridge", "bridge", "vbi-bridge-fmu"),
-];
+pub const FMUS: [(&str, &str, &str); 2] =
+    [("Vehicle", "vehicle", "vbi-vehicle-fmu"), ("Bridge", "bridge", "vbi-bridge-fmu")];
 
 /// `binaries/<platform>` folder name of FMI 2.0 for this machine.
 pub fn platform() -> &'static str {
@@ -28,11 +26,7 @@ pub fn platform() -> &'static str {
 }
 
 fn library_file(stem: &str) -> String {
-    format!(
-        "{}{stem}{}",
-        std::env::consts::DLL_PREFIX,
-        std::env::consts::DLL_SUFFIX
-    )
+    format!("{}{stem}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
 }
 
 /// The FMU shared libraries: in `$VBI_FMU_LIB_DIR` if set; otherwise, when run from the source tree,
@@ -43,15 +37,8 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
         PathBuf::from(dir)
     } else {
         let exe = std::env::current_exe().context("cannot find the vbi executable")?;
-        let dir = exe
-            .parent()
-            .context("the executable has no folder")?
-            .to_path_buf();
-        let dir = if dir.ends_with("deps") {
-            dir.parent().unwrap_or(&dir).to_path_buf()
-        } else {
-            dir
-        };
+        let dir = exe.parent().context("the executable has no folder")?.to_path_buf();
+        let dir = if dir.ends_with("deps") { dir.parent().unwrap_or(&dir).to_path_buf() } else { dir };
         build_in_source_tree(&dir)?;
         dir
     };
@@ -71,15 +58,10 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
 fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
     let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
     let target = exe_dir.parent().map(Path::to_path_buf);
-    if !workspace.join("Cargo.toml").is_file()
-        || target.as_deref().and_then(Path::parent) != Some(workspace)
-    {
+    if !workspace.join("Cargo.toml").is_file() || target.as_deref().and_then(Path::parent) != Some(workspace) {
         return Ok(());
     }
-    let profile = exe_dir
-        .file_name()
-        .and_then(|p| p.to_str())
-        .unwrap_or("debug");
+    let profile = exe_dir.file_name().and_then(|p| p.to_str()).unwrap_or("debug");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(cargo);
     command.current_dir(workspace).args([
@@ -91,9 +73,7 @@ fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
     for (_, _, package) in FMUS {
         command.args(["-p", package]);
     }
-    let status = command
-        .status()
-        .context("cannot run cargo to build the FMU libraries")?;
+    let status = command.status().context("cannot run cargo to build the FMU libraries")?;
     if !status.success() {
         bail!("building the FMU libraries failed ({status})");
     }
@@ -104,13 +84,10 @@ fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
 pub fn describe(library: &Path, config: &str) -> Result<(String, String)> {
     // SAFETY: our own FMU library; the symbol has the signature export_fmi2! gives it.
     unsafe {
-        let lib = libloading::Library::new(library)
-            .with_context(|| format!("cannot load {}", library.display()))?;
-        let describe: libloading::Symbol<unsafe extern "C" fn(*const c_char) -> *mut c_char> = lib
-            .get(b"vbi_fmu_describe")
-            .with_context(|| format!("{} has no vbi_fmu_describe", library.display()))?;
-        let free: libloading::Symbol<unsafe extern "C" fn(*mut c_char)> =
-            lib.get(b"vbi_fmu_free_string")?;
+        let lib = libloading::Library::new(library).with_context(|| format!("cannot load {}", library.display()))?;
+        let describe: libloading::Symbol<unsafe extern "C" fn(*const c_char) -> *mut c_char> =
+            lib.get(b"vbi_fmu_describe").with_context(|| format!("{} has no vbi_fmu_describe", library.display()))?;
+        let free: libloading::Symbol<unsafe extern "C" fn(*mut c_char)> = lib.get(b"vbi_fmu_free_string")?;
         let config = CString::new(config).context("the configuration contains a NUL byte")?;
         let raw = describe(config.as_ptr());
         let answer = CStr::from_ptr(raw).to_string_lossy().into_owned();
@@ -118,43 +95,25 @@ pub fn describe(library: &Path, config: &str) -> Result<(String, String)> {
         if let Some(e) = answer.strip_prefix("error: ") {
             bail!("{e}");
         }
-        let (xml, html) = answer
-            .split_once('\u{1e}')
-            .context("unexpected answer from vbi_fmu_describe")?;
+        let (xml, html) = answer.split_once('\u{1e}').context("unexpected answer from vbi_fmu_describe")?;
         Ok((xml.to_string(), html.to_string()))
     }
 }
 
 /// Writes `<out_dir>/<identifier>.fmu` for the scenario text, returning its path.
-pub fn package(
-    identifier: &str,
-    library: &Path,
-    scenario: &str,
-    out_dir: &Path,
-) -> Result<PathBuf> {
-    let (xml, html) =
-        describe(library, scenario).with_context(|| format!("describing the {identifier} FMU"))?;
-    let binary =
-        std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
-    std::fs::create_dir_all(out_dir)
-        .with_context(|| format!("cannot create {}", out_dir.display()))?;
+pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path) -> Result<PathBuf> {
+    let (xml, html) = describe(library, scenario).with_context(|| format!("describing the {identifier} FMU"))?;
+    let binary = std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
+    std::fs::create_dir_all(out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{identifier}.fmu"));
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
+    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
     let entries: [(String, &[u8]); 4] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
-        (
-            format!(
-                "binaries/{}/{identifier}{}",
-                platform(),
-                std::env::consts::DLL_SUFFIX
-            ),
-            &binary,
-        ),
+        (format!("binaries/{}/{identifier}{}", platform(), std::env::consts::DLL_SUFFIX), &binary),
         (format!("resources/{}", "config.toml"), scenario.as_bytes()),
         ("documentation/index.html".into(), html.as_bytes()),
     ];

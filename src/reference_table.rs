@@ -14,10 +14,7 @@ pub fn reference_table(solution: &Solution) -> SeriesTable {
     for (i, body) in solution.bodies.iter().enumerate() {
         t.push(format!("vehicle.body[{}].u", i + 1), body.u.clone());
         t.push(format!("vehicle.body[{}].a", i + 1), body.a.clone());
-        t.push(
-            format!("vehicle.contact[{}].force", i + 1),
-            body.contact_force.clone(),
-        );
+        t.push(format!("vehicle.contact[{}].force", i + 1), body.contact_force.clone());
     }
     t
 }

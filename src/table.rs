@@ -14,10 +14,7 @@ pub struct SeriesTable {
 impl SeriesTable {
     /// A table whose first column is `time`.
     pub fn new(time: Vec<f64>) -> Self {
-        SeriesTable {
-            names: vec!["time".into()],
-            columns: vec![time],
-        }
+        SeriesTable { names: vec!["time".into()], columns: vec![time] }
     }
 
     /// Appends a column; it must be as long as `time`.
@@ -29,10 +26,7 @@ impl SeriesTable {
 
     /// The column called `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names
-            .iter()
-            .position(|n| n == name)
-            .map(|i| self.columns[i].as_slice())
+        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
     }
 
     /// Writes a header row and one row per sample. Numbers are written in the shortest form that reads

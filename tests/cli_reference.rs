@@ -4,11 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn vbi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
+    Command::new(env!("CARGO_BIN_EXE_vbi")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap()
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -21,38 +17,18 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     (header, rows)
 }
 
 #[test]
 fn reference_writes_the_contract_columns_one_row_per_step() {
     let out = scratch("reference").join("e1.csv");
-    let run = vbi(&[
-        "reference",
-        "scenarios/thesis-e1-single-25m.toml",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let run = vbi(&["reference", "scenarios/thesis-e1-single-25m.toml", "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let (header, rows) = read_csv(&out);
-    for column in [
-        "time",
-        "bridge.midspan.u",
-        "bridge.quarter.u",
-        "vehicle.body[1].u",
-        "vehicle.body[1].a",
-    ] {
-        assert!(
-            header.iter().any(|h| h == column),
-            "missing {column} in {header:?}"
-        );
+    for column in ["time", "bridge.midspan.u", "bridge.quarter.u", "vehicle.body[1].u", "vehicle.body[1].a"] {
+        assert!(header.iter().any(|h| h == column), "missing {column} in {header:?}");
     }
     assert_eq!(header[0], "time");
     assert_eq!(rows.len(), 1801);
@@ -64,10 +40,7 @@ fn reference_writes_the_contract_columns_one_row_per_step() {
     let lowest = rows.iter().map(|r| r[mid]).fold(f64::INFINITY, f64::min);
     assert!((-2.45e-3..-2.35e-3).contains(&lowest), "{lowest}");
     let summary = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        summary.contains("peak midspan deflection") && summary.contains("energy balance"),
-        "{summary}"
-    );
+    assert!(summary.contains("peak midspan deflection") && summary.contains("energy balance"), "{summary}");
 }
 
 #[test]
@@ -76,15 +49,9 @@ fn the_same_scenario_gives_the_same_bytes() {
     let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
     for p in [&a, &b] {
         assert!(
-            vbi(&[
-                "reference",
-                "scenarios/thesis-k2-two-25m.toml",
-                "--quiet",
-                "--out",
-                p.to_str().unwrap()
-            ])
-            .status
-            .success()
+            vbi(&["reference", "scenarios/thesis-k2-two-25m.toml", "--quiet", "--out", p.to_str().unwrap()])
+                .status
+                .success()
         );
     }
     assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
@@ -92,11 +59,7 @@ fn the_same_scenario_gives_the_same_bytes() {
 
 #[test]
 fn csv_goes_to_standard_output_without_out() {
-    let run = vbi(&[
-        "reference",
-        "scenarios/thesis-e1-single-25m.toml",
-        "--quiet",
-    ]);
+    let run = vbi(&["reference", "scenarios/thesis-e1-single-25m.toml", "--quiet"]);
     assert!(run.status.success());
     let text = String::from_utf8(run.stdout).unwrap();
     assert!(text.starts_with("time,bridge.midspan.u,"));
@@ -108,14 +71,8 @@ fn refused(scenario: &str, key: &str) {
     std::fs::write(&path, scenario).unwrap();
     let run = vbi(&["reference", path.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(
-        !run.status.success(),
-        "accepted a scenario with a bad {key}"
-    );
-    assert!(
-        stderr.contains(key) && stderr.starts_with("error:"),
-        "stderr does not name {key}: {stderr}"
-    );
+    assert!(!run.status.success(), "accepted a scenario with a bad {key}");
+    assert!(stderr.contains(key) && stderr.starts_with("error:"), "stderr does not name {key}: {stderr}");
     assert!(run.stdout.is_empty(), "wrote output for a refused scenario");
 }
 
@@ -124,22 +81,10 @@ const GOOD: &str = "[bridge]\nlength = 25.0\nEI = 8.3e9\nmass_per_length = 2303.
 
 #[test]
 fn bad_scenarios_are_refused_naming_the_key() {
-    refused(
-        &GOOD.replace("mass = 5750.0", "mass = -1.0"),
-        "train.vehicle[1].mass",
-    );
-    refused(
-        &GOOD.replace("length = 25.0", "length = 0.0"),
-        "bridge.length",
-    );
-    refused(
-        &GOOD.replace("[train]", "modes = 0\n[train]"),
-        "bridge.modes",
-    );
-    refused(
-        &GOOD.replace("EI = 8.3e9", "EI = 8.3e9\nstiffnes = 3.0"),
-        "stiffnes",
-    );
+    refused(&GOOD.replace("mass = 5750.0", "mass = -1.0"), "train.vehicle[1].mass");
+    refused(&GOOD.replace("length = 25.0", "length = 0.0"), "bridge.length");
+    refused(&GOOD.replace("[train]", "modes = 0\n[train]"), "bridge.modes");
+    refused(&GOOD.replace("EI = 8.3e9", "EI = 8.3e9\nstiffnes = 3.0"), "stiffnes");
 }
 
 #[test]
@@ -151,28 +96,14 @@ fn a_missing_file_is_an_error() {
 
 #[test]
 fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
-    let run = vbi(&[
-        "modes",
-        "scenarios/thesis-e1-single-25m.toml",
-        "--count",
-        "5",
-        "--json",
-    ]);
+    let run = vbi(&["modes", "scenarios/thesis-e1-single-25m.toml", "--count", "5", "--json"]);
     assert!(run.status.success());
     let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    let f: Vec<f64> = v["frequencies_hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let f: Vec<f64> = v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert_eq!(f.len(), 5);
     assert!((f[0] - 4.778).abs() < 1e-3, "{f:?}");
     for n in 1..5 {
-        assert!(
-            (f[n] / f[0] - ((n + 1) * (n + 1)) as f64).abs() < 1e-9,
-            "f_n = n² f_1"
-        );
+        assert!((f[n] / f[0] - ((n + 1) * (n + 1)) as f64).abs() < 1e-9, "f_n = n² f_1");
     }
 }
 
@@ -180,11 +111,7 @@ fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
 fn demo_runs_with_nothing_prepared() {
     let dir = scratch("demo");
     let run = vbi(&["demo", "--out-dir", dir.to_str().unwrap()]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let (header, rows) = read_csv(&dir.join("reference.csv"));
     assert_eq!((header[0].as_str(), rows.len()), ("time", 1801));
     assert!(dir.join("scenario.toml").exists());

@@ -13,10 +13,7 @@ fn example(name: &str) -> PathBuf {
         .expect("cargo runs");
     assert!(status.success(), "building example {name} failed");
     let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("target/<profile>");
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
     profile_dir.join("examples").join(name)
 }
 
@@ -32,28 +29,12 @@ fn a_thousand_instances_leak_nothing() {
     let scenario = root.join("scenarios/thesis-k2-two-25m.toml");
     for (identifier, library) in libraries {
         let out = Command::new("valgrind")
-            .args([
-                "--leak-check=full",
-                "--errors-for-leak-kinds=definite,indirect",
-                "--error-exitcode=3",
-                "--quiet",
-            ])
+            .args(["--leak-check=full", "--errors-for-leak-kinds=definite,indirect", "--error-exitcode=3", "--quiet"])
             .arg(example("instantiate_cycles"))
-            .args([
-                library.to_str().unwrap(),
-                scenario.to_str().unwrap(),
-                "1000",
-            ])
+            .args([library.to_str().unwrap(), scenario.to_str().unwrap(), "1000"])
             .output()
             .expect("valgrind runs");
-        let text = format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert!(
-            out.status.success() && text.contains("1000 cycles done"),
-            "{identifier}: valgrind reports\n{text}"
-        );
+        let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert!(out.status.success() && text.contains("1000 cycles done"), "{identifier}: valgrind reports\n{text}");
     }
 }

@@ -22,12 +22,7 @@ fn case(modes: usize) -> Crossing {
         },
         speed: 27.78,
         gravity: GRAVITY,
-        masses: vec![SprungMass {
-            offset: 0.0,
-            mass: 5750.0,
-            stiffness: 1.595e6,
-            damping: 0.0,
-        }],
+        masses: vec![SprungMass { offset: 0.0, mass: 5750.0, stiffness: 1.595e6, damping: 0.0 }],
         forces: vec![],
     }
 }
@@ -51,30 +46,18 @@ fn scipy_peer(modes: usize, rtol: f64, atol: f64) -> Option<(f64, f64)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let python = std::env::var("VBI_PYTHON").ok().unwrap_or_else(|| {
         let venv = root.join(".venv/bin/python");
-        if venv.exists() {
-            venv.display().to_string()
-        } else {
-            "python3".into()
-        }
+        if venv.exists() { venv.display().to_string() } else { "python3".into() }
     });
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/scipy_peer.py");
     let out = Command::new(&python)
         .arg(script)
-        .args([
-            modes.to_string(),
-            rtol.to_string(),
-            atol.to_string(),
-            "3".into(),
-        ])
+        .args([modes.to_string(), rtol.to_string(), atol.to_string(), "3".into()])
         .output()
         .ok()?;
     if !out.status.success() {
         eprintln!(
             "SciPy peer not run ({python}): {}",
-            String::from_utf8_lossy(&out.stderr)
-                .lines()
-                .last()
-                .unwrap_or("")
+            String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("")
         );
         return None;
     }
@@ -85,10 +68,7 @@ fn scipy_peer(modes: usize, rtol: f64, atol: f64) -> Option<(f64, f64)> {
 
 fn main() {
     println!("reference solve, 25 m beam, one sprung mass, 1.8 s sampled every 1 ms");
-    println!(
-        "{:>6} {:>8} {:>8} {:>10} {:>8}",
-        "modes", "rtol", "atol", "median ms", "steps"
-    );
+    println!("{:>6} {:>8} {:>8} {:>10} {:>8}", "modes", "rtol", "atol", "median ms", "steps");
     for (modes, rtol, atol) in [
         (10, 1e-6, 1e-12),
         (10, 1e-4, 1e-12),
@@ -99,22 +79,11 @@ fn main() {
         (1, 1e-10, 1e-14),
         (50, 1e-10, 1e-14),
     ] {
-        let options = SolveOptions {
-            step: 1e-3,
-            end: 1.8,
-            tolerances: Tolerances { rtol, atol },
-        };
+        let options = SolveOptions { step: 1e-3, end: 1.8, tolerances: Tolerances { rtol, atol } };
         let (ms, steps) = median_ms(&case(modes), &options, if modes > 10 { 5 } else { 31 });
         println!("{modes:>6} {rtol:>8.0e} {atol:>8.0e} {ms:>10.3} {steps:>8}");
     }
-    let options = SolveOptions {
-        step: 1e-3,
-        end: 1.8,
-        tolerances: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-14,
-        },
-    };
+    let options = SolveOptions { step: 1e-3, end: 1.8, tolerances: Tolerances { rtol: 1e-10, atol: 1e-14 } };
     let (ours, _) = median_ms(&case(10), &options, 31);
     let peak = vbi_reference::peak(&solve(&case(10), &options).expect("solves").midspan_u);
     match scipy_peer(10, 1e-10, 1e-14) {
@@ -123,8 +92,6 @@ fn main() {
              peak midspan deflection {their_peak:.9e} vs ours {peak:.9e}",
             theirs / ours
         ),
-        None => println!(
-            "SciPy peer not available: `python3 -m venv .venv && .venv/bin/pip install scipy` to compare"
-        ),
+        None => println!("SciPy peer not available: `python3 -m venv .venv && .venv/bin/pip install scipy` to compare"),
     }
 }

@@ -15,22 +15,11 @@ fn main() {
         },
         speed: 27.78,
         gravity: GRAVITY,
-        masses: vec![SprungMass {
-            offset: 0.0,
-            mass: 5750.0,
-            stiffness: 1.595e6,
-            damping: 0.0,
-        }],
+        masses: vec![SprungMass { offset: 0.0, mass: 5750.0, stiffness: 1.595e6, damping: 0.0 }],
         forces: vec![],
     };
     let solution = solve(&crossing, &SolveOptions::new(1e-3, 1.8)).expect("the thesis case solves");
-    println!(
-        "peak midspan deflection {:.6e} m",
-        peak(&solution.midspan_u)
-    );
-    println!(
-        "peak vehicle acceleration {:.6e} m/s²",
-        peak(&solution.bodies[0].a)
-    );
+    println!("peak midspan deflection {:.6e} m", peak(&solution.midspan_u));
+    println!("peak vehicle acceleration {:.6e} m/s²", peak(&solution.bodies[0].a));
     println!("{:?}", solution.statistics);
 }

@@ -28,10 +28,7 @@ impl Beam {
         positive("mass_per_length", self.mass_per_length)?;
         non_negative("damping_ratio", self.damping_ratio)?;
         if self.damping_ratio >= 1.0 {
-            return Err(ParameterError::new(
-                "damping_ratio",
-                format!("must be < 1, got {}", self.damping_ratio),
-            ));
+            return Err(ParameterError::new("damping_ratio", format!("must be < 1, got {}", self.damping_ratio)));
         }
         if self.modes == 0 {
             return Err(ParameterError::new("modes", "must be at least 1, got 0"));
@@ -86,23 +83,14 @@ mod tests {
     use super::*;
 
     fn thesis_25m() -> Beam {
-        Beam {
-            length: 25.0,
-            bending_stiffness: 2.87e9 * 2.90,
-            mass_per_length: 2303.0,
-            damping_ratio: 0.0,
-            modes: 50,
-        }
+        Beam { length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio: 0.0, modes: 50 }
     }
 
     /// App. G.1, eq. (G.2): ω₁ = 29.95 rad/s, 4.77 Hz, for the scripts' I = (1/12)·1.63·2.77³ m⁴.
     /// (With the text's I = 2.90 m⁴ it is 4.78 Hz.)
     #[test]
     fn first_frequency_of_the_thesis_beam() {
-        let beam = Beam {
-            bending_stiffness: 2.87e9 * 1.63 * 2.77f64.powi(3) / 12.0,
-            ..thesis_25m()
-        };
+        let beam = Beam { bending_stiffness: 2.87e9 * 1.63 * 2.77f64.powi(3) / 12.0, ..thesis_25m() };
         approx::assert_abs_diff_eq!(beam.circular_frequency(1), 29.95, epsilon = 0.005);
         approx::assert_abs_diff_eq!(beam.natural_frequency(1), 4.77, epsilon = 0.005);
         approx::assert_abs_diff_eq!(thesis_25m().natural_frequency(1), 4.78, epsilon = 0.005);

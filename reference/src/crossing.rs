@@ -27,9 +27,7 @@ pub struct Crossing {
 impl Crossing {
     /// Checks every parameter; the error names it (`beam.length`, `masses[2].mass`, …).
     pub fn validate(&self) -> Result<(), ParameterError> {
-        self.beam
-            .validate()
-            .map_err(|e| ParameterError::new(format!("beam.{}", e.parameter), e.reason))?;
+        self.beam.validate().map_err(|e| ParameterError::new(format!("beam.{}", e.parameter), e.reason))?;
         positive("speed", self.speed)?;
         non_negative("gravity", self.gravity)?;
         for (i, m) in self.masses.iter().enumerate() {
@@ -52,10 +50,7 @@ impl Crossing {
     }
 
     fn offsets(&self) -> impl Iterator<Item = f64> + '_ {
-        self.masses
-            .iter()
-            .map(|m| m.offset)
-            .chain(self.forces.iter().map(|f| f.offset))
+        self.masses.iter().map(|m| m.offset).chain(self.forces.iter().map(|f| f.offset))
     }
 
     /// The time at which the last contact leaves the span, s.

@@ -30,14 +30,7 @@ fn update_modes(
     zeta: f64,
     inverse_mass: f64,
 ) {
-    for (((((dq, dqd), q), qd), w), f) in dq
-        .iter_mut()
-        .zip(dqd.iter_mut())
-        .zip(q)
-        .zip(qd)
-        .zip(omegas)
-        .zip(force)
-    {
+    for (((((dq, dqd), q), qd), w), f) in dq.iter_mut().zip(dqd.iter_mut()).zip(q).zip(qd).zip(omegas).zip(force) {
         *dq = *qd;
         *dqd = f * inverse_mass - 2.0 * zeta * w * qd - w * w * q;
     }
@@ -127,22 +120,13 @@ impl<'a> CrossingOde<'a> {
     pub fn new(crossing: &'a Crossing, t_mid: f64) -> Self {
         let beam = &crossing.beam;
         let m = beam.modes;
-        let mass_on_span = crossing
-            .masses
-            .iter()
-            .map(|v| crossing.on_span(crossing.position(v.offset, t_mid)))
-            .collect();
-        let force_on_span = crossing
-            .forces
-            .iter()
-            .map(|f| crossing.on_span(crossing.position(f.offset, t_mid)))
-            .collect();
+        let mass_on_span =
+            crossing.masses.iter().map(|v| crossing.on_span(crossing.position(v.offset, t_mid))).collect();
+        let force_on_span =
+            crossing.forces.iter().map(|f| crossing.on_span(crossing.position(f.offset, t_mid))).collect();
         CrossingOde {
             crossing,
-            layout: StateLayout {
-                modes: m,
-                masses: crossing.masses.len(),
-            },
+            layout: StateLayout { modes: m, masses: crossing.masses.len() },
             mass_on_span,
             force_on_span,
             betas: (1..=m).map(|n| beam.wavenumber(n)).collect(),
@@ -182,13 +166,7 @@ impl<'a> CrossingOde<'a> {
         let q = &y[l.q()..l.q() + l.modes];
         let qd = &y[l.q_rate()..l.q_rate() + l.modes];
         let mut rail = RailState::default();
-        for ((((q, qd), s), c), b) in q
-            .iter()
-            .zip(qd)
-            .zip(&self.shape)
-            .zip(&self.shape_cos)
-            .zip(&self.betas)
-        {
+        for ((((q, qd), s), c), b) in q.iter().zip(qd).zip(&self.shape).zip(&self.shape_cos).zip(&self.betas) {
             rail.deflection += q * s;
             rail.rate += qd * s;
             rail.slope += q * b * c;
@@ -262,16 +240,7 @@ impl OdeSystem for CrossingOde<'_> {
         let (dq, rest) = dydt.split_at_mut(l.modes);
         let dqd = &mut rest[..l.modes];
         let inverse_mass = 1.0 / self.modal_mass;
-        update_modes(
-            dq,
-            dqd,
-            q,
-            qd,
-            &self.omegas,
-            &self.modal_force,
-            zeta,
-            inverse_mass,
-        );
+        update_modes(dq, dqd, q, qd, &self.omegas, &self.modal_force, zeta, inverse_mass);
         for (w, qd) in self.omegas.iter().zip(qd) {
             beam_loss += 2.0 * zeta * w * qd * qd;
         }

@@ -15,10 +15,7 @@ pub struct ParameterError {
 impl ParameterError {
     /// A new error for `parameter`.
     pub fn new(parameter: impl Into<String>, reason: impl Into<String>) -> Self {
-        ParameterError {
-            parameter: parameter.into(),
-            reason: reason.into(),
-        }
+        ParameterError { parameter: parameter.into(), reason: reason.into() }
     }
 }
 
@@ -27,10 +24,7 @@ pub fn positive(parameter: &str, value: f64) -> Result<(), ParameterError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ParameterError::new(
-            parameter,
-            format!("must be a finite number > 0, got {value}"),
-        ))
+        Err(ParameterError::new(parameter, format!("must be a finite number > 0, got {value}")))
     }
 }
 
@@ -39,10 +33,7 @@ pub fn non_negative(parameter: &str, value: f64) -> Result<(), ParameterError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ParameterError::new(
-            parameter,
-            format!("must be a finite number >= 0, got {value}"),
-        ))
+        Err(ParameterError::new(parameter, format!("must be a finite number >= 0, got {value}")))
     }
 }
 
@@ -51,10 +42,7 @@ pub fn finite(parameter: &str, value: f64) -> Result<(), ParameterError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ParameterError::new(
-            parameter,
-            format!("must be a finite number, got {value}"),
-        ))
+        Err(ParameterError::new(parameter, format!("must be a finite number, got {value}")))
     }
 }
 

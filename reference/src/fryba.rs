@@ -78,10 +78,7 @@ fn free(beam: &Beam, n: usize, q0: f64, v0: f64, s: f64) -> (f64, f64) {
 pub fn deflection(beam: &Beam, speed: f64, loads: &[MovingForce], x: f64, t: f64) -> f64 {
     (1..=beam.modes)
         .map(|n| {
-            let q: f64 = loads
-                .iter()
-                .map(|p| modal_response(beam, speed, p, n, t).0)
-                .sum();
+            let q: f64 = loads.iter().map(|p| modal_response(beam, speed, p, n, t).0).sum();
             q * beam.mode_shape(n, x)
         })
         .sum()
@@ -102,13 +99,7 @@ mod tests {
     use super::*;
 
     fn beam(zeta: f64) -> Beam {
-        Beam {
-            length: 25.0,
-            bending_stiffness: 8.323e9,
-            mass_per_length: 2303.0,
-            damping_ratio: zeta,
-            modes: 1,
-        }
+        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes: 1 }
     }
 
     /// At resonance the undamped formula reaches the textbook limit A/(2ω²)(sin ωτ − ωτ cos ωτ).
@@ -116,19 +107,13 @@ mod tests {
     fn resonance_limit() {
         let b = beam(0.0);
         let v = speed_for_parameter(&b, 1.0);
-        let p = MovingForce {
-            offset: 0.0,
-            force: 1e5,
-        };
+        let p = MovingForce { offset: 0.0, force: 1e5 };
         let w = b.circular_frequency(1);
         let tau = 0.6 * b.length / v;
         let a = -1e5 / b.modal_mass();
         let expected = a / (2.0 * w * w) * ((w * tau).sin() - w * tau * (w * tau).cos());
         let (q, _) = modal_response(&b, v, &p, 1, tau);
-        assert!(
-            (q - expected).abs() < 1e-12 * expected.abs(),
-            "{q} vs {expected}"
-        );
+        assert!((q - expected).abs() < 1e-12 * expected.abs(), "{q} vs {expected}");
     }
 
     /// The rate is the derivative of the displacement (central difference), damped and undamped,
@@ -138,10 +123,7 @@ mod tests {
         for zeta in [0.0, 0.03] {
             let b = beam(zeta);
             let v = speed_for_parameter(&b, 0.4);
-            let p = MovingForce {
-                offset: 2.0,
-                force: 1e5,
-            };
+            let p = MovingForce { offset: 2.0, force: 1e5 };
             for t in [0.3, 0.5, 1.2] {
                 let h = 1e-6;
                 let (qp, _) = modal_response(&b, v, &p, 1, t + h);
@@ -156,10 +138,7 @@ mod tests {
     #[test]
     fn damped_branch_tends_to_undamped() {
         let v = speed_for_parameter(&beam(0.0), 0.3);
-        let p = MovingForce {
-            offset: 0.0,
-            force: 1e5,
-        };
+        let p = MovingForce { offset: 0.0, force: 1e5 };
         let (q0, _) = modal_response(&beam(0.0), v, &p, 1, 0.7);
         let (q1, _) = modal_response(&beam(1e-7), v, &p, 1, 0.7);
         assert!((q0 - q1).abs() < 1e-5 * q0.abs());

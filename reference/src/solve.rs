@@ -21,11 +21,7 @@ pub struct SolveOptions {
 impl SolveOptions {
     /// Output every `step` until `end` at the default tolerances (rtol 1e-10, atol 1e-14).
     pub fn new(step: f64, end: f64) -> Self {
-        SolveOptions {
-            step,
-            end,
-            tolerances: Tolerances::default(),
-        }
+        SolveOptions { step, end, tolerances: Tolerances::default() }
     }
 
     fn validate(&self) -> Result<(), SolveError> {
@@ -49,10 +45,7 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
     options.validate()?;
     let times = options.sample_times();
     let t_final = *times.last().expect("at least the sample at t = 0");
-    let layout = StateLayout {
-        modes: crossing.beam.modes,
-        masses: crossing.masses.len(),
-    };
+    let layout = StateLayout { modes: crossing.beam.modes, masses: crossing.masses.len() };
     let mut recorder = Recorder::new(crossing, layout, times.len());
     let mut y = vec![0.0; layout.dimension()];
     let mut integrator = Dop853::new(options.tolerances, layout.dimension())
@@ -74,9 +67,7 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
         let inner = &times[next..next + inner_end];
         // A second copy of the interval's equations evaluates the outputs while the first is stepped.
         let mut probe = CrossingOde::new(crossing, 0.5 * (t0 + t1));
-        integrator.integrate(&mut ode, t0, &mut y, t1, inner, |_, t, state| {
-            recorder.record(&mut probe, t, state)
-        })?;
+        integrator.integrate(&mut ode, t0, &mut y, t1, inner, |_, t, state| recorder.record(&mut probe, t, state))?;
         next += inner_end;
         if t1 == t_final {
             while next < times.len() {
@@ -91,20 +82,13 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
 /// The largest natural circular frequency of the uncoupled beam modes and masses, rad/s.
 fn fastest_frequency(crossing: &Crossing) -> f64 {
     let beam = crossing.beam.circular_frequency(crossing.beam.modes);
-    crossing
-        .masses
-        .iter()
-        .map(|m| (m.stiffness / m.mass).sqrt())
-        .fold(beam, f64::max)
+    crossing.masses.iter().map(|m| (m.stiffness / m.mass).sqrt()).fold(beam, f64::max)
 }
 
 /// Error groups: the modal coordinates and rates together (in the energy norm, see
 /// [`error_weights`]), each mass's displacement and velocity together, and the energy accumulators.
 fn error_groups(l: StateLayout) -> Vec<std::ops::Range<usize>> {
-    vec![
-        l.q()..l.q_rate() + l.modes,
-        l.drive_work()..l.beam_loss() + 1,
-    ]
+    vec![l.q()..l.q_rate() + l.modes, l.drive_work()..l.beam_loss() + 1]
 }
 
 /// Weights: 1 for displacements, ω_n for the rate of mode n, so that q̇_n / ω_n is compared with q_n.
@@ -131,17 +115,13 @@ impl<'a> Recorder<'a> {
     fn new(crossing: &'a Crossing, layout: StateLayout, capacity: usize) -> Self {
         let beam = &crossing.beam;
         let shape = |x: f64| (1..=beam.modes).map(|n| beam.mode_shape(n, x)).collect();
-        let bodies = (0..layout.masses)
-            .map(|_| BodyHistory::with_capacity(capacity))
-            .collect();
+        let bodies = (0..layout.masses).map(|_| BodyHistory::with_capacity(capacity)).collect();
         Recorder {
             crossing,
             layout,
             midspan_shape: shape(0.5 * beam.length),
             quarter_shape: shape(0.25 * beam.length),
-            omegas: (1..=beam.modes)
-                .map(|n| beam.circular_frequency(n))
-                .collect(),
+            omegas: (1..=beam.modes).map(|n| beam.circular_frequency(n)).collect(),
             dydt: vec![0.0; layout.dimension()],
             solution: Solution {
                 time: Vec::with_capacity(capacity),
@@ -164,8 +144,7 @@ impl<'a> Recorder<'a> {
         s.time.push(t);
         s.midspan_u.push(modal(&self.midspan_shape, &y[l.q()..]));
         s.quarter_u.push(modal(&self.quarter_shape, &y[l.q()..]));
-        s.midspan_a
-            .push(modal(&self.midspan_shape, &self.dydt[l.q_rate()..]));
+        s.midspan_a.push(modal(&self.midspan_shape, &self.dydt[l.q_rate()..]));
 
         let beam = &c.beam;
         let beam_energy: f64 = (0..l.modes)

@@ -4,60 +4,36 @@ mod common;
 
 use common::relative_difference;
 use proptest::prelude::*;
-use vbi_reference::{
-    Beam, Crossing, MovingForce, Solution, SolveOptions, SprungMass, Tolerances, solve,
-};
+use vbi_reference::{Beam, Crossing, MovingForce, Solution, SolveOptions, SprungMass, Tolerances, solve};
 
 fn beam() -> impl Strategy<Value = Beam> {
-    (
-        10.0..60.0f64,
-        1e9..5e10f64,
-        1000.0..10000.0f64,
-        0.0..0.05f64,
-        1..5usize,
-    )
-        .prop_map(|(length, ei, m, zeta, modes)| Beam {
+    (10.0..60.0f64, 1e9..5e10f64, 1000.0..10000.0f64, 0.0..0.05f64, 1..5usize).prop_map(
+        |(length, ei, m, zeta, modes)| Beam {
             length,
             bending_stiffness: ei,
             mass_per_length: m,
             damping_ratio: zeta,
             modes,
-        })
+        },
+    )
 }
 
 fn masses() -> impl Strategy<Value = Vec<SprungMass>> {
     prop::collection::vec(
-        (0.0..30.0f64, 1000.0..40000.0f64, 2e5..5e6f64, 0.0..5e4f64).prop_map(
-            |(offset, mass, stiffness, damping)| SprungMass {
-                offset,
-                mass,
-                stiffness,
-                damping,
-            },
-        ),
+        (0.0..30.0f64, 1000.0..40000.0f64, 2e5..5e6f64, 0.0..5e4f64)
+            .prop_map(|(offset, mass, stiffness, damping)| SprungMass { offset, mass, stiffness, damping }),
         1..4,
     )
 }
 
 fn forces() -> impl Strategy<Value = Vec<MovingForce>> {
-    prop::collection::vec(
-        (0.0..30.0f64, -2e5..2e5f64).prop_map(|(offset, force)| MovingForce { offset, force }),
-        1..4,
-    )
+    prop::collection::vec((0.0..30.0f64, -2e5..2e5f64).prop_map(|(offset, force)| MovingForce { offset, force }), 1..4)
 }
 
 /// Solves to the clearing time (at most 4 s) with a negligible atol.
 fn run(crossing: &Crossing, rtol: f64) -> Solution {
     let end = crossing.clearing_time().min(4.0);
-    solve(
-        crossing,
-        &SolveOptions {
-            step: end / 400.0,
-            end,
-            tolerances: Tolerances { rtol, atol: 1e-20 },
-        },
-    )
-    .unwrap()
+    solve(crossing, &SolveOptions { step: end / 400.0, end, tolerances: Tolerances { rtol, atol: 1e-20 } }).unwrap()
 }
 
 /// What a tolerance allows over a run: the local error per step is at most rtol (in the norm of the

@@ -17,14 +17,7 @@ fn midspan_deflection_at_midspan(modes: usize) -> (f64, vbi_reference::Beam) {
     let mass = bogie(0.0, 0.25 * 2.0 * (1.595e6f64 * 5750.0).sqrt());
     let crossing = with_masses(beam.clone(), speed, vec![mass]);
     let t_mid = 0.5 * beam.length / speed;
-    let options = SolveOptions {
-        step: t_mid,
-        end: t_mid,
-        tolerances: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-14,
-        },
-    };
+    let options = SolveOptions { step: t_mid, end: t_mid, tolerances: Tolerances { rtol: 1e-10, atol: 1e-14 } };
     let s = solve(&crossing, &options).unwrap();
     assert_eq!(s.time.len(), 2);
     (s.midspan_u[1], beam)
@@ -36,16 +29,10 @@ fn creeping_mass_gives_the_modal_static_deflection() {
     for modes in [1, 3, 50] {
         let (w, beam) = midspan_deflection_at_midspan(modes);
         let modal = beam.static_deflection(load, 12.5, 12.5);
-        assert!(
-            ((w - modal) / modal).abs() < 1e-4,
-            "{modes} modes: {w:e} vs modal sum {modal:e}"
-        );
+        assert!(((w - modal) / modal).abs() < 1e-4, "{modes} modes: {w:e} vs modal sum {modal:e}");
         if modes == 50 {
             let exact = beam.static_midspan_deflection_exact(load);
-            assert!(
-                ((w - exact) / exact).abs() < 1e-4,
-                "{w:e} vs P L³/48EI = {exact:e}"
-            );
+            assert!(((w - exact) / exact).abs() < 1e-4, "{w:e} vs P L³/48EI = {exact:e}");
         }
     }
 }

@@ -63,31 +63,18 @@ fn quarter_critical(stiffness: f64, mass: f64) -> f64 {
 /// The RMO 9000 motor and trailer bogies of Table C.3, at `offset`, with the damping of C.8–C.11
 /// (computed from the stiffness and the masses: 103 804, 64 996, 81 670 and 75 829 N s/m).
 fn bogie(offset: f64, motor: bool) -> Bogie {
-    let (frame_mass, wheelset_mass, kp) = if motor {
-        (8620.0, 2.0 * 1200.0, 5.0e6)
-    } else {
-        (4970.0, 2.0 * 1700.0, 3.4e6)
-    };
+    let (frame_mass, wheelset_mass, kp) =
+        if motor { (8620.0, 2.0 * 1200.0, 5.0e6) } else { (4970.0, 2.0 * 1700.0, 3.4e6) };
     let ks = 920_000.0;
     // C.10–C.11 use the half coach mass of the motor coach for the motor bogie and of the trailer coach
     // for the trailer bogie.
-    let half_body = if motor {
-        0.5 * 58_000.0
-    } else {
-        0.5 * 50_000.0
-    };
+    let half_body = if motor { 0.5 * 58_000.0 } else { 0.5 * 50_000.0 };
     Bogie {
         offset,
         frame_mass,
         wheelset_mass,
-        primary: Suspension {
-            stiffness: kp,
-            damping: quarter_critical(kp, frame_mass),
-        },
-        secondary: Suspension {
-            stiffness: ks,
-            damping: quarter_critical(ks, half_body),
-        },
+        primary: Suspension { stiffness: kp, damping: quarter_critical(kp, frame_mass) },
+        secondary: Suspension { stiffness: ks, damping: quarter_critical(ks, half_body) },
         motor,
     }
 }
@@ -104,16 +91,8 @@ pub fn virm6() -> Consist {
         let front = bogie(offset, motor_bogie(2 * c + 1));
         let rear = bogie(offset + 20.0, motor_bogie(2 * c + 2));
         offset += 20.0 + 3.55 + 3.05;
-        let (body_mass, pitch_inertia) = if *motor {
-            (51_500.0, 3_091_341.0)
-        } else {
-            (43_500.0, 2_611_133.0)
-        };
-        coaches.push(Coach {
-            body_mass,
-            pitch_inertia,
-            bogies: [front, rear],
-        });
+        let (body_mass, pitch_inertia) = if *motor { (51_500.0, 3_091_341.0) } else { (43_500.0, 2_611_133.0) };
+        coaches.push(Coach { body_mass, pitch_inertia, bogies: [front, rear] });
     }
     Consist { coaches }
 }
@@ -142,13 +121,9 @@ impl Scenario {
     pub fn contact_offsets(&self) -> Vec<f64> {
         match self.consist() {
             Some(c) => c.bogies().map(|b| b.offset).collect(),
-            None => self
-                .train
-                .vehicle
-                .iter()
-                .map(|v| v.offset)
-                .chain(self.train.force.iter().map(|f| f.offset))
-                .collect(),
+            None => {
+                self.train.vehicle.iter().map(|v| v.offset).chain(self.train.force.iter().map(|f| f.offset)).collect()
+            }
         }
     }
 
@@ -185,16 +160,8 @@ mod tests {
         let offsets: Vec<f64> = c.bogies().map(|b| b.offset).collect();
         assert_eq!(offsets.len(), 12);
         assert!((offsets[11] - 153.0).abs() < 1e-9 && (offsets[2] - 26.6).abs() < 1e-9);
-        let motors: Vec<usize> = c
-            .bogies()
-            .enumerate()
-            .filter(|(_, b)| b.motor)
-            .map(|(i, _)| i + 1)
-            .collect();
+        let motors: Vec<usize> = c.bogies().enumerate().filter(|(_, b)| b.motor).map(|(i, _)| i + 1).collect();
         assert_eq!(motors, vec![2, 6, 11]);
-        assert_eq!(
-            c.coaches.iter().filter(|c| c.body_mass == 51_500.0).count(),
-            3
-        );
+        assert_eq!(c.coaches.iter().filter(|c| c.body_mass == 51_500.0).count(), 3);
     }
 }

@@ -69,11 +69,10 @@ fn default_modes() -> usize {
 impl Bridge {
     /// EI, from `EI` or from `E` · `I`.
     pub fn ei(&self) -> Option<f64> {
-        self.bending_stiffness
-            .or(match (self.youngs_modulus, self.second_moment) {
-                (Some(e), Some(i)) => Some(e * i),
-                _ => None,
-            })
+        self.bending_stiffness.or(match (self.youngs_modulus, self.second_moment) {
+            (Some(e), Some(i)) => Some(e * i),
+            _ => None,
+        })
     }
 }
 
@@ -116,8 +115,7 @@ pub struct Train {
 impl Train {
     /// The speed in m/s (valid after validation).
     pub fn speed_ms(&self) -> f64 {
-        self.speed
-            .unwrap_or_else(|| self.speed_kmh.unwrap_or(f64::NAN) / 3.6)
+        self.speed.unwrap_or_else(|| self.speed_kmh.unwrap_or(f64::NAN) / 3.6)
     }
 }
 
@@ -243,9 +241,6 @@ pub struct ReferenceSettings {
 
 impl Default for ReferenceSettings {
     fn default() -> Self {
-        ReferenceSettings {
-            rtol: 1e-10,
-            atol: 1e-14,
-        }
+        ReferenceSettings { rtol: 1e-10, atol: 1e-14 }
     }
 }

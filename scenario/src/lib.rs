@@ -9,8 +9,7 @@ mod validate;
 
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
-    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel,
-    Vehicle,
+    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel, Vehicle,
 };
 
 use std::path::Path;
@@ -53,23 +52,19 @@ impl Scenario {
             origin: origin.to_string(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        scenario
-            .validate()
-            .map_err(|(key, reason)| ScenarioError::Invalid {
-                origin: origin.to_string(),
-                key,
-                reason,
-            })?;
+        scenario.validate().map_err(|(key, reason)| ScenarioError::Invalid {
+            origin: origin.to_string(),
+            key,
+            reason,
+        })?;
         Ok(scenario)
     }
 
     /// Reads, parses and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: origin.clone(),
-            source,
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: origin.clone(), source })?;
         Scenario::parse(&text, &origin)
     }
 }

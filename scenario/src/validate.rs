@@ -9,28 +9,15 @@ fn fail(key: impl Into<String>, reason: impl Into<String>) -> Check {
 }
 
 fn positive(key: &str, value: f64) -> Check {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        fail(key, format!("must be a number > 0, got {value}"))
-    }
+    if value.is_finite() && value > 0.0 { Ok(()) } else { fail(key, format!("must be a number > 0, got {value}")) }
 }
 
 fn non_negative(key: &str, value: f64) -> Check {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        fail(key, format!("must be a number >= 0, got {value}"))
-    }
+    if value.is_finite() && value >= 0.0 { Ok(()) } else { fail(key, format!("must be a number >= 0, got {value}")) }
 }
 
 fn required(key: &str, value: Option<f64>) -> Result<f64, (String, String)> {
-    value.ok_or_else(|| {
-        (
-            key.to_string(),
-            "is required for bridge.model = \"beam\"".to_string(),
-        )
-    })
+    value.ok_or_else(|| (key.to_string(), "is required for bridge.model = \"beam\"".to_string()))
 }
 
 impl Scenario {
@@ -43,17 +30,11 @@ impl Scenario {
 
     fn validate_bridge(&self) -> Check {
         let b = &self.bridge;
-        if b.bending_stiffness.is_some()
-            && (b.youngs_modulus.is_some() || b.second_moment.is_some())
-        {
+        if b.bending_stiffness.is_some() && (b.youngs_modulus.is_some() || b.second_moment.is_some()) {
             return fail("bridge.EI", "give either EI or both E and I, not both");
         }
         if b.youngs_modulus.is_some() != b.second_moment.is_some() {
-            let missing = if b.youngs_modulus.is_some() {
-                "bridge.I"
-            } else {
-                "bridge.E"
-            };
+            let missing = if b.youngs_modulus.is_some() { "bridge.I" } else { "bridge.E" };
             return fail(missing, "E and I go together (or give EI)");
         }
         if b.model == BridgeModel::Beam {
@@ -64,20 +45,14 @@ impl Scenario {
             } else {
                 positive("bridge.EI", required("bridge.EI", b.bending_stiffness)?)?;
             }
-            positive(
-                "bridge.mass_per_length",
-                required("bridge.mass_per_length", b.mass_per_length)?,
-            )?;
+            positive("bridge.mass_per_length", required("bridge.mass_per_length", b.mass_per_length)?)?;
         }
         if b.modes == 0 {
             return fail("bridge.modes", "must be at least 1, got 0");
         }
         non_negative("bridge.damping_ratio", b.damping_ratio)?;
         if b.damping_ratio >= 1.0 {
-            return fail(
-                "bridge.damping_ratio",
-                format!("must be < 1 (underdamped modes), got {}", b.damping_ratio),
-            );
+            return fail("bridge.damping_ratio", format!("must be < 1 (underdamped modes), got {}", b.damping_ratio));
         }
         Ok(())
     }
@@ -86,10 +61,7 @@ impl Scenario {
         let t = &self.train;
         match (t.speed, t.speed_kmh) {
             (Some(_), Some(_)) => {
-                return fail(
-                    "train.speed",
-                    "give either speed (m/s) or speed_kmh, not both",
-                );
+                return fail("train.speed", "give either speed (m/s) or speed_kmh, not both");
             }
             (None, None) => return fail("train.speed", "is required (m/s), or give speed_kmh"),
             (Some(v), None) => positive("train.speed", v)?,
@@ -99,10 +71,7 @@ impl Scenario {
             if !crate::consist::PRESETS.contains(&preset.as_str()) {
                 return fail(
                     "train.preset",
-                    format!(
-                        "unknown preset `{preset}`; built in: {}",
-                        crate::consist::PRESETS.join(", ")
-                    ),
+                    format!("unknown preset `{preset}`; built in: {}", crate::consist::PRESETS.join(", ")),
                 );
             }
             if !t.vehicle.is_empty() || !t.force.is_empty() {
@@ -120,10 +89,7 @@ impl Scenario {
             );
         }
         if t.vehicle.is_empty() && t.force.is_empty() {
-            return fail(
-                "train",
-                "has nothing on it: add [[train.vehicle]] or [[train.force]] entries",
-            );
+            return fail("train", "has nothing on it: add [[train.vehicle]] or [[train.force]] entries");
         }
         for (i, v) in t.vehicle.iter().enumerate() {
             let key = |k: &str| format!("train.vehicle[{}].{k}", i + 1);
@@ -137,10 +103,7 @@ impl Scenario {
             let key = |k: &str| format!("train.force[{}].{k}", i + 1);
             non_negative(&key("offset"), f.offset)?;
             if !f.force.is_finite() {
-                return fail(
-                    key("force"),
-                    format!("must be a finite number, got {}", f.force),
-                );
+                return fail(key("force"), format!("must be a finite number, got {}", f.force));
             }
         }
         Ok(())
@@ -152,24 +115,15 @@ impl Scenario {
         if let Some(end) = r.end {
             positive("run.end", end)?;
             if end < r.step {
-                return fail(
-                    "run.end",
-                    format!("must be at least one step ({} s), got {end}", r.step),
-                );
+                return fail("run.end", format!("must be at least one step ({} s), got {end}", r.step));
             }
         }
         if r.extrapolation > 2 {
-            return fail(
-                "run.extrapolation",
-                format!("must be 0, 1 or 2, got {}", r.extrapolation),
-            );
+            return fail("run.extrapolation", format!("must be 0, 1 or 2, got {}", r.extrapolation));
         }
         positive("run.relaxation", r.relaxation)?;
         if r.relaxation > 1.0 {
-            return fail(
-                "run.relaxation",
-                format!("must be in (0, 1], got {}", r.relaxation),
-            );
+            return fail("run.relaxation", format!("must be in (0, 1], got {}", r.relaxation));
         }
         positive("run.tolerance", r.tolerance)?;
         if r.max_iterations == 0 {

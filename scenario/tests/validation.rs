@@ -25,10 +25,7 @@ fn error_of(text: &str) -> String {
 
 fn assert_refused(text: &str, key: &str, why: &str) {
     let message = error_of(text);
-    assert!(
-        message.contains(key) && message.contains(why),
-        "message `{message}` should name `{key}` and say `{why}`"
-    );
+    assert!(message.contains(key) && message.contains(why), "message `{message}` should name `{key}` and say `{why}`");
 }
 
 #[test]
@@ -36,55 +33,32 @@ fn the_minimal_scenario_takes_the_defaults() {
     let s = Scenario::parse(GOOD, "test.toml").unwrap();
     assert_eq!((s.bridge.modes, s.bridge.damping_ratio), (10, 0.0));
     assert_eq!(
-        (
-            s.run.step,
-            s.run.coupling,
-            s.run.extrapolation,
-            s.run.gravity
-        ),
+        (s.run.step, s.run.coupling, s.run.extrapolation, s.run.gravity),
         (0.001, Coupling::GaussSeidel, 1, 9.81)
     );
-    assert!(
-        (s.end_time() - 25.0 / 27.78).abs() < 1e-12,
-        "ends when the last vehicle has left"
-    );
+    assert!((s.end_time() - 25.0 / 27.78).abs() < 1e-12, "ends when the last vehicle has left");
     assert_eq!(s.train.vehicle[0].damping, 0.0);
 }
 
 #[test]
 fn negative_mass() {
-    assert_refused(
-        &GOOD.replace("mass = 5750.0", "mass = -5750.0"),
-        "train.vehicle[1].mass",
-        "> 0",
-    );
+    assert_refused(&GOOD.replace("mass = 5750.0", "mass = -5750.0"), "train.vehicle[1].mass", "> 0");
 }
 
 #[test]
 fn zero_length() {
-    assert_refused(
-        &GOOD.replace("length = 25.0", "length = 0.0"),
-        "bridge.length",
-        "> 0",
-    );
+    assert_refused(&GOOD.replace("length = 25.0", "length = 0.0"), "bridge.length", "> 0");
 }
 
 #[test]
 fn no_modes() {
-    assert_refused(
-        &GOOD.replace("[train]", "modes = 0\n\n[train]"),
-        "bridge.modes",
-        "at least 1",
-    );
+    assert_refused(&GOOD.replace("[train]", "modes = 0\n\n[train]"), "bridge.modes", "at least 1");
 }
 
 #[test]
 fn unknown_key_is_named_with_its_line() {
     let message = error_of(&GOOD.replace("length = 25.0", "lenght = 25.0"));
-    assert!(
-        message.contains("lenght") && message.contains("line"),
-        "{message}"
-    );
+    assert!(message.contains("lenght") && message.contains("line"), "{message}");
 }
 
 #[test]
@@ -94,16 +68,8 @@ fn unknown_table_is_named() {
 
 #[test]
 fn missing_required_value() {
-    assert_refused(
-        &GOOD.replace("mass_per_length = 2303.0", ""),
-        "bridge.mass_per_length",
-        "required",
-    );
-    assert_refused(
-        &GOOD.replace("speed = 27.78", ""),
-        "train.speed",
-        "required",
-    );
+    assert_refused(&GOOD.replace("mass_per_length = 2303.0", ""), "bridge.mass_per_length", "required");
+    assert_refused(&GOOD.replace("speed = 27.78", ""), "train.speed", "required");
 }
 
 #[test]
@@ -114,77 +80,34 @@ fn wrong_type_and_syntax() {
 
 #[test]
 fn nan_and_conflicts() {
-    assert_refused(
-        &GOOD.replace("EI = 8.323e9", "EI = nan"),
-        "bridge.EI",
-        "> 0",
-    );
-    assert_refused(
-        &GOOD.replace("EI = 8.323e9", "EI = 8.323e9\nE = 2.87e9\nI = 2.9"),
-        "bridge.EI",
-        "not both",
-    );
-    assert_refused(
-        &GOOD.replace("speed = 27.78", "speed = 27.78\nspeed_kmh = 100.0"),
-        "train.speed",
-        "not both",
-    );
-    assert_refused(
-        &GOOD.replace("EI = 8.323e9", "E = 2.87e9"),
-        "bridge.I",
-        "together",
-    );
+    assert_refused(&GOOD.replace("EI = 8.323e9", "EI = nan"), "bridge.EI", "> 0");
+    assert_refused(&GOOD.replace("EI = 8.323e9", "EI = 8.323e9\nE = 2.87e9\nI = 2.9"), "bridge.EI", "not both");
+    assert_refused(&GOOD.replace("speed = 27.78", "speed = 27.78\nspeed_kmh = 100.0"), "train.speed", "not both");
+    assert_refused(&GOOD.replace("EI = 8.323e9", "E = 2.87e9"), "bridge.I", "together");
 }
 
 #[test]
 fn run_settings_out_of_range() {
-    assert_refused(
-        &format!("{GOOD}\n[run]\nextrapolation = 3\n"),
-        "run.extrapolation",
-        "0, 1 or 2",
-    );
-    assert_refused(
-        &format!("{GOOD}\n[run]\nstep = -0.001\n"),
-        "run.step",
-        "> 0",
-    );
-    assert_refused(
-        &format!("{GOOD}\n[run]\ncoupling = \"magic\"\n"),
-        "magic",
-        "",
-    );
-    assert_refused(
-        &format!("{GOOD}\n[run]\nrelaxation = 1.5\n"),
-        "run.relaxation",
-        "(0, 1]",
-    );
+    assert_refused(&format!("{GOOD}\n[run]\nextrapolation = 3\n"), "run.extrapolation", "0, 1 or 2");
+    assert_refused(&format!("{GOOD}\n[run]\nstep = -0.001\n"), "run.step", "> 0");
+    assert_refused(&format!("{GOOD}\n[run]\ncoupling = \"magic\"\n"), "magic", "");
+    assert_refused(&format!("{GOOD}\n[run]\nrelaxation = 1.5\n"), "run.relaxation", "(0, 1]");
 }
 
 #[test]
 fn damping_ratio_must_be_underdamped() {
-    assert_refused(
-        &GOOD.replace("[train]", "damping_ratio = 1.0\n\n[train]"),
-        "bridge.damping_ratio",
-        "< 1",
-    );
+    assert_refused(&GOOD.replace("[train]", "damping_ratio = 1.0\n\n[train]"), "bridge.damping_ratio", "< 1");
 }
 
 #[test]
 fn empty_train_and_unknown_preset() {
     let empty = GOOD.split("[[train.vehicle]]").next().unwrap();
     assert_refused(empty, "train", "nothing on it");
-    assert_refused(
-        &GOOD.replace("speed = 27.78", "speed = 27.78\npreset = \"ice3\""),
-        "train.preset",
-        "ice3",
-    );
+    assert_refused(&GOOD.replace("speed = 27.78", "speed = 27.78\npreset = \"ice3\""), "train.preset", "ice3");
 }
 
 #[test]
 fn a_missing_file_is_named() {
     let e = Scenario::load(std::path::Path::new("/nonexistent/scenario.toml")).unwrap_err();
-    assert!(
-        matches!(e, ScenarioError::Io { .. })
-            && e.to_string().contains("/nonexistent/scenario.toml")
-    );
+    assert!(matches!(e, ScenarioError::Io { .. }) && e.to_string().contains("/nonexistent/scenario.toml"));
 }

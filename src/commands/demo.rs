@@ -18,8 +18,7 @@ pub fn run(out_dir: &Path) -> Result<()> {
     if let Some(d) = &scenario.description {
         println!("{}", d.trim());
     }
-    std::fs::create_dir_all(out_dir)
-        .with_context(|| format!("cannot create {}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
     std::fs::write(out_dir.join("scenario.toml"), DEMO_SCENARIO)
         .with_context(|| format!("cannot write {}", out_dir.join("scenario.toml").display()))?;
     let started = std::time::Instant::now();
@@ -30,11 +29,7 @@ pub fn run(out_dir: &Path) -> Result<()> {
     println!("\nreference solution (modal superposition, DOP853):");
     print!("{}", reference_summary(&solution));
     println!("solved in {:.2} ms", elapsed.as_secs_f64() * 1e3);
-    println!(
-        "wrote {} and {}",
-        csv.display(),
-        out_dir.join("scenario.toml").display()
-    );
+    println!("wrote {} and {}", csv.display(), out_dir.join("scenario.toml").display());
     for (identifier, library) in fmu_libraries()? {
         let path = package(&identifier, &library, DEMO_SCENARIO, out_dir)?;
         println!("wrote {} (FMI 2.0 Co-Simulation; try it in fmpy)", path.display());

@@ -8,8 +8,7 @@ use vbi_scenario::Scenario;
 
 /// The subcommand.
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<()> {
-    let text = std::fs::read_to_string(scenario)
-        .with_context(|| format!("cannot read {}", scenario.display()))?;
+    let text = std::fs::read_to_string(scenario).with_context(|| format!("cannot read {}", scenario.display()))?;
     Scenario::parse(&text, &scenario.display().to_string())?;
     for (identifier, library) in fmu_libraries()? {
         let path = package(&identifier, &library, &text, out_dir)?;

@@ -4,4 +4,5 @@ pub mod demo;
 pub mod fmu;
 pub mod modes;
 pub mod reference;
+pub mod run;
 pub mod verify;

@@ -13,9 +13,7 @@ pub fn run(path: &Path, count: usize, json: bool) -> Result<()> {
     }
     let scenario = Scenario::load(path)?;
     let (crossing, _) = reference_problem(&scenario)?;
-    let frequencies: Vec<f64> = (1..=count)
-        .map(|n| crossing.beam.natural_frequency(n))
-        .collect();
+    let frequencies: Vec<f64> = (1..=count).map(|n| crossing.beam.natural_frequency(n)).collect();
     if json {
         println!("{}", serde_json::json!({ "frequencies_hz": frequencies }));
     } else {

@@ -13,8 +13,8 @@ use vbi_verification::scenario_reference::reference_problem;
 
 /// Solves the reference problem of a parsed scenario.
 pub fn solve_scenario(scenario: &Scenario, origin: &str) -> Result<Solution> {
-    let (crossing, options) = reference_problem(scenario)
-        .with_context(|| format!("{origin}: no reference solution for this scenario"))?;
+    let (crossing, options) =
+        reference_problem(scenario).with_context(|| format!("{origin}: no reference solution for this scenario"))?;
     solve(&crossing, &options).with_context(|| format!("{origin}: the reference solution failed"))
 }
 
@@ -23,15 +23,10 @@ pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
     let table = reference_table(solution);
     match out {
         Some(path) => {
-            let file =
-                File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-            table
-                .write_csv(BufWriter::new(file))
-                .with_context(|| format!("cannot write {}", path.display()))
+            let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            table.write_csv(BufWriter::new(file)).with_context(|| format!("cannot write {}", path.display()))
         }
-        None => table
-            .write_csv(std::io::stdout().lock())
-            .context("cannot write the CSV to standard output"),
+        None => table.write_csv(std::io::stdout().lock()).context("cannot write the CSV to standard output"),
     }
 }
 

@@ -31,18 +31,15 @@ fn pct(x: f64) -> String {
 fn matlab_report() -> Result<()> {
     println!("== Reference vs the thesis's Matlab results (1 mode, the scripts' parameters) ==");
     println!("peak: (ours - published)/published; rms: RMS of the difference / published peak");
-    println!(
-        "replica: the scripts' equations as written (with their slips), integrated at rtol 1e-12\n"
-    );
+    println!("replica: the scripts' equations as written (with their slips), integrated at rtol 1e-12\n");
     println!(
         "{:<22} {:>11} {:>9} | {:>9} {:>9} {:>9} | {:>9} {:>9}",
         "run", "mid peak", "mid rms", "veh rms", "on span", "replica", "rep mid", ""
     );
     for (run, crossing) in thesis_runs() {
         let c = compare_run(&run, &crossing).with_context(|| format!("comparing {run}"))?;
-        let worst = |d: &[vbi_verification::matlab_comparison::Difference]| {
-            d.iter().map(|x| x.rms_error).fold(0.0, f64::max)
-        };
+        let worst =
+            |d: &[vbi_verification::matlab_comparison::Difference]| d.iter().map(|x| x.rms_error).fold(0.0, f64::max);
         println!(
             "{:<22} {:>11} {:>9} | {:>9} {:>9} {:>9} | {:>9}",
             run,
@@ -69,11 +66,7 @@ fn modes_report(path: &Path) -> Result<()> {
     let counts = [1, 2, 5, 10, 20, 50];
     let rows = mode_convergence(&crossing, &options, &counts)?;
     let last = *rows.last().expect("rows");
-    println!(
-        "== Convergence in modes: {} (samples every {} s) ==",
-        path.display(),
-        options.step
-    );
+    println!("== Convergence in modes: {} (samples every {} s) ==", path.display(), options.step);
     println!(
         "{:>5} {:>15} {:>10} {:>15} {:>10} {:>8}",
         "modes", "peak |w(L/2)| m", "vs 50", "peak |a_v| m/s²", "vs 50", "steps"
@@ -104,20 +97,10 @@ fn amplification_report(path: &Path) -> Result<()> {
         beam.length,
         beam.natural_frequency(1)
     );
-    println!(
-        "scenario speed {:.2} m/s is alpha = {:.4}",
-        crossing.speed,
-        speed_parameter(&beam, crossing.speed)
-    );
-    println!(
-        "{:>6} {:>9} {:>12} {:>12}",
-        "alpha", "v m/s", "on span", "with free"
-    );
+    println!("scenario speed {:.2} m/s is alpha = {:.4}", crossing.speed, speed_parameter(&beam, crossing.speed));
+    println!("{:>6} {:>9} {:>12} {:>12}", "alpha", "v m/s", "on span", "with free");
     for r in dynamic_amplification(&beam, &alphas, 4000) {
-        println!(
-            "{:>6.2} {:>9.2} {:>12.4} {:>12.4}",
-            r.alpha, r.speed, r.while_on_span, r.overall
-        );
+        println!("{:>6.2} {:>9.2} {:>12.4} {:>12.4}", r.alpha, r.speed, r.while_on_span, r.overall);
     }
     println!();
     Ok(())

@@ -10,8 +10,7 @@ pub type Component = *mut c_void;
 /// fmi2Status as returned (0 OK … 4 Fatal).
 pub type Status = c_int;
 /// The importer's logger (FMI 2.0 fmi2CallbackLogger).
-pub type Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+pub type Logger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
 /// fmi2CallbackFunctions.
 #[repr(C)]
@@ -103,13 +102,9 @@ impl Fmi2Library {
         // SAFETY: loading runs the library's initialisers; an FMU's are its own business. The symbols
         // are then taken with the signatures of the FMI 2.0 standard.
         unsafe {
-            let library = libloading::Library::new(path)
-                .with_context(|| format!("cannot load {}", path.display()))?;
+            let library = libloading::Library::new(path).with_context(|| format!("cannot load {}", path.display()))?;
             let functions = Functions::resolve(&library, path)?;
-            Ok(Fmi2Library {
-                functions,
-                _library: library,
-            })
+            Ok(Fmi2Library { functions, _library: library })
         }
     }
 }

@@ -19,10 +19,7 @@ pub struct AmplificationRow {
 /// The amplification for each α, by Frýba's series with the beam's modes, sampled at `samples`
 /// points over the crossing (and in proportion over the free vibration).
 pub fn dynamic_amplification(beam: &Beam, alphas: &[f64], samples: usize) -> Vec<AmplificationRow> {
-    let load = [MovingForce {
-        offset: 0.0,
-        force: 1.0,
-    }];
+    let load = [MovingForce { offset: 0.0, force: 1.0 }];
     let static_deflection = beam.static_midspan_deflection_exact(1.0).abs();
     alphas
         .iter()

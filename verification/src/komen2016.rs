@@ -40,11 +40,7 @@ pub fn data_folder() -> Result<PathBuf, DataError> {
     let tail = Path::new("reference-data").join("komen2016");
     if let Some(shared) = std::env::var_os("VBI_SHARED") {
         let p = PathBuf::from(shared).join(&tail);
-        return if p.is_dir() {
-            Ok(p)
-        } else {
-            Err(DataError::NotFound(p.display().to_string()))
-        };
+        return if p.is_dir() { Ok(p) } else { Err(DataError::NotFound(p.display().to_string())) };
     }
     let mut tried = Vec::new();
     let start = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -72,62 +68,34 @@ pub struct PublishedSeries {
 impl PublishedSeries {
     /// Reads a file in the layout of the data README (4 header lines, comma-separated rows).
     pub fn read(path: &Path) -> Result<Self, DataError> {
-        let text = std::fs::read_to_string(path).map_err(|source| DataError::Io {
-            path: path.into(),
-            source,
-        })?;
-        let format = |line: usize, reason: String| DataError::Format {
-            path: path.into(),
-            line,
-            reason,
-        };
+        let text = std::fs::read_to_string(path).map_err(|source| DataError::Io { path: path.into(), source })?;
+        let format = |line: usize, reason: String| DataError::Format { path: path.into(), line, reason };
         let mut lines = text.lines();
         let first = lines.next().unwrap_or_default();
         let timestep: f64 = first
             .strip_prefix("timestep:")
             .and_then(|v| v.trim().parse().ok())
             .ok_or_else(|| format(1, format!("expected `timestep: <dt>`, found `{first}`")))?;
-        let names: Vec<String> = lines
-            .nth(2)
-            .unwrap_or_default()
-            .split(',')
-            .map(|s| s.trim().to_string())
-            .collect();
+        let names: Vec<String> = lines.nth(2).unwrap_or_default().split(',').map(|s| s.trim().to_string()).collect();
         let mut columns = vec![Vec::new(); names.len()];
         for (i, line) in lines.enumerate() {
-            let values: Vec<&str> = line
-                .split(',')
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .collect();
+            let values: Vec<&str> = line.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
             if values.is_empty() {
                 continue;
             }
             if values.len() != names.len() {
-                return Err(format(
-                    i + 5,
-                    format!("{} values for {} columns", values.len(), names.len()),
-                ));
+                return Err(format(i + 5, format!("{} values for {} columns", values.len(), names.len())));
             }
             for (c, v) in values.iter().enumerate() {
-                columns[c].push(
-                    v.parse()
-                        .map_err(|_| format(i + 5, format!("`{v}` is not a number")))?,
-                );
+                columns[c].push(v.parse().map_err(|_| format(i + 5, format!("`{v}` is not a number")))?);
             }
         }
-        Ok(PublishedSeries {
-            timestep,
-            names,
-            columns,
-        })
+        Ok(PublishedSeries { timestep, names, columns })
     }
 
     /// Sample times k · dt of the rows.
     pub fn times(&self) -> Vec<f64> {
-        (0..self.columns.first().map_or(0, Vec::len))
-            .map(|k| k as f64 * self.timestep)
-            .collect()
+        (0..self.columns.first().map_or(0, Vec::len)).map(|k| k as f64 * self.timestep).collect()
     }
 }
 
@@ -169,12 +137,7 @@ pub fn script_inertia() -> f64 {
 
 /// The VIRM bogie as a 1-DOF sprung mass in the scripts: 5750 kg on 1.595e6 N/m, undamped.
 pub fn script_bogie(offset: f64) -> SprungMass {
-    SprungMass {
-        offset,
-        mass: 5750.0,
-        stiffness: 1.595e6,
-        damping: 0.0,
-    }
+    SprungMass { offset, mass: 5750.0, stiffness: 1.595e6, damping: 0.0 }
 }
 
 /// App. E.1.1: one sprung mass at 100/3.6 m/s over the 25 m beam; the script's end time is 2L/v.
@@ -192,11 +155,7 @@ pub fn single_mass_script(modes: usize) -> Crossing {
 /// value in the code behind Figs. K.4–K.6); the script's end time is 2(L + 8)/v.
 pub fn two_mass_script(length: f64, modes: usize) -> Crossing {
     Crossing {
-        beam: Beam {
-            length,
-            bending_stiffness: 8.67e10 * script_inertia(),
-            ..script_beam_25m(modes)
-        },
+        beam: Beam { length, bending_stiffness: 8.67e10 * script_inertia(), ..script_beam_25m(modes) },
         speed: 27.78,
         gravity: GRAVITY,
         masses: vec![script_bogie(0.0), script_bogie(8.0)],

@@ -21,11 +21,7 @@ impl Difference {
     pub fn between(ours: &[f64], published: &[f64]) -> Self {
         let n = ours.len().min(published.len());
         let published_peak = peak(&published[..n]);
-        let sum: f64 = ours[..n]
-            .iter()
-            .zip(&published[..n])
-            .map(|(a, b)| (a - b).powi(2))
-            .sum();
+        let sum: f64 = ours[..n].iter().zip(&published[..n]).map(|(a, b)| (a - b).powi(2)).sum();
         Difference {
             published_peak,
             peak_error: (peak(&ours[..n]) - published_peak) / published_peak,
@@ -64,15 +60,10 @@ pub enum ComparisonError {
 
 /// The thesis's Matlab runs and the crossings of their scripts (first mode only).
 pub fn thesis_runs() -> Vec<(String, Crossing)> {
-    let mut runs: Vec<(String, Crossing)> = [50, 100, 250, 500]
-        .iter()
-        .map(|n| (format!("vel_100_nv_1_ne_{n}"), single_mass_script(1)))
-        .collect();
+    let mut runs: Vec<(String, Crossing)> =
+        [50, 100, 250, 500].iter().map(|n| (format!("vel_100_nv_1_ne_{n}"), single_mass_script(1))).collect();
     for length in [25, 50, 75] {
-        runs.push((
-            format!("vel_100_nv_2_l_{length}"),
-            two_mass_script(length as f64, 1),
-        ));
+        runs.push((format!("vel_100_nv_2_l_{length}"), two_mass_script(length as f64, 1)));
     }
     runs
 }
@@ -82,14 +73,8 @@ pub fn compare_run(run: &str, crossing: &Crossing) -> Result<RunComparison, Comp
     let published = MatlabRun::read(run)?;
     let times = published.midspan.times();
     let end = *times.last().unwrap_or(&0.0);
-    let options = SolveOptions {
-        step: published.midspan.timestep,
-        end,
-        tolerances: Tolerances {
-            rtol: 1e-11,
-            atol: 1e-15,
-        },
-    };
+    let options =
+        SolveOptions { step: published.midspan.timestep, end, tolerances: Tolerances { rtol: 1e-11, atol: 1e-15 } };
     let ours = solve(crossing, &options)?;
     let (replica_midspan, replica_masses) = replicate(crossing, &times);
     let pub_mass = &published.vehicles.columns;
@@ -100,17 +85,11 @@ pub fn compare_run(run: &str, crossing: &Crossing) -> Result<RunComparison, Comp
     Ok(RunComparison {
         run: run.to_string(),
         midspan: Difference::between(&ours.midspan_u, &published.midspan.columns[0]),
-        vehicles: (0..pub_mass.len())
-            .map(|r| Difference::between(&ours.bodies[r].u, &pub_mass[r]))
-            .collect(),
+        vehicles: (0..pub_mass.len()).map(|r| Difference::between(&ours.bodies[r].u, &pub_mass[r])).collect(),
         vehicles_on_span: (0..pub_mass.len())
-            .map(|r| {
-                Difference::between(&ours.bodies[r].u[..on_span(r)], &pub_mass[r][..on_span(r)])
-            })
+            .map(|r| Difference::between(&ours.bodies[r].u[..on_span(r)], &pub_mass[r][..on_span(r)]))
             .collect(),
         replica_midspan: Difference::between(&replica_midspan, &published.midspan.columns[0]),
-        replica_vehicles: (0..pub_mass.len())
-            .map(|r| Difference::between(&replica_masses[r], &pub_mass[r]))
-            .collect(),
+        replica_vehicles: (0..pub_mass.len()).map(|r| Difference::between(&replica_masses[r], &pub_mass[r])).collect(),
     })
 }

@@ -21,10 +21,7 @@ pub struct ScriptEquations<'a> {
 impl<'a> ScriptEquations<'a> {
     /// The script for a crossing of one or two sprung masses (the first mode of its beam).
     pub fn new(crossing: &'a Crossing) -> Self {
-        assert!(
-            matches!(crossing.masses.len(), 1 | 2),
-            "the scripts take one or two masses"
-        );
+        assert!(matches!(crossing.masses.len(), 1 | 2), "the scripts take one or two masses");
         ScriptEquations { crossing }
     }
 
@@ -89,13 +86,7 @@ pub fn replicate(crossing: &Crossing, times: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>
     let mut system = ScriptEquations::new(crossing);
     let n_masses = crossing.masses.len();
     let mut y = vec![0.0; system.dimension()];
-    let mut dop = Dop853::new(
-        Tolerances {
-            rtol: 1e-12,
-            atol: 1e-16,
-        },
-        y.len(),
-    );
+    let mut dop = Dop853::new(Tolerances { rtol: 1e-12, atol: 1e-16 }, y.len());
     let t_end = *times.last().expect("sample times");
     let mut bounds = vec![0.0];
     bounds.extend(crossing.event_times(t_end));
@@ -105,19 +96,12 @@ pub fn replicate(crossing: &Crossing, times: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>
     for w in bounds.windows(2) {
         let lo = times.partition_point(|&t| t <= w[0]);
         let hi = times.partition_point(|&t| t <= w[1]);
-        dop.integrate(
-            &mut system,
-            w[0],
-            &mut y,
-            w[1],
-            &times[lo..hi],
-            |i, _, s| {
-                midspan[lo + i] = s[0];
-                for (r, series) in masses.iter_mut().enumerate() {
-                    series[lo + i] = s[2 + 2 * r];
-                }
-            },
-        )
+        dop.integrate(&mut system, w[0], &mut y, w[1], &times[lo..hi], |i, _, s| {
+            midspan[lo + i] = s[0];
+            for (r, series) in masses.iter_mut().enumerate() {
+                series[lo + i] = s[2 + 2 * r];
+            }
+        })
         .expect("the scripts' equations are smooth between events");
     }
     (midspan, masses)

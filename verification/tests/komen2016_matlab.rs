@@ -6,10 +6,7 @@
 use vbi_verification::matlab_comparison::{RunComparison, compare_run, thesis_runs};
 
 fn comparisons() -> Vec<RunComparison> {
-    thesis_runs()
-        .iter()
-        .map(|(run, crossing)| compare_run(run, crossing).expect("published data"))
-        .collect()
+    thesis_runs().iter().map(|(run, crossing)| compare_run(run, crossing).expect("published data")).collect()
 }
 
 /// All seven published runs are found and compared.
@@ -22,18 +19,8 @@ fn every_published_run_is_compared() {
 #[test]
 fn single_mass_midspan_matches() {
     for c in comparisons().iter().filter(|c| c.run.contains("nv_1")) {
-        assert!(
-            c.midspan.peak_error.abs() < 0.005,
-            "{}: peak off by {:.3e}",
-            c.run,
-            c.midspan.peak_error
-        );
-        assert!(
-            c.midspan.rms_error < 0.01,
-            "{}: RMS {:.3e}",
-            c.run,
-            c.midspan.rms_error
-        );
+        assert!(c.midspan.peak_error.abs() < 0.005, "{}: peak off by {:.3e}", c.run, c.midspan.peak_error);
+        assert!(c.midspan.rms_error < 0.01, "{}: RMS {:.3e}", c.run, c.midspan.rms_error);
     }
 }
 
@@ -44,17 +31,10 @@ fn single_mass_midspan_matches() {
 #[test]
 fn single_mass_vehicle_difference_is_the_scripts_slip() {
     for c in comparisons().iter().filter(|c| c.run.contains("nv_1")) {
-        let (on, all, replica) = (
-            c.vehicles_on_span[0].rms_error,
-            c.vehicles[0].rms_error,
-            c.replica_vehicles[0].rms_error,
-        );
+        let (on, all, replica) =
+            (c.vehicles_on_span[0].rms_error, c.vehicles[0].rms_error, c.replica_vehicles[0].rms_error);
         assert!(on < 1e-3, "{}: on the span {on:.3e}", c.run);
-        assert!(
-            all > 0.01,
-            "{}: whole run only {all:.3e}: the slip should show",
-            c.run
-        );
+        assert!(all > 0.01, "{}: whole run only {all:.3e}: the slip should show", c.run);
         assert!(replica < 1e-3, "{}: replica {replica:.3e}", c.run);
     }
 }
@@ -64,31 +44,11 @@ fn single_mass_vehicle_difference_is_the_scripts_slip() {
 #[test]
 fn two_masses_match_within_two_percent() {
     for c in comparisons().iter().filter(|c| c.run.contains("nv_2")) {
-        assert!(
-            c.midspan.peak_error.abs() < 0.02,
-            "{}: peak {:.3e}",
-            c.run,
-            c.midspan.peak_error
-        );
-        assert!(
-            c.midspan.rms_error < 0.02,
-            "{}: RMS {:.3e}",
-            c.run,
-            c.midspan.rms_error
-        );
+        assert!(c.midspan.peak_error.abs() < 0.02, "{}: peak {:.3e}", c.run, c.midspan.peak_error);
+        assert!(c.midspan.rms_error < 0.02, "{}: RMS {:.3e}", c.run, c.midspan.rms_error);
         for (r, (ours, replica)) in c.vehicles.iter().zip(&c.replica_vehicles).enumerate() {
-            assert!(
-                ours.peak_error.abs() < 0.02 && ours.rms_error < 0.02,
-                "{} mass {}: {ours:?}",
-                c.run,
-                r + 1
-            );
-            assert!(
-                replica.rms_error < ours.rms_error,
-                "{} mass {}: replica {replica:?} vs {ours:?}",
-                c.run,
-                r + 1
-            );
+            assert!(ours.peak_error.abs() < 0.02 && ours.rms_error < 0.02, "{} mass {}: {ours:?}", c.run, r + 1);
+            assert!(replica.rms_error < ours.rms_error, "{} mass {}: replica {replica:?} vs {ours:?}", c.run, r + 1);
         }
     }
 }

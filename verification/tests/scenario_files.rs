@@ -30,10 +30,7 @@ fn all_scenarios_load() {
 fn thesis_cases_have_the_stated_data() {
     let (c, o) = reference_problem(&load("thesis-e1-single-25m.toml")).unwrap();
     assert_eq!(c.beam.bending_stiffness, 2.87e9 * 2.90);
-    assert_eq!(
-        (c.beam.modes, c.masses.len(), o.end, o.step),
-        (10, 1, 1.8, 1e-3)
-    );
+    assert_eq!((c.beam.modes, c.masses.len(), o.end, o.step), (10, 1, 1.8, 1e-3));
     let (c, _) = reference_problem(&load("thesis-e1-single-25m-script-inertia.toml")).unwrap();
     assert!((c.beam.bending_stiffness / (2.87e9 * script_inertia()) - 1.0).abs() < 1e-15);
     for length in [25.0, 50.0, 75.0] {

@@ -60,13 +60,7 @@ pub struct StepCache {
 
 impl ModalBeam {
     /// An unloaded beam with `modes` modes.
-    pub fn new(
-        length: f64,
-        bending_stiffness: f64,
-        mass_per_length: f64,
-        damping_ratio: f64,
-        modes: usize,
-    ) -> Self {
+    pub fn new(length: f64, bending_stiffness: f64, mass_per_length: f64, damping_ratio: f64, modes: usize) -> Self {
         ModalBeam {
             length,
             bending_stiffness,
@@ -103,18 +97,11 @@ impl ModalBeam {
     }
 
     fn parameters(&self) -> [f64; 4] {
-        [
-            self.length,
-            self.bending_stiffness,
-            self.mass_per_length,
-            self.damping_ratio,
-        ]
+        [self.length, self.bending_stiffness, self.mass_per_length, self.damping_ratio]
     }
 
     fn mode_steps(&self, h: f64) -> Vec<ModeStep> {
-        (1..=self.modes())
-            .map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h))
-            .collect()
+        (1..=self.modes()).map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h)).collect()
     }
 
     /// Advances the beam by `h` under the contacts.
@@ -133,15 +120,8 @@ impl ModalBeam {
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
         if cuts.len() == 2 {
-            if cache.h != h
-                || cache.parameters != self.parameters()
-                || cache.steps.len() != self.modes()
-            {
-                *cache = StepCache {
-                    h,
-                    parameters: self.parameters(),
-                    steps: self.mode_steps(h),
-                };
+            if cache.h != h || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
+                *cache = StepCache { h, parameters: self.parameters(), steps: self.mode_steps(h) };
             }
             let steps = std::mem::take(&mut cache.steps);
             self.advance_part(0.0, h, contacts, &steps);
@@ -160,10 +140,7 @@ impl ModalBeam {
         let inverse_mass = 1.0 / self.modal_mass();
         let mid = 0.5 * (a + b);
         let mut coefficients = vec![[0.0; FORCE_TERMS]; modes];
-        for c in contacts
-            .iter()
-            .filter(|c| self.on_span(c.x + c.speed * mid))
-        {
+        for c in contacts.iter().filter(|c| self.on_span(c.x + c.speed * mid)) {
             // Position and force re-expanded about τ = a.
             let x = c.x + c.speed * a;
             let [f0, f1, f2] = c.force;
@@ -174,14 +151,8 @@ impl ModalBeam {
             for (n, coefficient) in coefficients.iter_mut().enumerate() {
                 // Taylor terms of sin(φ + κσ): κ^j/j! · sin(φ + jπ/2).
                 let k = kappa1 * (n + 1) as f64;
-                let t = [
-                    s,
-                    k * co,
-                    -k * k / 2.0 * s,
-                    -k.powi(3) / 6.0 * co,
-                    k.powi(4) / 24.0 * s,
-                    k.powi(5) / 120.0 * co,
-                ];
+                let t =
+                    [s, k * co, -k * k / 2.0 * s, -k.powi(3) / 6.0 * co, k.powi(4) / 24.0 * s, k.powi(5) / 120.0 * co];
                 for (j, cj) in coefficient.iter_mut().enumerate() {
                     let mut p = 0.0;
                     for (m, gm) in g.iter().enumerate().take(j + 1) {
@@ -206,9 +177,7 @@ impl ModalBeam {
         (0..self.modes())
             .map(|n| {
                 let w = self.circular_frequency(n + 1);
-                force[n] / self.modal_mass()
-                    - 2.0 * self.damping_ratio * w * self.qd[n]
-                    - w * w * self.q[n]
+                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
             })
             .collect()
     }
@@ -251,8 +220,7 @@ impl ModalBeam {
                 if !self.on_span(c.x) {
                     return Rail::default();
                 }
-                let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) =
-                    (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+                let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
                 self.for_each_mode(c.x, |n, s, co| {
                     let beta = b1 * (n + 1) as f64;
                     w += self.q[n] * s;
@@ -263,11 +231,7 @@ impl ModalBeam {
                     w_xx -= self.q[n] * beta * beta * s;
                 });
                 let v = c.speed;
-                Rail {
-                    u: w,
-                    v: w_t + v * w_x,
-                    a: w_tt + 2.0 * v * w_xt + v * v * w_xx,
-                }
+                Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }
             })
             .collect()
     }

@@ -6,7 +6,7 @@ use vbi_scenario::{BridgeModel, Scenario};
 
 use crate::beam::{ContactLoad, ModalBeam, StepCache};
 
-const PARAMETERS: usize = 4;
+const PARAMETERS: usize = 5;
 const PER_CONTACT: usize = 5;
 
 /// What a value reference means.
@@ -29,6 +29,8 @@ pub struct BridgeFmu {
     beam: ModalBeam,
     contacts: usize,
     experiment: (f64, f64, f64),
+    /// Speed of the contacts when neither a derivative nor a previous position tells it, m/s.
+    train_speed: f64,
     /// Inputs at the current communication point.
     x: Vec<f64>,
     force: Vec<f64>,
@@ -54,36 +56,27 @@ impl BridgeFmu {
         let k = vr - PARAMETERS;
         if k < PER_CONTACT * self.contacts {
             let i = k / PER_CONTACT;
-            return [
-                Slot::X(i),
-                Slot::Force(i),
-                Slot::U(i),
-                Slot::V(i),
-                Slot::A(i),
-            ][k % PER_CONTACT];
+            return [Slot::X(i), Slot::Force(i), Slot::U(i), Slot::V(i), Slot::A(i)][k % PER_CONTACT];
         }
         [Slot::MidspanU, Slot::QuarterU, Slot::MidspanA][k - PER_CONTACT * self.contacts]
     }
 
-    /// The speed of contact i: its input derivative, or the change of position over the last step.
+    /// The speed of contact i: its input derivative; else the change of position over the last step;
+    /// before any step, the train speed parameter (vehicles run at constant speed).
     fn speed(&self, i: usize) -> f64 {
         if let Some(v) = self.x_rate[i] {
             return v;
         }
         match &self.previous_x {
             Some((x, h)) => (self.x[i] - x[i]) / h,
-            None => 0.0,
+            None => self.train_speed,
         }
     }
 
     fn compute_outputs(&self) -> Vec<f64> {
         let b = &self.beam;
         let loads = self.loads();
-        let mut out: Vec<f64> = b
-            .rails(&loads)
-            .iter()
-            .flat_map(|r| [r.u, r.v, r.a])
-            .collect();
+        let mut out: Vec<f64> = b.rails(&loads).iter().flat_map(|r| [r.u, r.v, r.a]).collect();
         out.push(b.deflection(0.5 * b.length));
         out.push(b.deflection(0.25 * b.length));
         out.push(b.acceleration(0.5 * b.length, &loads));
@@ -102,11 +95,7 @@ impl BridgeFmu {
             .map(|i| ContactLoad {
                 x: self.x[i],
                 speed: self.speed(i),
-                force: [
-                    self.force[i],
-                    self.force_rate[i][0],
-                    0.5 * self.force_rate[i][1],
-                ],
+                force: [self.force[i], self.force_rate[i][0], 0.5 * self.force_rate[i][1]],
             })
             .collect()
     }
@@ -134,6 +123,7 @@ impl Model for BridgeFmu {
             ),
             contacts: n,
             experiment: (0.0, s.end_time(), s.run.step),
+            train_speed: s.train.speed_ms(),
             x: s.contact_offsets().iter().map(|d| -d).collect(),
             force: vec![0.0; n],
             x_rate: vec![None; n],
@@ -149,23 +139,17 @@ impl Model for BridgeFmu {
         let mut v = vec![
             Variable::parameter("length", b.length, "m", "span L"),
             Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
+            Variable::parameter("mass_per_length", b.mass_per_length, "kg/m", "mass per unit length"),
+            Variable::parameter("damping_ratio", b.damping_ratio, "1", "modal damping ratio, every mode"),
             Variable::parameter(
-                "mass_per_length",
-                b.mass_per_length,
-                "kg/m",
-                "mass per unit length",
-            ),
-            Variable::parameter(
-                "damping_ratio",
-                b.damping_ratio,
-                "1",
-                "modal damping ratio, every mode",
+                "speed",
+                self.train_speed,
+                "m/s",
+                "contact speed for the first step when contact[i].x comes without a derivative (later: the change over the last step)",
             ),
         ];
         let x_index = |i: usize| PARAMETERS + PER_CONTACT * i;
-        let all_inputs: Vec<usize> = (0..self.contacts)
-            .flat_map(|i| [x_index(i), x_index(i) + 1])
-            .collect();
+        let all_inputs: Vec<usize> = (0..self.contacts).flat_map(|i| [x_index(i), x_index(i) + 1]).collect();
         for i in 0..self.contacts {
             let c = i + 1;
             v.push(Variable::input(
@@ -199,24 +183,9 @@ impl Model for BridgeFmu {
                 all_inputs.clone(),
             ));
         }
-        v.push(Variable::output(
-            "midspan.u",
-            "m",
-            "deflection at x = L/2",
-            vec![],
-        ));
-        v.push(Variable::output(
-            "quarter.u",
-            "m",
-            "deflection at x = L/4",
-            vec![],
-        ));
-        v.push(Variable::output(
-            "midspan.a",
-            "m/s2",
-            "acceleration at x = L/2",
-            all_inputs,
-        ));
+        v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", vec![]));
+        v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", vec![]));
+        v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs));
         for p in v.iter_mut().take(PARAMETERS) {
             p.variability = Variability::Fixed;
         }
@@ -224,11 +193,7 @@ impl Model for BridgeFmu {
     }
 
     fn default_experiment(&self) -> DefaultExperiment {
-        DefaultExperiment {
-            start: self.experiment.0,
-            stop: self.experiment.1,
-            step: self.experiment.2,
-        }
+        DefaultExperiment { start: self.experiment.0, stop: self.experiment.1, step: self.experiment.2 }
     }
 
     fn get_real(&mut self, vr: usize) -> f64 {
@@ -238,7 +203,8 @@ impl Model for BridgeFmu {
             Slot::Parameter(0) => b.length,
             Slot::Parameter(1) => b.bending_stiffness,
             Slot::Parameter(2) => b.mass_per_length,
-            Slot::Parameter(_) => b.damping_ratio,
+            Slot::Parameter(3) => b.damping_ratio,
+            Slot::Parameter(_) => self.train_speed,
             Slot::X(i) => self.x[i],
             Slot::Force(i) => self.force[i],
             Slot::U(i) => self.output(3 * i),
@@ -256,7 +222,8 @@ impl Model for BridgeFmu {
             Slot::Parameter(0) => self.beam.length = value,
             Slot::Parameter(1) => self.beam.bending_stiffness = value,
             Slot::Parameter(2) => self.beam.mass_per_length = value,
-            Slot::Parameter(_) => self.beam.damping_ratio = value,
+            Slot::Parameter(3) => self.beam.damping_ratio = value,
+            Slot::Parameter(_) => self.train_speed = value,
             Slot::X(i) => self.x[i] = value,
             Slot::Force(i) => self.force[i] = value,
             _ => unreachable!("the layer refuses to set outputs"),
@@ -267,9 +234,11 @@ impl Model for BridgeFmu {
         self.outputs = None;
         match (self.slot(vr), order) {
             (Slot::X(i), 1) => self.x_rate[i] = Some(value),
-            (Slot::X(i), _) if value != 0.0 => {
+            // Contacts move at constant speed: a second derivative is taken as 0; one above
+            // rounding noise of extrapolated positions (1e-3 m/s²) is refused.
+            (Slot::X(i), _) if value.abs() > 1e-3 => {
                 return Err(format!(
-                    "contact[{}].x: contacts move at constant speed; a second derivative must be 0",
+                    "contact[{}].x: contacts move at constant speed; a second derivative must be 0, got {value}",
                     i + 1
                 ));
             }
@@ -282,20 +251,14 @@ impl Model for BridgeFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let b = &self.beam;
-        for (name, value) in [
-            ("length", b.length),
-            ("EI", b.bending_stiffness),
-            ("mass_per_length", b.mass_per_length),
-        ] {
+        for (name, value) in [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)]
+        {
             if value <= 0.0 {
                 return Err(format!("parameter `{name}` must be > 0, got {value}"));
             }
         }
         if !(0.0..1.0).contains(&b.damping_ratio) {
-            return Err(format!(
-                "parameter `damping_ratio` must be in [0, 1), got {}",
-                b.damping_ratio
-            ));
+            return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
         }
         Ok(())
     }
@@ -304,13 +267,7 @@ impl Model for BridgeFmu {
         self.outputs = None;
         let loads = self.loads();
         self.beam.advance(step, &loads, &mut self.cache);
-        if self
-            .beam
-            .q
-            .iter()
-            .chain(&self.beam.qd)
-            .any(|v| !v.is_finite())
-        {
+        if self.beam.q.iter().chain(&self.beam.qd).any(|v| !v.is_finite()) {
             return Err("the modal state is no longer finite".into());
         }
         // Positions move on with the speed used; the master overwrites them with its own values.

@@ -42,10 +42,7 @@ impl ModeStep {
             psi[0][j] = e[(0, 2 + j)] * factorial;
             psi[1][j] = e[(1, 2 + j)] * factorial;
         }
-        ModeStep {
-            phi: [e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]],
-            psi,
-        }
+        ModeStep { phi: [e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]], psi }
     }
 
     /// Advances (q, q̇) under the forcing coefficients `c`.
@@ -86,10 +83,7 @@ mod tests {
             c[0] = 2.0;
             s.apply(&mut q, &mut v, &c);
             let exact = 2.0 / (w * w) * (1.0 - (w * h).cos());
-            assert!(
-                (q - exact).abs() < 1e-12 * (2.0 / (w * w)),
-                "w {w}: {q} vs {exact}"
-            );
+            assert!((q - exact).abs() < 1e-12 * (2.0 / (w * w)), "w {w}: {q} vs {exact}");
         }
     }
 
@@ -106,8 +100,7 @@ mod tests {
         let wd = w * (1.0 - z * z).sqrt();
         let a = 2.0 * z / w.powi(3);
         let b = (z * w * a - 1.0 / (w * w)) / wd;
-        let exact =
-            h / (w * w) - a + (-z * w * h).exp() * (a * (wd * h).cos() + b * (wd * h).sin());
+        let exact = h / (w * w) - a + (-z * w * h).exp() * (a * (wd * h).cos() + b * (wd * h).sin());
         assert!((q - exact).abs() < 1e-14, "{q} vs {exact}");
     }
 }

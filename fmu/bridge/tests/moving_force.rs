@@ -6,29 +6,17 @@ use vbi_reference::fryba::{deflection, speed_for_parameter};
 use vbi_reference::{Beam, MovingForce};
 
 fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
-    let reference = Beam {
-        length: 25.0,
-        bending_stiffness: 8.323e9,
-        mass_per_length: 2303.0,
-        damping_ratio: zeta,
-        modes: 10,
-    };
+    let reference =
+        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes: 10 };
     let speed = speed_for_parameter(&reference, alpha);
     let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, zeta, 10);
     let mut cache = StepCache::default();
-    let load = MovingForce {
-        offset: 1.3,
-        force: 1.0e5,
-    };
+    let load = MovingForce { offset: 1.3, force: 1.0e5 };
     let steps = ((25.0 + 1.3) / speed / h) as usize + 300;
     let (mut worst, mut peak) = (0.0f64, 0.0f64);
     for k in 0..steps {
         let t = k as f64 * h;
-        let contact = ContactLoad {
-            x: speed * t - load.offset,
-            speed,
-            force: [load.force, 0.0, 0.0],
-        };
+        let contact = ContactLoad { x: speed * t - load.offset, speed, force: [load.force, 0.0, 0.0] };
         beam.advance(h, &[contact], &mut cache);
         let ours = beam.deflection(12.5);
         let exact = deflection(&reference, speed, std::slice::from_ref(&load), 12.5, t + h);
@@ -44,12 +32,9 @@ fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
 /// is not a multiple of the distance per step). At 10 ms and 72 m/s (β₁₀ v h = 0.9) it is 1e-7.
 #[test]
 fn matches_fryba_at_several_speeds_and_steps() {
-    for (alpha, zeta, h, bound) in [
-        (0.1, 0.0, 1e-3, 1e-9),
-        (0.5, 0.0, 2e-3, 1e-9),
-        (1.0, 0.02, 5e-4, 1e-9),
-        (0.3, 0.01, 1e-2, 1e-6),
-    ] {
+    for (alpha, zeta, h, bound) in
+        [(0.1, 0.0, 1e-3, 1e-9), (0.5, 0.0, 2e-3, 1e-9), (1.0, 0.02, 5e-4, 1e-9), (0.3, 0.01, 1e-2, 1e-6)]
+    {
         let e = run(alpha, zeta, h);
         assert!(e < bound, "alpha {alpha}, zeta {zeta}, h {h}: {e:e}");
     }

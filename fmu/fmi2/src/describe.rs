@@ -19,22 +19,14 @@ pub unsafe fn describe_for_packager<M: Model>(config: *const c_char) -> *mut c_c
             return "error: no configuration".to_string();
         }
         // SAFETY: NUL-terminated, per the contract above.
-        let config = unsafe { CStr::from_ptr(config) }
-            .to_string_lossy()
-            .into_owned();
+        let config = unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned();
         match M::from_config(&config) {
-            Ok(model) => format!(
-                "{}{SEPARATOR}{}",
-                model_description(&model, &config),
-                documentation(&model)
-            ),
+            Ok(model) => format!("{}{SEPARATOR}{}", model_description(&model, &config), documentation(&model)),
             Err(e) => format!("error: {e}"),
         }
     })
     .unwrap_or_else(|_| "error: internal error while describing the model".into());
-    CString::new(answer.replace('\0', " "))
-        .expect("no NUL")
-        .into_raw()
+    CString::new(answer.replace('\0', " ")).expect("no NUL").into_raw()
 }
 
 /// Frees a string from [`describe_for_packager`].

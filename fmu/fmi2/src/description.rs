@@ -8,11 +8,7 @@ use crate::model::{MAX_INPUT_DERIVATIVE_ORDER, Model};
 use crate::variable::{Causality, UNITS, Variable};
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\n', " ")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\n', " ")
 }
 
 /// A number as xs:double, in the shortest form that reads back to the same f64.
@@ -40,11 +36,7 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
         r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canRunAsynchronuously="false"/>"#,
         M::IDENTIFIER
     );
-    let used: Vec<&str> = UNITS
-        .iter()
-        .map(|u| u.0)
-        .filter(|u| variables.iter().any(|v| v.unit == *u))
-        .collect();
+    let used: Vec<&str> = UNITS.iter().map(|u| u.0).filter(|u| variables.iter().any(|v| v.unit == *u)).collect();
     let _ = writeln!(x, "  <UnitDefinitions>");
     for (name, kg, m, s) in UNITS.iter().filter(|u| used.contains(&u.0)) {
         let mut base = String::new();
@@ -53,20 +45,12 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
                 let _ = write!(base, r#" {symbol}="{exponent}""#);
             }
         }
-        let _ = writeln!(
-            x,
-            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
-            escape(name)
-        );
+        let _ = writeln!(x, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(name));
     }
     let _ = writeln!(x, "  </UnitDefinitions>");
     let _ = writeln!(x, "  <LogCategories>");
     for (name, description) in LOG_CATEGORIES {
-        let _ = writeln!(
-            x,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(description)
-        );
+        let _ = writeln!(x, r#"    <Category name="{name}" description="{}"/>"#, escape(description));
     }
     let _ = writeln!(x, "  </LogCategories>");
     let _ = writeln!(
@@ -87,29 +71,18 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
             v.variability.as_str(),
             escape(&v.description)
         );
-        let start = v
-            .start
-            .map(|s| format!(r#" start="{}""#, number(s)))
-            .unwrap_or_default();
+        let start = v.start.map(|s| format!(r#" start="{}""#, number(s))).unwrap_or_default();
         let _ = writeln!(x, r#"      <Real unit="{}"{start}/>"#, escape(v.unit));
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<(usize, &Variable)> = variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .collect();
+    let outputs: Vec<(usize, &Variable)> =
+        variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
     let _ = writeln!(x, "    <Outputs>");
     for (i, v) in &outputs {
         let deps: Vec<String> = v.depends_on.iter().map(|d| (d + 1).to_string()).collect();
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            i + 1,
-            deps.join(" ")
-        );
+        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies="{}"/>"#, i + 1, deps.join(" "));
     }
     let _ = writeln!(x, "    </Outputs>");
     let _ = writeln!(x, "    <InitialUnknowns>");
@@ -135,12 +108,7 @@ pub fn documentation<M: Model>(model: &M) -> String {
         h,
         "<style>body{{font-family:sans-serif}} td,th{{padding:2px 8px;text-align:left}} tr:nth-child(even){{background:#eee}}</style></head><body>"
     );
-    let _ = writeln!(
-        h,
-        "<h1>{}</h1>\n<p>{}</p>",
-        M::IDENTIFIER,
-        escape(M::DESCRIPTION)
-    );
+    let _ = writeln!(h, "<h1>{}</h1>\n<p>{}</p>", M::IDENTIFIER, escape(M::DESCRIPTION));
     let _ = writeln!(
         h,
         "<p>FMI 2.0 Co-Simulation. SI units; vertical quantities upward positive, contact forces downward positive. \

@@ -113,12 +113,7 @@ pub unsafe fn instantiate<M: Model>(
     let logger = Logger::new(&functions);
     let name = text(instance_name).unwrap_or_default();
     let refuse = |why: String| {
-        logger.send(
-            &name,
-            Fmi2Status::Error,
-            "logStatusError",
-            &format!("fmi2Instantiate: {why}"),
-        );
+        logger.send(&name, Fmi2Status::Error, "logStatusError", &format!("fmi2Instantiate: {why}"));
         std::ptr::null_mut()
     };
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
@@ -126,34 +121,22 @@ pub unsafe fn instantiate<M: Model>(
             return Err("instanceName must be a non-empty string".into());
         }
         if fmu_type != FMI2_CO_SIMULATION {
-            return Err(format!(
-                "fmuType {fmu_type}: this FMU supports Co-Simulation (1) only"
-            ));
+            return Err(format!("fmuType {fmu_type}: this FMU supports Co-Simulation (1) only"));
         }
         let location = text(resource_location).ok_or("fmuResourceLocation is NULL")?;
         let folder = resource_folder(&location)?;
         if !folder.is_dir() {
-            return Err(format!(
-                "the resource folder {} does not exist",
-                folder.display()
-            ));
+            return Err(format!("the resource folder {} does not exist", folder.display()));
         }
         let config_path = folder.join(CONFIG_FILE);
-        let config = std::fs::read_to_string(&config_path).map_err(|e| {
-            format!(
-                "cannot read the configuration {}: {e}",
-                config_path.display()
-            )
-        })?;
+        let config = std::fs::read_to_string(&config_path)
+            .map_err(|e| format!("cannot read the configuration {}: {e}", config_path.display()))?;
         let expected = guid(M::IDENTIFIER, &config);
         let given = text(fmu_guid).ok_or("fmuGUID is NULL")?;
         if given != expected {
-            return Err(format!(
-                "GUID mismatch: the importer gave {given}, this FMU's configuration has {expected}"
-            ));
+            return Err(format!("GUID mismatch: the importer gave {given}, this FMU's configuration has {expected}"));
         }
-        let model = M::from_config(&config)
-            .map_err(|e| format!("{}: {e}", Path::new(CONFIG_FILE).display()))?;
+        let model = M::from_config(&config).map_err(|e| format!("{}: {e}", Path::new(CONFIG_FILE).display()))?;
         Ok(Instance::new(name.clone(), logger, logging_on != 0, model))
     }));
     match result {
@@ -197,29 +180,17 @@ pub unsafe fn set_debug_logging<M: Model>(
 
 /// fmi2SetupExperiment.
 pub fn setup_experiment<M: Model>(c: Fmi2Component, start_time: f64) -> Fmi2Status {
-    with_instance::<M>(c, Call::SetupExperiment, "fmi2SetupExperiment", |i| {
-        i.setup_experiment(start_time)
-    })
+    with_instance::<M>(c, Call::SetupExperiment, "fmi2SetupExperiment", |i| i.setup_experiment(start_time))
 }
 
 /// fmi2EnterInitializationMode.
 pub fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::EnterInitializationMode,
-        "fmi2EnterInitializationMode",
-        |i| i.enter_initialization(),
-    )
+    with_instance::<M>(c, Call::EnterInitializationMode, "fmi2EnterInitializationMode", |i| i.enter_initialization())
 }
 
 /// fmi2ExitInitializationMode.
 pub fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::ExitInitializationMode,
-        "fmi2ExitInitializationMode",
-        |i| i.exit_initialization(),
-    )
+    with_instance::<M>(c, Call::ExitInitializationMode, "fmi2ExitInitializationMode", |i| i.exit_initialization())
 }
 
 /// fmi2Terminate.
@@ -272,19 +243,10 @@ pub unsafe fn set_real<M: Model>(
 
 /// fmi2GetInteger, fmi2GetBoolean, fmi2GetString, fmi2SetInteger, fmi2SetBoolean, fmi2SetString:
 /// the models have Real variables only, so any value reference is unknown.
-pub fn no_variables_of_type<M: Model>(
-    c: Fmi2Component,
-    n: usize,
-    function: &str,
-    set: bool,
-) -> Fmi2Status {
+pub fn no_variables_of_type<M: Model>(c: Fmi2Component, n: usize, function: &str, set: bool) -> Fmi2Status {
     let call = if set { Call::SetOther } else { Call::GetValue };
     with_instance::<M>(c, call, function, |i| {
-        if n == 0 {
-            Fmi2Status::Ok
-        } else {
-            i.fail(function, "this FMU has no variables of this type")
-        }
+        if n == 0 { Fmi2Status::Ok } else { i.fail(function, "this FMU has no variables of this type") }
     })
 }
 
@@ -351,19 +313,14 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::SerializeFmuState,
-        "fmi2SerializedFMUstateSize",
-        |i| {
-            if state.is_null() || size.is_null() {
-                return i.fail("fmi2SerializedFMUstateSize", "FMUstate or size is NULL");
-            }
-            // SAFETY: a state this FMU made; size is writable.
-            unsafe { *size = (*(state as *const Snapshot<M>)).to_bytes().len() };
-            Fmi2Status::Ok
-        },
-    )
+    with_instance::<M>(c, Call::SerializeFmuState, "fmi2SerializedFMUstateSize", |i| {
+        if state.is_null() || size.is_null() {
+            return i.fail("fmi2SerializedFMUstateSize", "FMUstate or size is NULL");
+        }
+        // SAFETY: a state this FMU made; size is writable.
+        unsafe { *size = (*(state as *const Snapshot<M>)).to_bytes().len() };
+        Fmi2Status::Ok
+    })
 }
 
 /// fmi2SerializeFMUstate.
@@ -378,18 +335,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     with_instance::<M>(c, Call::SerializeFmuState, "fmi2SerializeFMUstate", |i| {
         if state.is_null() || out.is_null() {
-            return i.fail(
-                "fmi2SerializeFMUstate",
-                "FMUstate or serializedState is NULL",
-            );
+            return i.fail("fmi2SerializeFMUstate", "FMUstate or serializedState is NULL");
         }
         // SAFETY: a state this FMU made.
         let bytes = unsafe { (*(state as *const Snapshot<M>)).to_bytes() };
         if bytes.len() != size {
-            return i.fail(
-                "fmi2SerializeFMUstate",
-                &format!("size {size}, but the state needs {} bytes", bytes.len()),
-            );
+            return i.fail("fmi2SerializeFMUstate", &format!("size {size}, but the state needs {} bytes", bytes.len()));
         }
         // SAFETY: out holds size bytes.
         unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), out as *mut u8, size) };
@@ -407,47 +358,34 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::DeserializeFmuState,
-        "fmi2DeSerializeFMUstate",
-        |i| {
-            if state.is_null() {
-                return i.fail("fmi2DeSerializeFMUstate", "FMUstate is NULL");
-            }
-            // SAFETY: size bytes.
-            let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-                return i.fail("fmi2DeSerializeFMUstate", "serializedState is NULL");
-            };
-            match Snapshot::<M>::from_bytes(data) {
-                // SAFETY: out pointer; an existing state of ours is replaced.
-                Ok(snapshot) => unsafe {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-                    } else {
-                        *((*state) as *mut Snapshot<M>) = snapshot;
-                    }
-                    Fmi2Status::Ok
-                },
-                Err(e) => i.fail("fmi2DeSerializeFMUstate", &e),
-            }
-        },
-    )
+    with_instance::<M>(c, Call::DeserializeFmuState, "fmi2DeSerializeFMUstate", |i| {
+        if state.is_null() {
+            return i.fail("fmi2DeSerializeFMUstate", "FMUstate is NULL");
+        }
+        // SAFETY: size bytes.
+        let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
+            return i.fail("fmi2DeSerializeFMUstate", "serializedState is NULL");
+        };
+        match Snapshot::<M>::from_bytes(data) {
+            // SAFETY: out pointer; an existing state of ours is replaced.
+            Ok(snapshot) => unsafe {
+                if (*state).is_null() {
+                    *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
+                } else {
+                    *((*state) as *mut Snapshot<M>) = snapshot;
+                }
+                Fmi2Status::Ok
+            },
+            Err(e) => i.fail("fmi2DeSerializeFMUstate", &e),
+        }
+    })
 }
 
 /// fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false).
 pub fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::GetDirectionalDerivative,
-        "fmi2GetDirectionalDerivative",
-        |i| {
-            i.fail(
-                "fmi2GetDirectionalDerivative",
-                "not provided by this FMU (providesDirectionalDerivative=false)",
-            )
-        },
-    )
+    with_instance::<M>(c, Call::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |i| {
+        i.fail("fmi2GetDirectionalDerivative", "not provided by this FMU (providesDirectionalDerivative=false)")
+    })
 }
 
 /// fmi2SetRealInputDerivatives.
@@ -461,50 +399,30 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     order: *const Fmi2Integer,
     value: *const f64,
 ) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::SetRealInputDerivatives,
-        "fmi2SetRealInputDerivatives",
-        |i| {
-            // SAFETY: arrays of n elements.
-            match unsafe { (slice(vr, n), slice(order, n), slice(value, n)) } {
-                (Some(vr), Some(order), Some(value)) => i.set_input_derivatives(vr, order, value),
-                _ => i.fail(
-                    "fmi2SetRealInputDerivatives",
-                    "vr[], order[] or value[] is NULL",
-                ),
-            }
-        },
-    )
+    with_instance::<M>(c, Call::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |i| {
+        // SAFETY: arrays of n elements.
+        match unsafe { (slice(vr, n), slice(order, n), slice(value, n)) } {
+            (Some(vr), Some(order), Some(value)) => i.set_input_derivatives(vr, order, value),
+            _ => i.fail("fmi2SetRealInputDerivatives", "vr[], order[] or value[] is NULL"),
+        }
+    })
 }
 
 /// fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder = 0).
 pub fn get_real_output_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(
-        c,
-        Call::GetRealOutputDerivatives,
-        "fmi2GetRealOutputDerivatives",
-        |i| {
-            i.fail(
-                "fmi2GetRealOutputDerivatives",
-                "not provided by this FMU (maxOutputDerivativeOrder=0)",
-            )
-        },
-    )
+    with_instance::<M>(c, Call::GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives", |i| {
+        i.fail("fmi2GetRealOutputDerivatives", "not provided by this FMU (maxOutputDerivativeOrder=0)")
+    })
 }
 
 /// fmi2DoStep.
 pub fn do_step<M: Model>(c: Fmi2Component, communication_point: f64, step: f64) -> Fmi2Status {
-    with_instance::<M>(c, Call::DoStep, "fmi2DoStep", |i| {
-        i.do_step(communication_point, step)
-    })
+    with_instance::<M>(c, Call::DoStep, "fmi2DoStep", |i| i.do_step(communication_point, step))
 }
 
 /// fmi2CancelStep: steps are synchronous, there is never one to cancel.
 pub fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, Call::CancelStep, "fmi2CancelStep", |i| {
-        i.fail("fmi2CancelStep", "no asynchronous step")
-    })
+    with_instance::<M>(c, Call::CancelStep, "fmi2CancelStep", |i| i.fail("fmi2CancelStep", "no asynchronous step"))
 }
 
 /// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: nothing to report (fmi2Discard).
@@ -516,11 +434,7 @@ pub fn get_status<M: Model>(c: Fmi2Component, function: &str) -> Fmi2Status {
 ///
 /// # Safety
 /// C arguments.
-pub unsafe fn get_real_status<M: Model>(
-    c: Fmi2Component,
-    kind: Fmi2StatusKind,
-    value: *mut f64,
-) -> Fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut f64) -> Fmi2Status {
     with_instance::<M>(c, Call::GetStatus, "fmi2GetRealStatus", |i| {
         if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() {
             return Fmi2Status::Discard;

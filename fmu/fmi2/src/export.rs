@@ -39,9 +39,7 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                unsafe {
-                    e::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on)
-                }
+                unsafe { e::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
@@ -147,24 +145,15 @@ macro_rules! export_fmi2 {
                 e::no_variables_of_type::<M>(c, n, "fmi2SetString", true)
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: Fmi2Component,
-                s: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
                 unsafe { e::get_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: Fmi2Component,
-                s: Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status {
                 unsafe { e::set_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: Fmi2Component,
-                s: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
                 unsafe { e::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
@@ -226,12 +215,7 @@ macro_rules! export_fmi2 {
                 e::get_real_output_derivatives::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2DoStep(
-                c: Fmi2Component,
-                t: f64,
-                h: f64,
-                _no_set_prior: Fmi2Boolean,
-            ) -> Fmi2Status {
+            pub extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
                 e::do_step::<M>(c, t, h)
             }
             #[unsafe(no_mangle)]
@@ -239,27 +223,15 @@ macro_rules! export_fmi2 {
                 e::cancel_step::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStatus(
-                c: Fmi2Component,
-                _s: Fmi2StatusKind,
-                _v: *mut Fmi2Status,
-            ) -> Fmi2Status {
+            pub extern "C" fn fmi2GetStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2Status) -> Fmi2Status {
                 e::get_status::<M>(c, "fmi2GetStatus")
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Fmi2Component,
-                s: Fmi2StatusKind,
-                v: *mut f64,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, s: Fmi2StatusKind, v: *mut f64) -> Fmi2Status {
                 unsafe { e::get_real_status::<M>(c, s, v) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetIntegerStatus(
-                c: Fmi2Component,
-                _s: Fmi2StatusKind,
-                _v: *mut c_int,
-            ) -> Fmi2Status {
+            pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut c_int) -> Fmi2Status {
                 e::get_status::<M>(c, "fmi2GetIntegerStatus")
             }
             #[unsafe(no_mangle)]

@@ -12,14 +12,8 @@ use crate::variable::{Causality, Variability, Variable};
 
 /// The log categories an importer can switch with fmi2SetDebugLogging.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Calls that return fmi2Error or fmi2Fatal, with the reason (always logged)",
-    ),
-    (
-        "logStatusWarning",
-        "Calls that return fmi2Warning or fmi2Discard",
-    ),
+    ("logStatusError", "Calls that return fmi2Error or fmi2Fatal, with the reason (always logged)"),
+    ("logStatusWarning", "Calls that return fmi2Warning or fmi2Discard"),
     ("logFmiCalls", "Every call of the FMI API"),
     ("logAll", "All of the above"),
 ];
@@ -38,10 +32,7 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// From the callbacks of fmi2Instantiate.
     pub fn new(functions: &Fmi2CallbackFunctions) -> Self {
-        Logger {
-            callback: functions.logger,
-            environment: functions.component_environment,
-        }
+        Logger { callback: functions.logger, environment: functions.component_environment }
     }
 
     /// Sends one message. The message is the printf format itself with every % doubled: importers that
@@ -55,15 +46,7 @@ impl Logger {
         let (name, category) = (clean(instance), clean(category));
         let message = clean(&message.replace('%', "%%"));
         // SAFETY: all strings are NUL-terminated and outlive the call; the format has no conversions.
-        unsafe {
-            callback(
-                self.environment,
-                name.as_ptr(),
-                status,
-                category.as_ptr(),
-                message.as_ptr(),
-            )
-        }
+        unsafe { callback(self.environment, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) }
     }
 }
 
@@ -113,19 +96,16 @@ impl<M: Model> Instance<M> {
 
     /// Logs a message in `category` (errors always; the rest when logging is on and enabled).
     pub fn log(&self, status: Fmi2Status, category: usize, message: &str) {
-        let enabled =
-            category == 0 || (self.logging_on && (self.categories[category] || self.categories[3]));
+        let enabled = category == 0 || (self.logging_on && (self.categories[category] || self.categories[3]));
         if enabled {
-            self.logger
-                .send(&self.name, status, LOG_CATEGORIES[category].0, message);
+            self.logger.send(&self.name, status, LOG_CATEGORIES[category].0, message);
         }
     }
 
     /// Logs the call when logFmiCalls is on.
     pub fn trace(&self, message: impl FnOnce() -> String) {
         if self.logging_on && (self.categories[2] || self.categories[3]) {
-            self.logger
-                .send(&self.name, Fmi2Status::Ok, LOG_CATEGORIES[2].0, &message());
+            self.logger.send(&self.name, Fmi2Status::Ok, LOG_CATEGORIES[2].0, &message());
         }
     }
 
@@ -140,11 +120,7 @@ impl<M: Model> Instance<M> {
 
     /// Marks the instance unusable after a panic.
     pub fn fatal(&mut self, function: &str, message: &str) -> Fmi2Status {
-        self.log(
-            Fmi2Status::Fatal,
-            0,
-            &format!("{function}: internal error: {message}"),
-        );
+        self.log(Fmi2Status::Fatal, 0, &format!("{function}: internal error: {message}"));
         self.lifecycle = Lifecycle::Fatal;
         Fmi2Status::Fatal
     }
@@ -157,10 +133,7 @@ impl<M: Model> Instance<M> {
             self.log(
                 Fmi2Status::Error,
                 0,
-                &format!(
-                    "{function}: illegal call sequence: not allowed in state {:?}",
-                    self.lifecycle
-                ),
+                &format!("{function}: illegal call sequence: not allowed in state {:?}", self.lifecycle),
             );
             Err(Fmi2Status::Error)
         }
@@ -178,10 +151,7 @@ impl<M: Model> Instance<M> {
             match LOG_CATEGORIES.iter().position(|(name, _)| name == c) {
                 Some(i) => flags[i] = on || i == 0,
                 None => {
-                    return self.fail(
-                        "fmi2SetDebugLogging",
-                        &format!("unknown log category `{c}`"),
-                    );
+                    return self.fail("fmi2SetDebugLogging", &format!("unknown log category `{c}`"));
                 }
             }
         }
@@ -192,10 +162,7 @@ impl<M: Model> Instance<M> {
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start_time: f64) -> Fmi2Status {
         if !start_time.is_finite() {
-            return self.fail(
-                "fmi2SetupExperiment",
-                &format!("startTime must be finite, got {start_time}"),
-            );
+            return self.fail("fmi2SetupExperiment", &format!("startTime must be finite, got {start_time}"));
         }
         self.time = start_time;
         Fmi2Status::Ok
@@ -237,10 +204,7 @@ impl<M: Model> Instance<M> {
         if i < self.variables.len() {
             Ok(i)
         } else {
-            Err(format!(
-                "unknown value reference {vr} (the model has {} Real variables)",
-                self.variables.len()
-            ))
+            Err(format!("unknown value reference {vr} (the model has {} Real variables)", self.variables.len()))
         }
     }
 
@@ -267,10 +231,8 @@ impl<M: Model> Instance<M> {
             let settable = match v.causality {
                 Causality::Input => true,
                 Causality::Parameter => {
-                    matches!(
-                        self.lifecycle,
-                        Lifecycle::Instantiated | Lifecycle::InitializationMode
-                    ) || v.variability == Variability::Tunable
+                    matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode)
+                        || v.variability == Variability::Tunable
                 }
                 Causality::Output | Causality::Local => false,
             };
@@ -294,12 +256,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetRealInputDerivatives.
-    pub fn set_input_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &[f64],
-    ) -> Fmi2Status {
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Fmi2Status {
         const F: &str = "fmi2SetRealInputDerivatives";
         for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
             let i = match self.variable(*vr) {
@@ -312,17 +269,12 @@ impl<M: Model> Instance<M> {
                 return self.fail(F, &why);
             }
             if *order < 1 || *order as usize > MAX_INPUT_DERIVATIVE_ORDER {
-                let why = format!(
-                    "order {order} for `{}`: orders 1 to {MAX_INPUT_DERIVATIVE_ORDER} are accepted",
-                    v.name
-                );
+                let why =
+                    format!("order {order} for `{}`: orders 1 to {MAX_INPUT_DERIVATIVE_ORDER} are accepted", v.name);
                 return self.fail(F, &why);
             }
             if !value.is_finite() {
-                let why = format!(
-                    "derivative of order {order} of `{}` must be finite, got {value}",
-                    v.name
-                );
+                let why = format!("derivative of order {order} of `{}` must be finite, got {value}", v.name);
                 return self.fail(F, &why);
             }
             if let Err(e) = self.model.set_input_derivative(i, *order as usize, *value) {
@@ -336,17 +288,12 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, communication_point: f64, step: f64) -> Fmi2Status {
         const F: &str = "fmi2DoStep";
         if !(step.is_finite() && step > 0.0) {
-            return self.fail(
-                F,
-                &format!("communicationStepSize must be a number > 0, got {step}"),
-            );
+            return self.fail(F, &format!("communicationStepSize must be a number > 0, got {step}"));
         }
         let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
         if !communication_point.is_finite() || (communication_point - self.time).abs() > tolerance {
-            let why = format!(
-                "currentCommunicationPoint {communication_point} differs from the FMU's time {}",
-                self.time
-            );
+            let why =
+                format!("currentCommunicationPoint {communication_point} differs from the FMU's time {}", self.time);
             return self.fail(F, &why);
         }
         match self.model.do_step(self.time, step) {
@@ -376,11 +323,7 @@ impl<M: Model> Instance<M> {
     /// fmi2SetFMUstate.
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Fmi2Status {
         if snapshot.identifier != M::IDENTIFIER {
-            let why = format!(
-                "the state is of model `{}`, not `{}`",
-                snapshot.identifier,
-                M::IDENTIFIER
-            );
+            let why = format!("the state is of model `{}`, not `{}`", snapshot.identifier, M::IDENTIFIER);
             return self.fail("fmi2SetFMUstate", &why);
         }
         self.model = snapshot.model.clone();

@@ -51,42 +51,25 @@ pub enum Call {
 
 use Lifecycle::*;
 
-const ANY_BUT_FATAL: &[Lifecycle] = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
+const ANY_BUT_FATAL: &[Lifecycle] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
 
 impl Call {
     /// The states in which the call is allowed (after the Reference FMUs' masks of fmi2Functions.c).
     pub fn allowed_in(self) -> &'static [Lifecycle] {
         match self {
             // Freeing is always allowed, so that no state leaks memory.
-            Call::FreeInstance => &[
-                Instantiated,
-                InitializationMode,
-                StepComplete,
-                StepFailed,
-                Terminated,
-                Error,
-                Fatal,
-            ],
+            Call::FreeInstance => {
+                &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal]
+            }
             Call::SetDebugLogging | Call::Reset => ANY_BUT_FATAL,
             Call::GetFmuState | Call::SetFmuState | Call::FreeFmuState => ANY_BUT_FATAL,
             Call::SerializeFmuState | Call::DeserializeFmuState => ANY_BUT_FATAL,
             Call::SetupExperiment | Call::EnterInitializationMode => &[Instantiated],
             Call::ExitInitializationMode => &[InitializationMode],
             Call::Terminate => &[StepComplete, StepFailed],
-            Call::GetValue | Call::GetDirectionalDerivative => &[
-                InitializationMode,
-                StepComplete,
-                StepFailed,
-                Terminated,
-                Error,
-            ],
+            Call::GetValue | Call::GetDirectionalDerivative => {
+                &[InitializationMode, StepComplete, StepFailed, Terminated, Error]
+            }
             Call::SetReal | Call::SetOther | Call::SetRealInputDerivatives => {
                 &[Instantiated, InitializationMode, StepComplete]
             }
@@ -117,13 +100,7 @@ mod tests {
 
     #[test]
     fn only_freeing_after_fatal() {
-        for call in [
-            Call::GetValue,
-            Call::Reset,
-            Call::DoStep,
-            Call::SetReal,
-            Call::GetFmuState,
-        ] {
+        for call in [Call::GetValue, Call::Reset, Call::DoStep, Call::SetReal, Call::GetFmuState] {
             assert!(!call.allowed(Fatal), "{call:?}");
         }
         assert!(Call::FreeInstance.allowed(Fatal));
@@ -132,10 +109,6 @@ mod tests {
     #[test]
     fn error_state_allows_reading_and_reset_only() {
         assert!(Call::GetValue.allowed(Error) && Call::Reset.allowed(Error));
-        assert!(
-            !Call::SetReal.allowed(Error)
-                && !Call::DoStep.allowed(Error)
-                && !Call::Terminate.allowed(Error)
-        );
+        assert!(!Call::SetReal.allowed(Error) && !Call::DoStep.allowed(Error) && !Call::Terminate.allowed(Error));
     }
 }

@@ -8,11 +8,7 @@ pub fn resource_folder(uri: &str) -> Result<PathBuf, String> {
         .strip_prefix("file://localhost/")
         .map(|r| format!("/{r}"))
         .or_else(|| uri.strip_prefix("file:///").map(|r| format!("/{r}")))
-        .or_else(|| {
-            uri.strip_prefix("file:/")
-                .filter(|r| !r.starts_with('/'))
-                .map(|r| format!("/{r}"))
-        })
+        .or_else(|| uri.strip_prefix("file:/").filter(|r| !r.starts_with('/')).map(|r| format!("/{r}")))
         .ok_or_else(|| format!("the resource location `{uri}` is not a file:/ URI"))?;
     Ok(PathBuf::from(percent_decode(&rest)?))
 }
@@ -23,12 +19,8 @@ fn percent_decode(s: &str) -> Result<String, String> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = s
-                .get(i + 1..i + 3)
-                .ok_or_else(|| format!("bad escape in `{s}`"))?;
-            out.push(
-                u8::from_str_radix(hex, 16).map_err(|_| format!("bad escape %{hex} in `{s}`"))?,
-            );
+            let hex = s.get(i + 1..i + 3).ok_or_else(|| format!("bad escape in `{s}`"))?;
+            out.push(u8::from_str_radix(hex, 16).map_err(|_| format!("bad escape %{hex} in `{s}`"))?);
             i += 3;
         } else {
             out.push(bytes[i]);
@@ -44,16 +36,9 @@ mod tests {
 
     #[test]
     fn accepts_the_uri_forms_of_the_standard() {
-        for uri in [
-            "file:///tmp/a%20b/resources",
-            "file:/tmp/a%20b/resources",
-            "file://localhost/tmp/a%20b/resources",
-        ] {
-            assert_eq!(
-                resource_folder(uri).unwrap(),
-                PathBuf::from("/tmp/a b/resources"),
-                "{uri}"
-            );
+        for uri in ["file:///tmp/a%20b/resources", "file:/tmp/a%20b/resources", "file://localhost/tmp/a%20b/resources"]
+        {
+            assert_eq!(resource_folder(uri).unwrap(), PathBuf::from("/tmp/a b/resources"), "{uri}");
         }
     }
 

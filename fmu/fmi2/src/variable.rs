@@ -68,12 +68,7 @@ pub struct Variable {
 
 impl Variable {
     /// A parameter with its start value.
-    pub fn parameter(
-        name: impl Into<String>,
-        start: f64,
-        unit: &'static str,
-        description: impl Into<String>,
-    ) -> Self {
+    pub fn parameter(name: impl Into<String>, start: f64, unit: &'static str, description: impl Into<String>) -> Self {
         Variable {
             name: name.into(),
             causality: Causality::Parameter,
@@ -86,12 +81,7 @@ impl Variable {
     }
 
     /// A continuous input with its start value.
-    pub fn input(
-        name: impl Into<String>,
-        start: f64,
-        unit: &'static str,
-        description: impl Into<String>,
-    ) -> Self {
+    pub fn input(name: impl Into<String>, start: f64, unit: &'static str, description: impl Into<String>) -> Self {
         Variable {
             name: name.into(),
             causality: Causality::Input,

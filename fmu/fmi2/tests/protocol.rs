@@ -22,11 +22,7 @@ impl Model for Toy {
     const IDENTIFIER: &'static str = "Toy";
     const DESCRIPTION: &'static str = "toy";
     fn from_config(_: &str) -> Result<Self, String> {
-        Ok(Toy {
-            x: 0.0,
-            input: 0.0,
-            trap: 1.0,
-        })
+        Ok(Toy { x: 0.0, input: 0.0, trap: 1.0 })
     }
     fn variables(&self) -> Vec<Variable> {
         vec![
@@ -36,11 +32,7 @@ impl Model for Toy {
         ]
     }
     fn default_experiment(&self) -> DefaultExperiment {
-        DefaultExperiment {
-            start: 0.0,
-            stop: 1.0,
-            step: 0.1,
-        }
+        DefaultExperiment { start: 0.0, stop: 1.0, step: 0.1 }
     }
     fn get_real(&mut self, vr: usize) -> f64 {
         [self.trap, self.input, self.x][vr]
@@ -76,9 +68,7 @@ unsafe extern "C" fn logger(
     message: *const c_char,
 ) {
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    LOG.lock()
-        .unwrap()
-        .push((status as i32, text(category), text(message)));
+    LOG.lock().unwrap().push((status as i32, text(category), text(message)));
 }
 
 fn toy() -> Fmi2Component {
@@ -86,13 +76,7 @@ fn toy() -> Fmi2Component {
         // SAFETY: see `logger`.
         logger: Some(unsafe {
             std::mem::transmute::<
-                unsafe extern "C" fn(
-                    *mut c_void,
-                    *const c_char,
-                    Fmi2Status,
-                    *const c_char,
-                    *const c_char,
-                ),
+                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
                 vbi_fmi2::ffi::Fmi2CallbackLogger,
             >(logger)
         }),
@@ -101,12 +85,7 @@ fn toy() -> Fmi2Component {
         step_finished: None,
         component_environment: std::ptr::null_mut(),
     };
-    let instance = Instance::new(
-        "toy".into(),
-        Logger::new(&callbacks),
-        false,
-        Toy::from_config("").unwrap(),
-    );
+    let instance = Instance::new("toy".into(), Logger::new(&callbacks), false, Toy::from_config("").unwrap());
     Box::into_raw(Box::new(instance)) as Fmi2Component
 }
 
@@ -119,23 +98,14 @@ fn initialized() -> Fmi2Component {
 }
 
 fn messages() -> String {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .map(|(_, _, m)| m.clone())
-        .collect::<Vec<_>>()
-        .join("\n")
+    LOG.lock().unwrap().iter().map(|(_, _, m)| m.clone()).collect::<Vec<_>>().join("\n")
 }
 
 #[test]
 fn a_panic_becomes_fatal_and_only_freeing_remains() {
     let c = initialized();
     let refused = unsafe { entry::set_real::<Toy>(c, [0u32].as_ptr(), 1, [-1.0].as_ptr()) };
-    assert_eq!(
-        refused,
-        Fmi2Status::Error,
-        "a fixed parameter after initialization"
-    );
+    assert_eq!(refused, Fmi2Status::Error, "a fixed parameter after initialization");
     let c2 = toy();
     unsafe { entry::set_real::<Toy>(c2, [0u32].as_ptr(), 1, [-1.0].as_ptr()) };
     entry::enter_initialization_mode::<Toy>(c2);
@@ -143,10 +113,7 @@ fn a_panic_becomes_fatal_and_only_freeing_remains() {
     assert_eq!(entry::do_step::<Toy>(c2, 0.0, 0.1), Fmi2Status::Fatal);
     assert!(messages().contains("trap sprung"));
     let mut v = [0.0];
-    assert_eq!(
-        unsafe { entry::get_real::<Toy>(c2, [2u32].as_ptr(), 1, v.as_mut_ptr()) },
-        Fmi2Status::Error
-    );
+    assert_eq!(unsafe { entry::get_real::<Toy>(c2, [2u32].as_ptr(), 1, v.as_mut_ptr()) }, Fmi2Status::Error);
     assert_eq!(entry::reset::<Toy>(c2), Fmi2Status::Error);
     unsafe {
         entry::free_instance::<Toy>(c2);
@@ -166,88 +133,53 @@ fn the_state_machine_refuses_calls_out_of_order() {
     assert_eq!(entry::setup_experiment::<Toy>(c, 0.0), Fmi2Status::Error);
     assert_eq!(entry::exit_initialization_mode::<Toy>(c), Fmi2Status::Ok);
     assert_eq!(entry::do_step::<Toy>(c, 0.0, 0.1), Fmi2Status::Ok);
-    assert_eq!(
-        entry::do_step::<Toy>(c, 0.5, 0.1),
-        Fmi2Status::Error,
-        "wrong communication point"
-    );
+    assert_eq!(entry::do_step::<Toy>(c, 0.5, 0.1), Fmi2Status::Error, "wrong communication point");
     assert_eq!(entry::reset::<Toy>(c), Fmi2Status::Ok);
-    assert_eq!(
-        entry::do_step::<Toy>(c, 0.0, 0.1),
-        Fmi2Status::Error,
-        "reset goes back to Instantiated"
-    );
+    assert_eq!(entry::do_step::<Toy>(c, 0.0, 0.1), Fmi2Status::Error, "reset goes back to Instantiated");
     unsafe { entry::free_instance::<Toy>(c) };
 }
 
 #[test]
 fn values_are_checked() {
     let c = initialized();
-    let set =
-        |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
+    let set = |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
     assert_eq!(set(2, 1.0), Fmi2Status::Error, "an output");
     assert!(messages().contains("`x` (output"));
     let c = initialized();
-    let set =
-        |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
+    let set = |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
     assert_eq!(set(7, 1.0), Fmi2Status::Error, "unknown reference");
     assert!(messages().contains("unknown value reference 7"));
     let c = initialized();
-    let set =
-        |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
+    let set = |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
     assert_eq!(set(1, f64::INFINITY), Fmi2Status::Error);
     assert!(messages().contains("`u` must be a finite number"));
     let c = initialized();
-    assert_eq!(
-        unsafe { entry::get_real::<Toy>(c, std::ptr::null(), 1, std::ptr::null_mut()) },
-        Fmi2Status::Error
-    );
-    assert_eq!(
-        entry::do_step::<Toy>(std::ptr::null_mut(), 0.0, 0.1),
-        Fmi2Status::Error,
-        "a null instance"
-    );
+    assert_eq!(unsafe { entry::get_real::<Toy>(c, std::ptr::null(), 1, std::ptr::null_mut()) }, Fmi2Status::Error);
+    assert_eq!(entry::do_step::<Toy>(std::ptr::null_mut(), 0.0, 0.1), Fmi2Status::Error, "a null instance");
 }
 
 #[test]
 fn fmu_state_round_trips_through_bytes() {
     let c = initialized();
-    let set =
-        |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
+    let set = |vr: u32, v: f64| unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) };
     set(1, 2.0);
     entry::do_step::<Toy>(c, 0.0, 0.5);
     let mut state = std::ptr::null_mut();
     let mut size = 0usize;
     unsafe {
         assert_eq!(entry::get_fmu_state::<Toy>(c, &mut state), Fmi2Status::Ok);
-        assert_eq!(
-            entry::serialized_fmu_state_size::<Toy>(c, state, &mut size),
-            Fmi2Status::Ok
-        );
+        assert_eq!(entry::serialized_fmu_state_size::<Toy>(c, state, &mut size), Fmi2Status::Ok);
         let mut bytes = vec![0 as c_char; size];
-        assert_eq!(
-            entry::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size),
-            Fmi2Status::Ok
-        );
+        assert_eq!(entry::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
         entry::do_step::<Toy>(c, 0.5, 0.5);
         let mut restored = std::ptr::null_mut();
-        assert_eq!(
-            entry::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), size, &mut restored),
-            Fmi2Status::Ok
-        );
+        assert_eq!(entry::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), size, &mut restored), Fmi2Status::Ok);
         assert_eq!(entry::set_fmu_state::<Toy>(c, restored), Fmi2Status::Ok);
         let mut x = [0.0];
         entry::get_real::<Toy>(c, [2u32].as_ptr(), 1, x.as_mut_ptr());
         assert_eq!(x[0], 1.0, "back at t = 0.5");
-        assert_eq!(
-            entry::do_step::<Toy>(c, 0.5, 0.5),
-            Fmi2Status::Ok,
-            "the time came back with the state"
-        );
-        assert_eq!(
-            entry::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), 3, &mut restored),
-            Fmi2Status::Error
-        );
+        assert_eq!(entry::do_step::<Toy>(c, 0.5, 0.5), Fmi2Status::Ok, "the time came back with the state");
+        assert_eq!(entry::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), 3, &mut restored), Fmi2Status::Error);
         entry::free_fmu_state::<Toy>(c, &mut state);
         entry::free_fmu_state::<Toy>(c, &mut restored);
         assert!(state.is_null());
@@ -258,30 +190,15 @@ fn fmu_state_round_trips_through_bytes() {
 #[test]
 fn calls_are_logged_in_their_category_when_switched_on() {
     let c = initialized();
-    let before = LOG
-        .lock()
-        .unwrap()
-        .iter()
-        .filter(|(_, cat, _)| cat == "logFmiCalls")
-        .count();
+    let before = LOG.lock().unwrap().iter().filter(|(_, cat, _)| cat == "logFmiCalls").count();
     entry::do_step::<Toy>(c, 0.0, 0.1);
     let cats = [c"logFmiCalls".as_ptr()];
-    assert_eq!(
-        unsafe { entry::set_debug_logging::<Toy>(c, 1, 1, cats.as_ptr()) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { entry::set_debug_logging::<Toy>(c, 1, 1, cats.as_ptr()) }, Fmi2Status::Ok);
     entry::do_step::<Toy>(c, 0.1, 0.1);
-    let after = LOG
-        .lock()
-        .unwrap()
-        .iter()
-        .filter(|(_, cat, m)| cat == "logFmiCalls" && m.contains("fmi2DoStep"))
-        .count();
+    let after =
+        LOG.lock().unwrap().iter().filter(|(_, cat, m)| cat == "logFmiCalls" && m.contains("fmi2DoStep")).count();
     assert!(after > before, "{before} -> {after}");
     let bad = [c"logNothing".as_ptr()];
-    assert_eq!(
-        unsafe { entry::set_debug_logging::<Toy>(c, 1, 1, bad.as_ptr()) },
-        Fmi2Status::Error
-    );
+    assert_eq!(unsafe { entry::set_debug_logging::<Toy>(c, 1, 1, bad.as_ptr()) }, Fmi2Status::Error);
     unsafe { entry::free_instance::<Toy>(c) };
 }

@@ -61,24 +61,12 @@ pub struct VehicleFmu {
     rail_rates: Vec<[f64; 4]>,
 }
 
-const PER_CONTACT: [fn(usize) -> Slot; 7] = [
-    Slot::RailU,
-    Slot::RailV,
-    Slot::RailA,
-    Slot::X,
-    Slot::Force,
-    Slot::BodyU,
-    Slot::BodyA,
-];
+const PER_CONTACT: [fn(usize) -> Slot; 7] =
+    [Slot::RailU, Slot::RailV, Slot::RailA, Slot::X, Slot::Force, Slot::BodyU, Slot::BodyA];
 
 impl VehicleFmu {
     fn rail_of(&self, unit: usize) -> Vec<(f64, f64)> {
-        self.units[unit]
-            .spec
-            .contacts
-            .iter()
-            .map(|&c| (self.rail[c][0], self.rail[c][1]))
-            .collect()
+        self.units[unit].spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])).collect()
     }
 
     fn state(&self, unit: usize) -> (&[f64], &[f64]) {
@@ -89,9 +77,7 @@ impl VehicleFmu {
 
     fn accelerations(&self, unit: usize) -> Vec<f64> {
         let (x, xd) = self.state(unit);
-        self.units[unit]
-            .built
-            .accelerations(x, xd, &self.rail_of(unit))
+        self.units[unit].built.accelerations(x, xd, &self.rail_of(unit))
     }
 
     fn body(&self, contact: usize, acceleration: bool) -> f64 {
@@ -129,14 +115,7 @@ impl Model for VehicleFmu {
                 }
                 let built = spec.build(g);
                 let z = vec![0.0; 2 * built.dofs()];
-                Unit {
-                    spec,
-                    built,
-                    z,
-                    step: None,
-                    inputs: vec![],
-                    scratch: vec![],
-                }
+                Unit { spec, built, z, step: None, inputs: vec![], scratch: vec![] }
             })
             .collect();
         let n = offsets.len();
@@ -160,23 +139,11 @@ impl Model for VehicleFmu {
     fn variables(&self) -> Vec<Variable> {
         let mut v = vec![
             Variable::parameter("speed", self.speed, "m/s", "train speed (constant)"),
-            Variable::parameter(
-                "gravity",
-                self.gravity,
-                "m/s2",
-                "gravitational acceleration",
-            ),
+            Variable::parameter("gravity", self.gravity, "m/s2", "gravitational acceleration"),
         ];
         for u in &self.units {
-            for ((name, unit), value) in
-                u.spec.parameter_names().into_iter().zip(&u.spec.parameters)
-            {
-                v.push(Variable::parameter(
-                    name,
-                    *value,
-                    unit,
-                    "vehicle parameter (thesis Table C.3)",
-                ));
+            for ((name, unit), value) in u.spec.parameter_names().into_iter().zip(&u.spec.parameters) {
+                v.push(Variable::parameter(name, *value, unit, "vehicle parameter (thesis Table C.3)"));
             }
         }
         let first_contact = v.len();
@@ -218,18 +185,13 @@ impl Model for VehicleFmu {
             v.push(Variable::output(
                 format!("contact[{i}].x"),
                 "m",
-                format!(
-                    "position of contact {i}: speed * t - offset ({} m)",
-                    self.offsets[c]
-                ),
+                format!("position of contact {i}: speed * t - offset ({} m)", self.offsets[c]),
                 vec![],
             ));
             v.push(Variable::output(
                 format!("contact[{i}].force"),
                 "N",
-                format!(
-                    "wheel load of contact {i} on the rail, downward positive (static load at rest)"
-                ),
+                format!("wheel load of contact {i} on the rail, downward positive (static load at rest)"),
                 vec![index(c, 0), index(c, 1), index(c, 2)],
             ));
             v.push(Variable::output(
@@ -270,11 +232,7 @@ impl Model for VehicleFmu {
     }
 
     fn default_experiment(&self) -> DefaultExperiment {
-        DefaultExperiment {
-            start: self.experiment.0,
-            stop: self.experiment.1,
-            step: self.experiment.2,
-        }
+        DefaultExperiment { start: self.experiment.0, stop: self.experiment.1, step: self.experiment.2 }
     }
 
     fn get_real(&mut self, vr: usize) -> f64 {
@@ -289,13 +247,7 @@ impl Model for VehicleFmu {
             Slot::Force(c) => {
                 let (unit, local) = self.owner[c];
                 let (x, xd) = self.state(unit);
-                self.units[unit].built.contact_force(
-                    local,
-                    x,
-                    xd,
-                    &self.rail_of(unit),
-                    self.rail[c][2],
-                )
+                self.units[unit].built.contact_force(local, x, xd, &self.rail_of(unit), self.rail[c][2])
             }
             Slot::BodyU(c) => self.body(c, false),
             Slot::BodyA(c) => self.body(c, true),
@@ -330,16 +282,10 @@ impl Model for VehicleFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         if self.speed < 0.0 {
-            return Err(format!(
-                "parameter `speed` must be >= 0, got {}",
-                self.speed
-            ));
+            return Err(format!("parameter `speed` must be >= 0, got {}", self.speed));
         }
         if self.gravity < 0.0 {
-            return Err(format!(
-                "parameter `gravity` must be >= 0, got {}",
-                self.gravity
-            ));
+            return Err(format!("parameter `gravity` must be >= 0, got {}", self.gravity));
         }
         for u in &mut self.units {
             u.spec.validate()?;
@@ -368,14 +314,8 @@ impl Model for VehicleFmu {
                 let [u0, v0, _] = rail[c];
                 let [u1, u2, v1, v2] = rates[c];
                 let w = &mut unit.inputs;
-                (
-                    w[j],
-                    w[nc + j],
-                    w[2 * nc + j],
-                    w[3 * nc + j],
-                    w[4 * nc + j],
-                    w[5 * nc + j],
-                ) = (u0, v0, u1, v1, u2, v2);
+                (w[j], w[nc + j], w[2 * nc + j], w[3 * nc + j], w[4 * nc + j], w[5 * nc + j]) =
+                    (u0, v0, u1, v1, u2, v2);
             }
             let (_, step) = unit.step.as_ref().expect("just built");
             step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);

@@ -42,20 +42,10 @@ impl UnitStep {
             }
         }
         let e = (a * h).exp();
-        let phi = (0..states)
-            .flat_map(|i| (0..states).map(move |j| (i, j)))
-            .map(|(i, j)| e[(i, j)])
-            .collect();
-        let psi = (0..states)
-            .flat_map(|i| (0..3 * inputs).map(move |j| (i, j)))
-            .map(|(i, j)| e[(i, states + j)])
-            .collect();
-        UnitStep {
-            states,
-            inputs,
-            phi,
-            psi,
-        }
+        let phi = (0..states).flat_map(|i| (0..states).map(move |j| (i, j))).map(|(i, j)| e[(i, j)]).collect();
+        let psi =
+            (0..states).flat_map(|i| (0..3 * inputs).map(move |j| (i, j))).map(|(i, j)| e[(i, states + j)]).collect();
+        UnitStep { states, inputs, phi, psi }
     }
 
     /// z ← Φ z + Ψ [w, w', w''], with `scratch` as long as z.

@@ -44,14 +44,7 @@ const BOGIE_PARAMETERS: [(&str, &str); 6] = [
 ];
 
 fn bogie_values(b: &Bogie) -> [f64; 6] {
-    [
-        b.frame_mass,
-        b.wheelset_mass,
-        b.primary.stiffness,
-        b.primary.damping,
-        b.secondary.stiffness,
-        b.secondary.damping,
-    ]
+    [b.frame_mass, b.wheelset_mass, b.primary.stiffness, b.primary.damping, b.secondary.stiffness, b.secondary.damping]
 }
 
 impl UnitSpec {
@@ -65,11 +58,7 @@ impl UnitSpec {
                 .map(|(n, u)| (format!("vehicle[{}].{n}", c(0)), u))
                 .collect(),
             Kind::TwoDofBogie => std::iter::once((format!("bogie[{}].body_mass", c(0)), "kg"))
-                .chain(
-                    BOGIE_PARAMETERS
-                        .iter()
-                        .map(|(n, u)| (format!("bogie[{}].{n}", c(0)), *u)),
-                )
+                .chain(BOGIE_PARAMETERS.iter().map(|(n, u)| (format!("bogie[{}].{n}", c(0)), *u)))
                 .collect(),
             Kind::Coach => {
                 let j = self.coach.expect("a coach has an index") + 1;
@@ -79,11 +68,7 @@ impl UnitSpec {
                     (format!("coach[{j}].half_bogie_distance"), "m"),
                 ];
                 for b in 0..2 {
-                    names.extend(
-                        BOGIE_PARAMETERS
-                            .iter()
-                            .map(|(n, u)| (format!("bogie[{}].{n}", c(b)), *u)),
-                    );
+                    names.extend(BOGIE_PARAMETERS.iter().map(|(n, u)| (format!("bogie[{}].{n}", c(b)), *u)));
                 }
                 names
             }
@@ -94,12 +79,11 @@ impl UnitSpec {
     /// Checks the values; the error names the parameter.
     pub fn validate(&self) -> Result<(), String> {
         for ((name, unit), value) in self.parameter_names().iter().zip(&self.parameters) {
-            let must_be_positive = (*unit == "kg"
-                && !name.ends_with("unsprung_mass")
-                && !name.ends_with("wheelset_mass"))
-                || *unit == "kg.m2"
-                || *unit == "N/m"
-                || *unit == "m";
+            let must_be_positive =
+                (*unit == "kg" && !name.ends_with("unsprung_mass") && !name.ends_with("wheelset_mass"))
+                    || *unit == "kg.m2"
+                    || *unit == "N/m"
+                    || *unit == "m";
             let ok = if self.kind == Kind::Force {
                 value.is_finite()
             } else if must_be_positive {
@@ -137,12 +121,7 @@ impl UnitSpec {
             Kind::TwoDofBogie => LinearUnit {
                 masses: vec![p[0], p[1]],
                 links: vec![
-                    Link {
-                        upper: vec![(0, 1.0)],
-                        lower: Lower::Point(vec![(1, 1.0)]),
-                        stiffness: p[5],
-                        damping: p[6],
-                    },
+                    Link { upper: vec![(0, 1.0)], lower: Lower::Point(vec![(1, 1.0)]), stiffness: p[5], damping: p[6] },
                     rail_link(1, 0, p[3], p[4]),
                 ],
                 contacts: vec![ContactSupport {
@@ -173,20 +152,12 @@ impl UnitSpec {
                         body: Some(body_point),
                     });
                 }
-                LinearUnit {
-                    masses: vec![mass, inertia, bogie(0)[0], bogie(1)[0]],
-                    links,
-                    contacts,
-                }
+                LinearUnit { masses: vec![mass, inertia, bogie(0)[0], bogie(1)[0]], links, contacts }
             }
             Kind::Force => LinearUnit {
                 masses: vec![],
                 links: vec![],
-                contacts: vec![ContactSupport {
-                    static_load: p[0],
-                    unsprung_mass: 0.0,
-                    body: None,
-                }],
+                contacts: vec![ContactSupport { static_load: p[0], unsprung_mass: 0.0, body: None }],
             },
         }
     }

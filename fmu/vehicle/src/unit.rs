@@ -141,14 +141,7 @@ impl LinearUnit {
 
     /// Wheel load on the rail at contact j, downward positive: static load + unsprung mass × rail
     /// acceleration − the tension of the links on that rail.
-    pub fn contact_force(
-        &self,
-        j: usize,
-        x: &[f64],
-        xd: &[f64],
-        rail: &[(f64, f64)],
-        rail_acceleration: f64,
-    ) -> f64 {
+    pub fn contact_force(&self, j: usize, x: &[f64], xd: &[f64], rail: &[(f64, f64)], rail_acceleration: f64) -> f64 {
         let support = &self.contacts[j];
         let mut load = support.static_load + support.unsprung_mass * rail_acceleration;
         for link in self.links.iter().filter(|l| l.lower == Lower::Rail(j)) {

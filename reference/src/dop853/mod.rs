@@ -30,10 +30,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances {
-            rtol: 1e-10,
-            atol: 1e-14,
-        }
+        Tolerances { rtol: 1e-10, atol: 1e-14 }
     }
 }
 
@@ -140,16 +137,9 @@ impl Dop853 {
     /// group of all q_n (weight 1) and q̇_n (weight ω_n) measures the error in the energy norm of the
     /// deflection they sum to, instead of each mode's own, much smaller, amplitude. Components in no
     /// group are scaled by themselves.
-    pub fn with_error_groups(
-        mut self,
-        groups: Vec<std::ops::Range<usize>>,
-        weights: Vec<f64>,
-    ) -> Self {
+    pub fn with_error_groups(mut self, groups: Vec<std::ops::Range<usize>>, weights: Vec<f64>) -> Self {
         assert_eq!(weights.len(), self.n, "one weight per component");
-        assert!(
-            weights.iter().all(|w| *w > 0.0 && w.is_finite()),
-            "weights must be > 0"
-        );
+        assert!(weights.iter().all(|w| *w > 0.0 && w.is_finite()), "weights must be > 0");
         let mut covered = vec![false; self.n];
         for g in &groups {
             assert!(g.end <= self.n, "group {g:?} outside the state");
@@ -159,8 +149,7 @@ impl Dop853 {
             }
         }
         self.groups = groups;
-        self.groups
-            .extend((0..self.n).filter(|&i| !covered[i]).map(|i| i..i + 1));
+        self.groups.extend((0..self.n).filter(|&i| !covered[i]).map(|i| i..i + 1));
         self.weights = weights;
         self
     }
@@ -205,10 +194,7 @@ impl Dop853 {
         let mut rejected_last = false;
         while t < t1 {
             if self.stats.accepted + self.stats.rejected >= self.max_steps {
-                return Err(IntegrationError::TooManySteps {
-                    t,
-                    max_steps: self.max_steps,
-                });
+                return Err(IntegrationError::TooManySteps { t, max_steps: self.max_steps });
             }
             let min_step = 10.0 * (next_up(t) - t);
             if h < min_step {
@@ -225,11 +211,8 @@ impl Dop853 {
             }
             if error <= 1.0 {
                 self.stats.accepted += 1;
-                let mut factor = if error == 0.0 {
-                    MAX_FACTOR
-                } else {
-                    MAX_FACTOR.min(SAFETY * error.powf(ERROR_EXPONENT))
-                };
+                let mut factor =
+                    if error == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * error.powf(ERROR_EXPONENT)) };
                 if rejected_last {
                     factor = factor.min(1.0);
                 }
@@ -279,9 +262,7 @@ impl Dop853 {
         self.stats.evaluations += STAGES;
         let tol = self.tolerances;
         for g in &self.groups {
-            let magnitude = g.clone().fold(0.0f64, |m, i| {
-                m.max(y[i].abs().max(self.y_new[i].abs()) / self.weights[i])
-            });
+            let magnitude = g.clone().fold(0.0f64, |m, i| m.max(y[i].abs().max(self.y_new[i].abs()) / self.weights[i]));
             for i in g.clone() {
                 self.scale[i] = self.weights[i] * (tol.atol + tol.rtol * magnitude);
             }
@@ -355,16 +336,10 @@ impl Dop853 {
         let n = self.n;
         let tol = self.tolerances;
         let scale = |v: f64| tol.atol + tol.rtol * v.abs();
-        let rms = |f: &dyn Fn(usize) -> f64| {
-            ((0..n).map(|i| f(i).powi(2)).sum::<f64>() / n as f64).sqrt()
-        };
+        let rms = |f: &dyn Fn(usize) -> f64| ((0..n).map(|i| f(i).powi(2)).sum::<f64>() / n as f64).sqrt();
         let d0 = rms(&|i| y[i] / scale(y[i]));
         let d1 = rms(&|i| self.k[i] / scale(y[i]));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let h0 = h0.min(span);
         for i in 0..n {
             self.y_stage[i] = y[i] + h0 * self.k[i];
@@ -373,11 +348,7 @@ impl Dop853 {
         system.derivative(t + h0, &self.y_stage, &mut rest[..n]);
         self.stats.evaluations += 1;
         let d2 = rms(&|i| (self.k[n + i] - self.k[i]) / scale(y[i])) / h0;
-        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / d1.max(d2)).powf(1.0 / 8.0)
-        };
+        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(1.0 / 8.0) };
         (100.0 * h0).min(h1).min(span)
     }
 }
@@ -427,24 +398,10 @@ mod tests {
     }
 
     fn solve(tol: f64, samples: &[f64]) -> (Vec<f64>, Statistics) {
-        let mut dop = Dop853::new(
-            Tolerances {
-                rtol: tol,
-                atol: tol,
-            },
-            2,
-        );
+        let mut dop = Dop853::new(Tolerances { rtol: tol, atol: tol }, 2);
         let mut y = [1.0, 0.0];
         let mut out = vec![0.0; samples.len()];
-        dop.integrate(
-            &mut Oscillator(2.0),
-            0.0,
-            &mut y,
-            10.0,
-            samples,
-            |i, _, v| out[i] = v[0],
-        )
-        .unwrap();
+        dop.integrate(&mut Oscillator(2.0), 0.0, &mut y, 10.0, samples, |i, _, v| out[i] = v[0]).unwrap();
         (out, dop.statistics())
     }
 
@@ -453,11 +410,7 @@ mod tests {
         let samples: Vec<f64> = (1..=100).map(|k| k as f64 * 0.1).collect();
         for tol in [1e-6, 1e-9, 1e-12] {
             let (out, _) = solve(tol, &samples);
-            let worst = samples
-                .iter()
-                .zip(&out)
-                .map(|(t, v)| (v - (2.0 * t).cos()).abs())
-                .fold(0.0, f64::max);
+            let worst = samples.iter().zip(&out).map(|(t, v)| (v - (2.0 * t).cos()).abs()).fold(0.0, f64::max);
             // Global error over ~3 periods stays within a small multiple of the local tolerance.
             assert!(worst < 50.0 * tol, "tol {tol}: error {worst}");
         }
@@ -487,27 +440,17 @@ mod tests {
             }
         }
         let error = |h: f64| {
-            let mut dop = Dop853::new(
-                Tolerances {
-                    rtol: 1.0,
-                    atol: 1.0,
-                },
-                1,
-            );
+            let mut dop = Dop853::new(Tolerances { rtol: 1.0, atol: 1.0 }, 1);
             dop.h_next = Some(h);
             // A loose tolerance keeps the given step: the one step covers [0, h].
             let mut y = [0.0];
             let mut v = 0.0;
-            dop.integrate(&mut Exp, 0.0, &mut y, h, &[0.37 * h], |_, _, s| v = s[0])
-                .unwrap();
+            dop.integrate(&mut Exp, 0.0, &mut y, h, &[0.37 * h], |_, _, s| v = s[0]).unwrap();
             (v - (3.0 * 0.37 * h).sin() / 3.0).abs()
         };
         let (e1, e2) = (error(1.0), error(0.5));
         let order = (e1 / e2).log2();
-        assert!(
-            order > 7.5,
-            "local interpolation order {order} ({e1:e}, {e2:e})"
-        );
+        assert!(order > 7.5, "local interpolation order {order} ({e1:e}, {e2:e})");
     }
 
     #[test]

@@ -1,0 +1,228 @@
+//! modelDescription.xml of an FMI 2.0 FMU, as far as a Co-Simulation master needs it. Unknown
+//! elements and attributes are ignored; a missing required one is an error that names it.
+
+use anyhow::{Context, Result, bail};
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize)]
+struct RawDescription {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: Option<String>,
+    #[serde(rename = "@modelName")]
+    model_name: Option<String>,
+    #[serde(rename = "@guid")]
+    guid: Option<String>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<RawCoSimulation>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: Option<RawVariables>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawCoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: Option<String>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", default)]
+    variable_step: Option<String>,
+    #[serde(rename = "@canInterpolateInputs", default)]
+    interpolate_inputs: Option<String>,
+    #[serde(rename = "@maxOutputDerivativeOrder", default)]
+    max_output_derivative_order: Option<String>,
+    #[serde(rename = "@canGetAndSetFMUstate", default)]
+    get_set_state: Option<String>,
+    #[serde(rename = "@canSerializeFMUstate", default)]
+    serialize_state: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    variables: Vec<RawVariable>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawVariable {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<String>,
+    #[serde(rename = "@causality", default)]
+    causality: Option<String>,
+    #[serde(rename = "@variability", default)]
+    variability: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RawReal>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawReal {
+    #[serde(rename = "@start", default)]
+    start: Option<String>,
+}
+
+/// One scalar variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScalarVariable {
+    /// Name.
+    pub name: String,
+    /// Value reference.
+    pub value_reference: u32,
+    /// causality (default "local").
+    pub causality: String,
+    /// variability (default "continuous").
+    pub variability: String,
+    /// Whether it is of type Real.
+    pub is_real: bool,
+    /// Start value, for Reals that have one.
+    pub start: Option<f64>,
+}
+
+/// The Co-Simulation capabilities a master uses.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Capabilities {
+    /// canHandleVariableCommunicationStepSize.
+    pub variable_step: bool,
+    /// canInterpolateInputs.
+    pub interpolate_inputs: bool,
+    /// maxOutputDerivativeOrder.
+    pub max_output_derivative_order: u32,
+    /// canGetAndSetFMUstate.
+    pub get_set_state: bool,
+    /// canSerializeFMUstate.
+    pub serialize_state: bool,
+}
+
+/// The parts of a modelDescription.xml a master needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelDescription {
+    /// modelName.
+    pub model_name: String,
+    /// guid.
+    pub guid: String,
+    /// CoSimulation/@modelIdentifier.
+    pub model_identifier: String,
+    /// Capability flags.
+    pub capabilities: Capabilities,
+    /// ModelVariables.
+    pub variables: Vec<ScalarVariable>,
+}
+
+fn flag(value: &Option<String>, name: &str) -> Result<bool> {
+    match value.as_deref() {
+        None | Some("false") | Some("0") => Ok(false),
+        Some("true") | Some("1") => Ok(true),
+        Some(other) => bail!("attribute {name}: `{other}` is not a boolean"),
+    }
+}
+
+impl ModelDescription {
+    /// Parses the XML text; `origin` names it in errors.
+    pub fn parse(xml: &str, origin: &str) -> Result<Self> {
+        let raw: RawDescription = serde_xml_rs::from_str(xml)
+            .map_err(|e| anyhow::anyhow!("{origin}: not a valid modelDescription.xml: {e}"))?;
+        let required = |v: Option<String>, what: &str| v.with_context(|| format!("{origin}: missing required {what}"));
+        let version = required(raw.fmi_version, "attribute fmiModelDescription/@fmiVersion")?;
+        if version != "2.0" {
+            bail!("{origin}: fmiVersion is `{version}`; this master imports FMI 2.0 only");
+        }
+        let cs = raw
+            .co_simulation
+            .with_context(|| format!("{origin}: no <CoSimulation> element: not a Co-Simulation FMU"))?;
+        let max_order = match cs.max_output_derivative_order.as_deref() {
+            None => 0,
+            Some(v) => {
+                v.parse().with_context(|| format!("{origin}: maxOutputDerivativeOrder `{v}` is not a number"))?
+            }
+        };
+        let capabilities = Capabilities {
+            variable_step: flag(&cs.variable_step, "canHandleVariableCommunicationStepSize")?,
+            interpolate_inputs: flag(&cs.interpolate_inputs, "canInterpolateInputs")?,
+            max_output_derivative_order: max_order,
+            get_set_state: flag(&cs.get_set_state, "canGetAndSetFMUstate")?,
+            serialize_state: flag(&cs.serialize_state, "canSerializeFMUstate")?,
+        };
+        let mut variables = Vec::new();
+        for (k, v) in raw.model_variables.map(|m| m.variables).unwrap_or_default().into_iter().enumerate() {
+            let at = format!("ScalarVariable {}", k + 1);
+            let name = required(v.name, &format!("attribute @name of {at}"))?;
+            let vr = required(v.value_reference, &format!("attribute @valueReference of `{name}`"))?;
+            let value_reference =
+                vr.parse().with_context(|| format!("{origin}: valueReference `{vr}` of `{name}` is not a number"))?;
+            let start = match v.real.as_ref().and_then(|r| r.start.as_deref()) {
+                None => None,
+                Some(s) => {
+                    Some(s.parse().with_context(|| format!("{origin}: start `{s}` of `{name}` is not a number"))?)
+                }
+            };
+            variables.push(ScalarVariable {
+                name,
+                value_reference,
+                causality: v.causality.unwrap_or_else(|| "local".into()),
+                variability: v.variability.unwrap_or_else(|| "continuous".into()),
+                is_real: v.real.is_some(),
+                start,
+            });
+        }
+        Ok(ModelDescription {
+            model_name: required(raw.model_name, "attribute @modelName")?,
+            guid: required(raw.guid, "attribute @guid")?,
+            model_identifier: required(cs.model_identifier, "attribute CoSimulation/@modelIdentifier")?,
+            capabilities,
+            variables,
+        })
+    }
+
+    /// The variable called `name`.
+    pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .with_context(|| format!("{}: no variable `{name}`", self.model_name))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}" vendorThing="x">
+  <CoSimulation modelIdentifier="M" canInterpolateInputs="true" maxOutputDerivativeOrder="1"/>
+  <VendorAnnotations><Tool name="t"/></VendorAnnotations>
+  <ModelVariables>
+    <ScalarVariable name="a" valueReference="0" causality="input"><Real start="1.5" unit="m"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="1"><Integer start="2"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn reads_what_a_master_needs_and_ignores_the_rest() {
+        let d = ModelDescription::parse(XML, "test").unwrap();
+        assert_eq!((d.model_identifier.as_str(), d.guid.as_str()), ("M", "{1}"));
+        assert!(d.capabilities.interpolate_inputs && !d.capabilities.get_set_state);
+        assert_eq!(d.capabilities.max_output_derivative_order, 1);
+        assert_eq!(d.variable("a").unwrap().start, Some(1.5));
+        assert!(!d.variable("n").unwrap().is_real && d.variable("n").unwrap().causality == "local");
+    }
+
+    #[test]
+    fn missing_or_wrong_parts_are_named() {
+        let e = |xml: &str| ModelDescription::parse(xml, "test").unwrap_err().to_string();
+        assert!(e(&XML.replace(r#" guid="{1}""#, "")).contains("@guid"));
+        assert!(e(&XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"")).contains("FMI 2.0 only"));
+        assert!(
+            e(&XML.replace(
+                r#"<CoSimulation modelIdentifier="M" canInterpolateInputs="true" maxOutputDerivativeOrder="1"/>"#,
+                ""
+            ))
+            .contains("Co-Simulation")
+        );
+        assert!(e(&XML.replace(r#"valueReference="0" "#, "")).contains("@valueReference of `a`"));
+        assert!(e("<fmiModelDescription").contains("not a valid"));
+        assert!(
+            e(&XML.replace("canInterpolateInputs=\"true\"", "canInterpolateInputs=\"yes\""))
+                .contains("canInterpolateInputs")
+        );
+    }
+}

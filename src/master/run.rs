@@ -1,0 +1,186 @@
+//! Running a scenario through the FMUs: package and open them, join them, pick the coupling scheme
+//! named in `[run]`, step to the end with the observers, and report.
+
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use vbi_scenario::{Acceleration, Coupling, FirstFmu, Scenario};
+
+use crate::import::{Fmu, Instance};
+use crate::master::acceleration::{Aitken, Constant, IqnIls};
+use crate::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+use crate::master::extrapolation::History;
+use crate::master::observer::{Column, Observer};
+use crate::master::system::{CoSimulation, Connection, InterfaceWork, Port, PowerBond};
+use crate::package::{fmu_libraries, package};
+
+/// The two FMUs of a scenario, packaged into a temporary folder and opened.
+pub struct ScenarioFmus {
+    /// Vehicle.fmu.
+    pub vehicle: Fmu,
+    /// Bridge.fmu.
+    pub bridge: Fmu,
+    /// Wheel–rail contacts.
+    pub contacts: usize,
+    _folder: tempfile::TempDir,
+}
+
+impl ScenarioFmus {
+    /// Packages and opens the FMUs for the scenario text.
+    pub fn new(scenario: &Scenario, text: &str) -> Result<Self> {
+        let folder = tempfile::Builder::new().prefix("vbi-run-").tempdir()?;
+        let mut opened = Vec::new();
+        for (identifier, library) in fmu_libraries()? {
+            let path = package(&identifier, &library, text, folder.path())?;
+            opened.push(Fmu::open(&path)?);
+        }
+        let bridge = opened.pop().context("Bridge.fmu")?;
+        let vehicle = opened.pop().context("Vehicle.fmu")?;
+        Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), _folder: folder })
+    }
+
+    /// Fresh instances joined: vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v, a} →
+    /// vehicle. `echo` prints every FMU log message.
+    pub fn system(&self, echo: bool) -> Result<CoSimulation> {
+        let fmus = [&self.vehicle, &self.bridge];
+        let names = ["vehicle", "bridge"];
+        let instances =
+            vec![Instance::new(&self.vehicle, "vehicle", echo)?, Instance::new(&self.bridge, "bridge", echo)?];
+        let port = |k: usize, variable: &str| -> Result<Port> {
+            let v = fmus[k].description.variable(variable).with_context(|| format!("connecting {}", names[k]))?;
+            Ok(Port { instance: k, vr: v.value_reference, name: format!("{}.{variable}", names[k]) })
+        };
+        let mut connections = Vec::new();
+        let mut bonds = Vec::new();
+        for i in 1..=self.contacts {
+            for (from, to, variable) in [(0, 1, "x"), (0, 1, "force"), (1, 0, "u"), (1, 0, "v"), (1, 0, "a")] {
+                let name = format!("contact[{i}].{variable}");
+                if variable == "force" {
+                    bonds.push(PowerBond { force: connections.len(), velocity: connections.len() + 2 });
+                }
+                connections.push(Connection {
+                    from: port(from, &name)?,
+                    to: port(to, &name)?,
+                    history: History::default(),
+                    sent: [0.0; 3],
+                });
+            }
+        }
+        let accepts = fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
+        Ok(CoSimulation::new(instances, names.iter().map(|s| s.to_string()).collect(), accepts, connections, bonds))
+    }
+
+    /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
+    /// acceleration, and per contact the body displacement and acceleration and the wheel load.
+    pub fn default_columns(&self) -> Result<Vec<Column>> {
+        let mut names = vec![(1, "midspan.u".to_string()), (1, "quarter.u".to_string()), (1, "midspan.a".to_string())];
+        for i in 1..=self.contacts {
+            names.push((0, format!("body[{i}].u")));
+            names.push((0, format!("body[{i}].a")));
+            names.push((0, format!("contact[{i}].force")));
+        }
+        self.columns(&names)
+    }
+
+    /// Columns from (instance, variable) pairs.
+    pub fn columns(&self, names: &[(usize, String)]) -> Result<Vec<Column>> {
+        let fmus = [&self.vehicle, &self.bridge];
+        let prefix = ["vehicle", "bridge"];
+        names
+            .iter()
+            .map(|(k, name)| {
+                let v = fmus[*k].description.variable(name)?;
+                Ok(Column { instance: *k, vr: v.value_reference, name: format!("{}.{name}", prefix[*k]) })
+            })
+            .collect()
+    }
+}
+
+/// The coupling scheme `[run]` names.
+pub fn scheme_of(scenario: &Scenario) -> Box<dyn CouplingScheme> {
+    let r = &scenario.run;
+    let degree = r.extrapolation as usize;
+    match r.coupling {
+        Coupling::Jacobi => Box::new(Jacobi { degree }),
+        Coupling::GaussSeidel => {
+            Box::new(GaussSeidel { degree, first: if r.first == FirstFmu::Vehicle { 0 } else { 1 } })
+        }
+        Coupling::Implicit => {
+            let accelerator: Box<dyn crate::master::acceleration::Accelerator> = match r.acceleration {
+                Acceleration::Constant => Box::new(Constant { relaxation: r.relaxation }),
+                Acceleration::Aitken => Box::new(Aitken::new(r.relaxation)),
+                Acceleration::IqnIls => Box::new(IqnIls::new(r.relaxation, 8)),
+            };
+            Box::new(Implicit::new(degree, accelerator, r.tolerance, r.max_iterations))
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Clone, Debug, Default)]
+pub struct RunReport {
+    /// Scheme name.
+    pub scheme: String,
+    /// Macro steps.
+    pub steps: usize,
+    /// Iterations, summed.
+    pub iterations: usize,
+    /// Largest iterations in one step.
+    pub max_iterations: usize,
+    /// Largest final residual.
+    pub max_residual: f64,
+    /// Interface work per contact.
+    pub work: Vec<InterfaceWork>,
+    /// Wall time.
+    pub elapsed: Duration,
+}
+
+impl RunReport {
+    /// Mean iterations per step.
+    pub fn mean_iterations(&self) -> f64 {
+        self.iterations as f64 / self.steps.max(1) as f64
+    }
+
+    /// |Σ vehicle-side − bridge-side work| over all contacts, and the largest |work| for scale.
+    pub fn energy_residual(&self) -> (f64, f64) {
+        let residual: f64 = self.work.iter().map(|w| w.vehicle_side - w.bridge_side).sum();
+        let scale = self.work.iter().map(|w| w.bridge_side.abs().max(w.vehicle_side.abs())).fold(0.0, f64::max);
+        (residual.abs(), scale)
+    }
+}
+
+/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h), calling the
+/// observers after initialization and after each step; `progress` is told the fraction done.
+pub fn simulate(
+    sim: &mut CoSimulation,
+    scheme: &mut dyn CouplingScheme,
+    h: f64,
+    end: f64,
+    observers: &mut [&mut dyn Observer],
+    mut progress: impl FnMut(f64),
+) -> Result<RunReport> {
+    let started = Instant::now();
+    sim.initialize(0.0)?;
+    scheme.prepare(sim)?;
+    for o in observers.iter_mut() {
+        o.observe(0, 0.0, sim)?;
+    }
+    let steps = (end / h * (1.0 + 1e-12)).floor() as usize;
+    let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let s = scheme.step(sim, t, h).with_context(|| format!("step {} at t = {t} s", k + 1))?;
+        report.iterations += s.iterations;
+        report.max_iterations = report.max_iterations.max(s.iterations);
+        report.max_residual = report.max_residual.max(s.residual);
+        for o in observers.iter_mut() {
+            o.observe(k + 1, (k + 1) as f64 * h, sim)?;
+        }
+        if k % 256 == 0 {
+            progress(k as f64 / steps as f64);
+        }
+    }
+    report.work = sim.work.clone();
+    report.elapsed = started.elapsed();
+    Ok(report)
+}

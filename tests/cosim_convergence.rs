@@ -1,0 +1,55 @@
+//! The 25 m case (App. E.1.3, 10 modes) through the FMUs converges to the reference with the order of
+//! its input polynomials: 1 and 2 for degree 0 and 1, for Jacobi and both Gauss–Seidel orders. With
+//! degree 2 only Gauss–Seidel with the vehicle first reaches order 3 (midspan); Jacobi and bridge-first
+//! stay at 2, although each FMU alone is of order 3 under degree-2 inputs: an open question (issue 4).
+//! Errors are taken every 8 ms while the mass is on the span, at H = 8 … 0.25 ms.
+
+use vbi::master::convergence::{ErrorRow, Study, observed_order};
+use vbi::master::coupling::{CouplingScheme, GaussSeidel, Jacobi};
+
+const STEPS: [f64; 6] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
+
+fn scenario() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml")).unwrap()
+}
+
+/// Makes a fresh scheme for each run.
+type SchemeMaker = Box<dyn Fn() -> Box<dyn CouplingScheme>>;
+
+fn study_rows(study: &Study, make: &dyn Fn() -> Box<dyn CouplingScheme>) -> Vec<ErrorRow> {
+    STEPS.iter().map(|&h| study.errors(make().as_mut(), h).unwrap()).collect()
+}
+
+#[test]
+fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
+    let mut study = Study::new(&scenario(), 8e-3).unwrap();
+    study.until = 25.0 / 27.78;
+    for degree in 0..=2usize {
+        let schemes: [(&str, SchemeMaker); 3] = [
+            ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
+            ("gauss-seidel vehicle first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
+            ("gauss-seidel bridge first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+        ];
+        for (name, make) in schemes.iter() {
+            let rows = study_rows(&study, make.as_ref());
+            let (pu, pa) =
+                (observed_order(&rows, |r| r.midspan_error), observed_order(&rows, |r| r.acceleration_error));
+            println!(
+                "{name}, degree {degree}: order {pu:.2} (midspan), {pa:.2} (acceleration); errors {:?}",
+                rows.iter().map(|r| (r.midspan_error, r.acceleration_error)).collect::<Vec<_>>()
+            );
+            let expected = (degree + 1) as f64;
+            if degree < 2 {
+                assert!(
+                    (pu - expected).abs() <= 0.15 && (pa - expected).abs() <= 0.15,
+                    "{name}, degree {degree}: {pu:.2} / {pa:.2}"
+                );
+            } else {
+                assert!(pu >= 1.85 && pa >= 1.85, "{name}, degree 2: at least second order, got {pu:.2} / {pa:.2}");
+                if name.contains("vehicle first") {
+                    assert!((pu - 3.0).abs() <= 0.15, "{name}, degree 2: midspan order {pu:.2}");
+                }
+            }
+        }
+    }
+}
