@@ -53,3 +53,33 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
         }
     }
 }
+
+/// Implicit coupling with IQN-ILS: every step converges to 1e-12 in at most 4 iterations on average,
+/// is more accurate than Gauss–Seidel of the same degree at the same step, and closes the interface
+/// energy balance (vehicle-side and bridge-side work agree to 1e-9 of the work).
+#[test]
+fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
+    use vbi::master::acceleration::IqnIls;
+    use vbi::master::coupling::Implicit;
+    let mut study = Study::new(&scenario(), 8e-3).unwrap();
+    study.until = 25.0 / 27.78;
+    for degree in [1usize, 2] {
+        let implicit =
+            study.errors(&mut Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50), 1e-3).unwrap();
+        let explicit = study.errors(&mut GaussSeidel { degree, first: 0 }, 1e-3).unwrap();
+        let r = &implicit.report;
+        println!(
+            "implicit degree {degree}: {:.2} iterations per step, max {}, midspan error {:.3e} (gauss-seidel {:.3e})",
+            r.mean_iterations(),
+            r.max_iterations,
+            implicit.midspan_error,
+            explicit.midspan_error
+        );
+        assert!(r.mean_iterations() <= 4.0 && r.max_residual <= 1e-12, "{r:?}");
+        assert!(implicit.midspan_error < explicit.midspan_error);
+        let (residual, scale) = r.energy_residual();
+        assert!(residual <= 1e-9 * scale, "energy residual {residual:e} of {scale:e}");
+        let (gs_residual, _) = explicit.report.energy_residual();
+        assert!(gs_residual > 100.0 * residual, "explicit {gs_residual:e} vs implicit {residual:e}");
+    }
+}

@@ -23,8 +23,9 @@ pub trait CouplingScheme {
     fn prepare(&mut self, _sim: &mut CoSimulation) -> Result<()> {
         Ok(())
     }
-    /// Advances from t to t + h.
-    fn step(&mut self, sim: &mut CoSimulation, t: f64, h: f64) -> Result<StepReport>;
+    /// Advances from t to t_next (the step is t_next − t; samples are taken at t_next exactly, so that
+    /// the next step starts at the same floating-point time).
+    fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport>;
 }
 
 /// Both FMUs step in parallel from inputs extrapolated (degree 0, 1, 2) from past samples.
@@ -38,7 +39,8 @@ impl CouplingScheme for Jacobi {
         format!("jacobi, extrapolation {}", self.degree)
     }
 
-    fn step(&mut self, sim: &mut CoSimulation, t: f64, h: f64) -> Result<StepReport> {
+    fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
+        let h = t_next - t;
         let n = sim.instances.len();
         for k in 0..n {
             sim.set_inputs(k, t, self.degree)?;
@@ -47,9 +49,9 @@ impl CouplingScheme for Jacobi {
             sim.instances[k].do_step(t, h)?;
         }
         for k in 0..n {
-            sim.read_outputs(k, t + h)?;
+            sim.read_outputs(k, t_next)?;
         }
-        sim.account_energy(t, h);
+        sim.account_energy(t, t_next);
         Ok(StepReport { iterations: 1, residual: 0.0 })
     }
 }
@@ -67,14 +69,15 @@ impl CouplingScheme for GaussSeidel {
         format!("gauss-seidel ({} first), degree {}", if self.first == 0 { "vehicle" } else { "bridge" }, self.degree)
     }
 
-    fn step(&mut self, sim: &mut CoSimulation, t: f64, h: f64) -> Result<StepReport> {
+    fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
+        let h = t_next - t;
         let order = [self.first, 1 - self.first];
         for k in order {
             sim.set_inputs(k, t, self.degree)?;
             sim.instances[k].do_step(t, h)?;
-            sim.read_outputs(k, t + h)?;
+            sim.read_outputs(k, t_next)?;
         }
-        sim.account_energy(t, h);
+        sim.account_energy(t, t_next);
         Ok(StepReport { iterations: 1, residual: 0.0 })
     }
 }
@@ -95,6 +98,7 @@ pub struct Implicit {
     guess: Vec<f64>,
     output: Vec<f64>,
     scale: Vec<f64>,
+    magnitudes: std::collections::HashMap<String, f64>,
 }
 
 impl Implicit {
@@ -109,6 +113,7 @@ impl Implicit {
             guess: vec![],
             output: vec![],
             scale: vec![],
+            magnitudes: Default::default(),
         }
     }
 }
@@ -123,7 +128,8 @@ impl CouplingScheme for Implicit {
         Ok(())
     }
 
-    fn step(&mut self, sim: &mut CoSimulation, t: f64, h: f64) -> Result<StepReport> {
+    fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
+        let h = t_next - t;
         let n = sim.instances.len();
         for k in 0..n {
             sim.instances[k].save_into(&mut self.states[k])?;
@@ -135,8 +141,20 @@ impl CouplingScheme for Implicit {
             let [v, d1, d2] = c.history.taylor(t, self.degree.max(1));
             v + d1 * h + 0.5 * d2 * h * h
         }));
+        // Scales, frozen for the step: per kind of variable (the part after the last '.', e.g. all
+        // contact forces together), the largest magnitude seen so far.
+        for (i, c) in sim.connections.iter().enumerate() {
+            let kind = c.to.name.rsplit('.').next().unwrap_or("").to_string();
+            let magnitude = c.history.latest().abs().max(self.guess[i].abs());
+            let entry = self.magnitudes.entry(kind).or_insert(0.0);
+            *entry = entry.max(magnitude);
+        }
         self.scale.clear();
-        self.scale.extend(sim.connections.iter().map(|c| c.history.latest().abs()));
+        self.scale.extend(sim.connections.iter().map(|c| {
+            let kind = c.to.name.rsplit('.').next().unwrap_or("");
+            let m = self.magnitudes.get(kind).copied().unwrap_or(0.0);
+            if m > 0.0 { m } else { 1.0 }
+        }));
         self.accelerator.start_step();
         let mut residual = f64::INFINITY;
         for iteration in 1..=self.max_iterations {
@@ -147,7 +165,7 @@ impl CouplingScheme for Implicit {
             }
             sim.rollback_histories(t);
             for (c, g) in sim.connections.iter_mut().zip(&self.guess) {
-                c.history.push(t + h, *g);
+                c.history.push(t_next, *g);
             }
             for k in 0..n {
                 sim.set_inputs(k, t, self.degree)?;
@@ -155,20 +173,17 @@ impl CouplingScheme for Implicit {
             }
             sim.rollback_histories(t);
             for k in 0..n {
-                sim.read_outputs(k, t + h)?;
+                sim.read_outputs(k, t_next)?;
             }
             self.output.clear();
             self.output.extend(sim.connections.iter().map(|c| c.history.latest()));
-            // Residual scaled per connection by the larger of its values (and a floor relative to the
-            // largest value of the same connection seen so far).
+            // Residual: the largest change of any connection, relative to its kind's scale.
             residual = 0.0;
             for i in 0..m {
-                let s = self.scale[i].max(self.output[i].abs()).max(1e-300);
-                self.scale[i] = s;
-                residual = f64::max(residual, (self.output[i] - self.guess[i]).abs() / s);
+                residual = f64::max(residual, (self.output[i] - self.guess[i]).abs() / self.scale[i]);
             }
             if residual <= self.tolerance {
-                sim.account_energy(t, h);
+                sim.account_energy(t, t_next);
                 return Ok(StepReport { iterations: iteration, residual });
             }
             if !residual.is_finite() {

@@ -168,13 +168,13 @@ pub fn simulate(
     let steps = (end / h * (1.0 + 1e-12)).floor() as usize;
     let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
     for k in 0..steps {
-        let t = k as f64 * h;
-        let s = scheme.step(sim, t, h).with_context(|| format!("step {} at t = {t} s", k + 1))?;
+        let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
+        let s = scheme.step(sim, t, t_next).with_context(|| format!("step {} at t = {t} s", k + 1))?;
         report.iterations += s.iterations;
         report.max_iterations = report.max_iterations.max(s.iterations);
         report.max_residual = report.max_residual.max(s.residual);
         for o in observers.iter_mut() {
-            o.observe(k + 1, (k + 1) as f64 * h, sim)?;
+            o.observe(k + 1, t_next, sim)?;
         }
         if k % 256 == 0 {
             progress(k as f64 / steps as f64);

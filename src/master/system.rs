@@ -177,14 +177,15 @@ impl CoSimulation {
         }
     }
 
-    /// Adds the interface work of the step [t, t + h] (trapezoidal rule): each side's power from its
+    /// Adds the interface work of the step [t, t_next] (trapezoidal rule): each side's power from its
     /// own output and the input polynomial it was handed.
-    pub fn account_energy(&mut self, t: f64, h: f64) {
+    pub fn account_energy(&mut self, t: f64, t_next: f64) {
+        let h = t_next - t;
         for (bond, work) in self.bonds.iter().zip(&mut self.work) {
             let (f, v) = (&self.connections[bond.force], &self.connections[bond.velocity]);
             let at = |p: [f64; 3], tau: f64| p[0] + p[1] * tau + 0.5 * p[2] * tau * tau;
-            let (f0, f1) = (f.history.value_at(t), f.history.value_at(t + h));
-            let (v0, v1) = (v.history.value_at(t), v.history.value_at(t + h));
+            let (f0, f1) = (f.history.value_at(t), f.history.value_at(t_next));
+            let (v0, v1) = (v.history.value_at(t), v.history.value_at(t_next));
             // Power into the bridge = force (down) × rail velocity (down) = −F v.
             let bridge = -0.5 * h * (at(f.sent, 0.0) * v0 + at(f.sent, h) * v1);
             let vehicle = -0.5 * h * (f0 * at(v.sent, 0.0) + f1 * at(v.sent, h));
