@@ -1,8 +1,13 @@
 //! The 25 m case (App. E.1.3, 10 modes) through the FMUs converges to the reference with the order of
-//! its input polynomials: 1 and 2 for degree 0 and 1, for Jacobi and both Gauss–Seidel orders. With
-//! degree 2 only Gauss–Seidel with the vehicle first reaches order 3 (midspan); Jacobi and bridge-first
-//! stay at 2, although each FMU alone is of order 3 under degree-2 inputs: an open question (issue 4).
-//! Errors are taken every 8 ms while the mass is on the span, at H = 8 … 0.25 ms.
+//! its input polynomials: 1, 2, 3 for degree 0, 1, 2, for Jacobi and both Gauss–Seidel orders.
+//! Errors are taken every 8 ms while the mass is on the span, at H = 8 … 0.25 ms; the order is the
+//! least-squares slope of log error against log H.
+//!
+//! One exception, measured and explained: with degree 2, when the vehicle extrapolates (Jacobi,
+//! Gauss–Seidel vehicle first) its acceleration output contains the extrapolation error of the rail
+//! under the wheel at t + H, and that rail carries the higher beam modes (mode 10 at 478 Hz:
+//! ω₁₀ H = 0.75 … 24 over the range). Its order is pre-asymptotic over this range (slope ≈ 2.5) and
+//! reaches 3 only between the two finest steps.
 
 use vbi::master::convergence::{ErrorRow, Study, observed_order};
 use vbi::master::coupling::{CouplingScheme, GaussSeidel, Jacobi};

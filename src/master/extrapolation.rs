@@ -37,6 +37,16 @@ impl History {
         self.samples[..self.len].iter().rev().find(|(ts, _)| *ts <= t).map_or(0.0, |(_, v)| *v)
     }
 
+    /// Samples held.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether it holds no sample.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
     /// The newest value.
     pub fn latest(&self) -> f64 {
         if self.len == 0 { 0.0 } else { self.samples[self.len - 1].1 }

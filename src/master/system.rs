@@ -126,10 +126,13 @@ impl CoSimulation {
         Ok(())
     }
 
-    /// Sets instance k's inputs at time t from the histories: the value and, up to the degree asked
-    /// and accepted, the derivatives of the polynomial through the newest samples.
+    /// Sets instance k's inputs at time t from the histories: the value and, up to the degree asked,
+    /// accepted and supported by the samples there are, the derivatives of the polynomial through the
+    /// newest samples. (A derivative the master does not have is not sent: at the first step an FMU
+    /// is left to its own assumption instead of being told "0".)
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
-        let degree = degree.min(self.accepts_degree[k]);
+        let available = self.inputs[k].iter().map(|&c| self.connections[c].history.len().saturating_sub(1)).min().unwrap_or(0);
+        let degree = degree.min(self.accepts_degree[k]).min(available);
         self.vrs.clear();
         self.values.clear();
         for &c in &self.inputs[k] {
