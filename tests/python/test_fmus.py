@@ -100,10 +100,11 @@ def test_input_derivatives_make_a_ramp_exact(fmus):
 
 
 def test_bridge_settles_at_the_static_deflection(fmus):
-    """5 % modal damping, a constant 100 kN at midspan: after 6 s the midspan deflection is P L³/48EI
+    """5 % modal damping, a constant 100 kN held at midspan (speed 0: a contact without a position
+    signal otherwise moves on at the train speed): after 6 s the midspan deflection is P L³/48EI
     (to 0.1 %: the 10-mode truncation is 2.5e-4, the remaining transient 1.2e-4)."""
     p, length, ei = 1.0e5, 25.0, 2.87e9 * 2.8869925658333333
-    result = simulate_fmu(fmus["damped"]["Bridge"], stop_time=6.0, step_size=H, output_interval=H, start_values={"contact[1].x": 12.5, "contact[1].force": p})
+    result = simulate_fmu(fmus["damped"]["Bridge"], stop_time=6.0, step_size=H, output_interval=H, start_values={"speed": 0.0, "contact[1].x": 12.5, "contact[1].force": p})
     expected = -p * length**3 / (48 * ei)
     assert abs(result["midspan.u"][-1] / expected - 1) < 1e-3
 
@@ -111,7 +112,7 @@ def test_bridge_settles_at_the_static_deflection(fmus):
 def test_bridge_rings_at_its_first_frequency(fmus):
     """Undamped, a force applied suddenly at midspan: the free vibration about the static position has
     the first natural frequency, 4.77 Hz (App. G.1, eq. G.2; (π/L)² √(EI/m) / 2π = 4.767 Hz)."""
-    result = simulate_fmu(fmus["single"]["Bridge"], stop_time=40.0, step_size=H, output_interval=H, start_values={"contact[1].x": 12.5, "contact[1].force": 1e5})
+    result = simulate_fmu(fmus["single"]["Bridge"], stop_time=40.0, step_size=H, output_interval=H, start_values={"speed": 0.0, "contact[1].x": 12.5, "contact[1].force": 1e5})
     f = peak_frequency(result["midspan.u"], H, (2.0, 10.0))
     exact = (np.pi / 25.0) ** 2 * np.sqrt(2.87e9 * 2.8869925658333333 / 2303.0) / (2 * np.pi)
     assert abs(f - 4.77) < 0.01 and abs(f - exact) < 2e-3, f
@@ -223,7 +224,7 @@ def test_serialized_state_restarts_bit_for_bit(fmus):
 
 def test_two_instances_on_two_threads_equal_sequential_runs(fmus):
     fmu = fmus["single"]["Bridge"]
-    cases = [{"contact[1].x": 8.0, "contact[1].force": 1e5}, {"contact[1].x": 17.0, "contact[1].force": 6e4}]
+    cases = [{"speed": 0.0, "contact[1].x": 8.0, "contact[1].force": 1e5}, {"speed": 0.0, "contact[1].x": 17.0, "contact[1].force": 6e4}]
     sequential = [simulate_fmu(fmu, stop_time=2.0, step_size=H, output_interval=H, start_values=c)["midspan.u"] for c in cases]
     parallel = [None, None]
 
