@@ -39,6 +39,16 @@ impl ScenarioFmus {
         Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), _folder: folder })
     }
 
+    /// Opens given FMU files (for tests and for FMUs made elsewhere) for a scenario's contacts.
+    pub fn from_files(vehicle: &std::path::Path, bridge: &std::path::Path, contacts: usize) -> Result<Self> {
+        Ok(ScenarioFmus {
+            vehicle: Fmu::open(vehicle)?,
+            bridge: Fmu::open(bridge)?,
+            contacts,
+            _folder: tempfile::Builder::new().prefix("vbi-run-").tempdir()?,
+        })
+    }
+
     /// Fresh instances joined: vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v, a} →
     /// vehicle. `echo` prints every FMU log message.
     pub fn system(&self, echo: bool) -> Result<CoSimulation> {

@@ -131,7 +131,8 @@ impl CoSimulation {
     /// newest samples. (A derivative the master does not have is not sent: at the first step an FMU
     /// is left to its own assumption instead of being told "0".)
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
-        let available = self.inputs[k].iter().map(|&c| self.connections[c].history.len().saturating_sub(1)).min().unwrap_or(0);
+        let available =
+            self.inputs[k].iter().map(|&c| self.connections[c].history.len().saturating_sub(1)).min().unwrap_or(0);
         let degree = degree.min(self.accepts_degree[k]).min(available);
         self.vrs.clear();
         self.values.clear();
