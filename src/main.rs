@@ -96,6 +96,8 @@ enum Study {
     Modes,
     /// Dynamic amplification of a moving force against the speed parameter.
     Amplification,
+    /// The co-simulation's convergence to the reference, per scheme, degree and macro step.
+    Cosim,
 }
 
 fn main() -> ExitCode {
@@ -113,6 +115,7 @@ fn main() -> ExitCode {
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
         Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
         Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),
+        Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),
         Command::Verify { study, scenario } => commands::verify::run(
             matches!(study, Study::All | Study::Matlab),
             matches!(study, Study::All | Study::Modes),

@@ -10,6 +10,61 @@ use vbi_verification::matlab_comparison::{compare_run, thesis_runs};
 use vbi_verification::mode_convergence::mode_convergence;
 use vbi_verification::scenario_reference::reference_problem;
 
+/// The co-simulation's convergence to the reference: every scheme, degree and macro step, with the
+/// iterations and the interface energy residual.
+pub fn cosim_report(path: &Path) -> Result<()> {
+    use vbi::master::acceleration::IqnIls;
+    use vbi::master::convergence::{Study, observed_order};
+    use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let scenario = Scenario::parse(&text, &path.display().to_string())?;
+    let mut study = Study::new(&text, 8e-3)?;
+    if let Some(v) = scenario.train.vehicle.first() {
+        study.until = (v.offset + scenario.bridge.length.unwrap_or(0.0)) / scenario.train.speed_ms();
+    }
+    let steps = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
+    println!(
+        "== Co-simulation vs reference: {} (errors every 8 ms while the first mass is on the span) ==",
+        path.display()
+    );
+    println!("{:<38} {:>8} {:>11} {:>11} {:>6} {:>11}", "scheme", "H ms", "|du| m", "|da| m/s2", "iter", "dE J");
+    for degree in 0..=2usize {
+        let makers: Vec<(String, Box<dyn Fn() -> Box<dyn CouplingScheme>>)> = vec![
+            ("jacobi".into(), Box::new(move || Box::new(Jacobi { degree }))),
+            ("gauss-seidel, vehicle first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
+            ("gauss-seidel, bridge first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+            (
+                "implicit, iqn-ils, tolerance 1e-12".into(),
+                Box::new(move || Box::new(Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50))),
+            ),
+        ];
+        for (name, make) in &makers {
+            let mut rows = Vec::new();
+            for &h in &steps {
+                let row = study.errors(make().as_mut(), h)?;
+                let (residual, _) = row.report.energy_residual();
+                println!(
+                    "{:<38} {:>8.2} {:>11.3e} {:>11.3e} {:>6.2} {:>11.3e}",
+                    format!("{name}, degree {degree}"),
+                    h * 1e3,
+                    row.midspan_error,
+                    row.acceleration_error,
+                    row.report.mean_iterations(),
+                    residual
+                );
+                rows.push(row);
+            }
+            println!(
+                "{:<38} observed order {:.2} (midspan), {:.2} (acceleration)\n",
+                "",
+                observed_order(&rows, |r| r.midspan_error),
+                observed_order(&rows, |r| r.acceleration_error)
+            );
+        }
+    }
+    Ok(())
+}
+
 /// The subcommand: the parts asked for.
 pub fn run(matlab: bool, modes: bool, amplification: bool, scenario: &Path) -> Result<()> {
     if matlab {

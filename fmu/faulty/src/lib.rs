@@ -1,8 +1,8 @@
 //! Test fixture: the Bridge FMU whose fmi2DoStep fails from the parameter `fail_at` on, to test how the
 //! master stops on an FMU error. Not a model to use.
 
-use bridge::BridgeFmu;
 use serde::{Deserialize, Serialize};
+use vbi_bridge_model::BridgeFmu;
 use vbi_fmi2::{DefaultExperiment, Model, Variable};
 
 /// The bridge with an injected fault.
