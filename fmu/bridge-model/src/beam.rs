@@ -58,6 +58,12 @@ pub struct StepCache {
     steps: Vec<ModeStep>,
 }
 
+/// Whether two step sizes are the same up to rounding (1e-12 relative), so that cached exact steps
+/// are reused; the difference it ignores is far below the integrator's truncation error.
+pub fn same_step(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
 impl ModalBeam {
     /// An unloaded beam with `modes` modes.
     pub fn new(length: f64, bending_stiffness: f64, mass_per_length: f64, damping_ratio: f64, modes: usize) -> Self {
@@ -120,7 +126,8 @@ impl ModalBeam {
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
         if cuts.len() == 2 {
-            if cache.h != h || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
+            // A master computing h as t_{k+1} − t_k gets step sizes that differ in the last bits: reuse.
+            if !same_step(cache.h, h) || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
                 *cache = StepCache { h, parameters: self.parameters(), steps: self.mode_steps(h) };
             }
             let steps = std::mem::take(&mut cache.steps);

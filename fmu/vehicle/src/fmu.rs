@@ -301,7 +301,8 @@ impl Model for VehicleFmu {
             if unit.built.dofs() == 0 {
                 continue;
             }
-            if unit.step.as_ref().is_none_or(|(step, _)| *step != h) {
+            // Step sizes equal up to rounding (a master's t_{k+1} − t_k) reuse the exact step.
+            if unit.step.as_ref().is_none_or(|(step, _)| (step - h).abs() > 1e-12 * h.abs()) {
                 let m: Matrices = unit.built.matrices();
                 unit.step = Some((h, UnitStep::new(&m, h)));
                 unit.inputs = vec![0.0; 6 * unit.spec.contacts.len()];

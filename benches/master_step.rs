@@ -1,0 +1,140 @@
+//! Benchmark of the master: its own cost per macro step (two FMUs, 12 contacts, everything but the
+//! FMUs' work), the 25 m case at H = 1 ms end to end, the VIRM-6 coach model over the beam at 125 km/h,
+//! and the same coupling written with fmpy (`fmpy_peer.py`) in the same run, as a ratio.
+//!
+//! Run: `cargo bench --bench master_step` (the fmpy peer needs `.venv` from `scripts/test`).
+
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+use vbi::master::coupling::GaussSeidel;
+use vbi::master::run::{ScenarioFmus, simulate};
+use vbi_scenario::Scenario;
+
+const VIRM6: &str = r#"
+[bridge]
+length = 25.0
+E = 2.87e9
+I = 2.90
+mass_per_length = 2303.0
+modes = 10
+[train]
+speed_kmh = 125.0
+model = "coach"
+preset = "virm6"
+[run]
+step = 0.001
+"#;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Seconds of one run of the coupled system, Gauss–Seidel (vehicle first), degree `degree`.
+fn run(fmus: &ScenarioFmus, h: f64, end: f64, degree: usize) -> (f64, usize) {
+    let mut sim = fmus.system(false).unwrap();
+    let start = Instant::now();
+    let report = simulate(&mut sim, &mut GaussSeidel { degree, first: 0 }, h, end, &mut [], |_| {}).unwrap();
+    (start.elapsed().as_secs_f64(), report.steps)
+}
+
+/// Seconds spent in the FMU calls alone for `steps` steps of the same exchange pattern (the values
+/// are passed back and forth as the master does, with none of its logic).
+fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f64 {
+    let mut sim = fmus.system(false).unwrap();
+    sim.initialize(0.0).unwrap();
+    let n = fmus.contacts;
+    let vr = |k: usize, name: String| {
+        if k == 0 { &fmus.vehicle } else { &fmus.bridge }.description.variable(&name).unwrap().value_reference
+    };
+    let v_out: Vec<u32> =
+        (1..=n).flat_map(|i| [vr(0, format!("contact[{i}].x")), vr(0, format!("contact[{i}].force"))]).collect();
+    let b_in: Vec<u32> =
+        (1..=n).flat_map(|i| [vr(1, format!("contact[{i}].x")), vr(1, format!("contact[{i}].force"))]).collect();
+    let b_out: Vec<u32> = (1..=n).flat_map(|i| ["u", "v", "a"].map(|k| vr(1, format!("contact[{i}].{k}")))).collect();
+    let v_in: Vec<u32> = (1..=n).flat_map(|i| ["u", "v", "a"].map(|k| vr(0, format!("contact[{i}].{k}")))).collect();
+    let (mut to_b, mut to_v) = (vec![0.0; v_out.len()], vec![0.0; b_out.len()]);
+    let orders_b: Vec<i32> = vec![1; b_in.len()];
+    let orders_v: Vec<i32> = vec![1; v_in.len()];
+    let start = Instant::now();
+    for k in 0..steps {
+        let t = k as f64 * h;
+        sim.instances[1].get_real(&b_out, &mut to_v).unwrap();
+        sim.instances[0].set_real(&v_in, &to_v).unwrap();
+        if degree > 0 {
+            sim.instances[0]
+                .set_input_derivatives(&v_in, &orders_v, &to_v.iter().map(|_| 0.0).collect::<Vec<_>>())
+                .unwrap();
+        }
+        sim.instances[0].do_step(t, h).unwrap();
+        sim.instances[0].get_real(&v_out, &mut to_b).unwrap();
+        sim.instances[1].set_real(&b_in, &to_b).unwrap();
+        if degree > 0 {
+            let speeds: Vec<f64> = b_in.iter().enumerate().map(|(j, _)| if j % 2 == 0 { 34.72 } else { 0.0 }).collect();
+            sim.instances[1].set_input_derivatives(&b_in, &orders_b, &speeds).unwrap();
+        }
+        sim.instances[1].do_step(t, h).unwrap();
+    }
+    start.elapsed().as_secs_f64()
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenario = Scenario::parse(VIRM6, "virm6").unwrap();
+    let fmus = ScenarioFmus::new(&scenario, VIRM6).unwrap();
+    let (h, end) = (1e-3, scenario.end_time());
+    println!("VIRM-6 coach model over the 25 m beam at 125 km/h: 12 contacts, {} steps of 1 ms", (end / h) as usize);
+    for degree in [0usize, 1] {
+        // Interleaved pairs, so that the machine's changes of speed hit both alike; the overhead is
+        // the median of the pairwise differences.
+        let steps = (end / h * (1.0 + 1e-12)).floor() as usize;
+        let (mut totals, mut fmu_only, mut differences) = (vec![], vec![], vec![]);
+        for _ in 0..11 {
+            let total = run(&fmus, h, end, degree).0;
+            let fmu = fmu_work_only(&fmus, h, steps, degree);
+            totals.push(total);
+            fmu_only.push(fmu);
+            differences.push(total - fmu);
+        }
+        let (total, fmu) = (median(totals), median(fmu_only));
+        println!(
+            "  gauss-seidel degree {degree}: {:.1} ms total, {:.0} ns per step; FMU calls alone {:.0} ns; master overhead {:.0} ns per step",
+            total * 1e3,
+            total / steps as f64 * 1e9,
+            fmu / steps as f64 * 1e9,
+            median(differences) / steps as f64 * 1e9
+        );
+    }
+    let e1 = std::fs::read_to_string(root.join("scenarios/thesis-e1-single-25m.toml")).unwrap();
+    let s1 = Scenario::parse(&e1, "e1").unwrap();
+    let f1 = ScenarioFmus::new(&s1, &e1).unwrap();
+    let t: Vec<f64> = (0..7).map(|_| run(&f1, 1e-3, s1.end_time(), 1).0).collect();
+    println!("25 m case (App. E.1.3), H = 1 ms, gauss-seidel degree 1, end to end: {:.2} ms", median(t) * 1e3);
+
+    // The same coupling written with fmpy, on the same FMUs.
+    let python = std::env::var("VBI_PYTHON").unwrap_or_else(|_| root.join(".venv/bin/python").display().to_string());
+    let dir = tempfile::tempdir().unwrap();
+    let libraries = vbi::package::fmu_libraries().unwrap();
+    let paths: Vec<_> =
+        libraries.iter().map(|(id, lib)| vbi::package::package(id, lib, VIRM6, dir.path()).unwrap()).collect();
+    let ours = median((0..5).map(|_| run(&fmus, h, end, 0).0).collect());
+    let out = Command::new(&python)
+        .arg(root.join("benches/fmpy_peer.py"))
+        .args([paths[0].to_str().unwrap(), paths[1].to_str().unwrap(), "12", "0.001", &end.to_string()])
+        .output();
+    match out {
+        Ok(o) if o.status.success() => {
+            let text = String::from_utf8_lossy(&o.stdout);
+            let theirs: f64 = text.split_whitespace().next().unwrap().parse().unwrap();
+            println!(
+                "fmpy (FMU2Slave, same Gauss-Seidel loop, inputs held): {:.1} ms; vbi {:.1} ms: {:.0}x faster",
+                theirs * 1e3,
+                ours * 1e3,
+                theirs / ours
+            );
+        }
+        _ => println!("fmpy peer not run: make .venv with `scripts/test` (or set VBI_PYTHON)"),
+    }
+}
