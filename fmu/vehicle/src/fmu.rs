@@ -59,6 +59,10 @@ pub struct VehicleFmu {
     /// Rail inputs (u, v, a) per contact, and the derivatives of u and v set for the next step.
     rail: Vec<[f64; 3]>,
     rail_rates: Vec<[f64; 4]>,
+    /// Outputs per contact (force, body u, body a) and per coach (u, a, pitch), computed together from
+    /// the current state and inputs until either changes.
+    #[serde(skip)]
+    outputs: Option<(Vec<[f64; 3]>, Vec<[f64; 3]>)>,
 }
 
 const PER_CONTACT: [fn(usize) -> Slot; 7] =
@@ -75,21 +79,30 @@ impl VehicleFmu {
         (&u.z[..n], &u.z[n..])
     }
 
-    fn accelerations(&self, unit: usize) -> Vec<f64> {
-        let (x, xd) = self.state(unit);
-        self.units[unit].built.accelerations(x, xd, &self.rail_of(unit))
-    }
-
-    fn body(&self, contact: usize, acceleration: bool) -> f64 {
-        let (unit, local) = self.owner[contact];
-        let Some(point) = &self.units[unit].built.contacts[local].body else {
-            return 0.0;
-        };
-        if acceleration {
-            LinearUnit::point(point, &self.accelerations(unit))
-        } else {
-            LinearUnit::point(point, self.state(unit).0)
+    /// All outputs at once: per unit one evaluation of the accelerations and of its contact forces.
+    fn outputs(&mut self) -> &(Vec<[f64; 3]>, Vec<[f64; 3]>) {
+        if self.outputs.is_none() {
+            let mut per_contact = vec![[0.0; 3]; self.offsets.len()];
+            let mut per_coach = vec![[0.0; 3]; self.coaches.len()];
+            for (k, unit) in self.units.iter().enumerate() {
+                let rail = self.rail_of(k);
+                let (x, xd) = self.state(k);
+                let acceleration = unit.built.accelerations(x, xd, &rail);
+                for (local, &c) in unit.spec.contacts.iter().enumerate() {
+                    let force = unit.built.contact_force(local, x, xd, &rail, self.rail[c][2]);
+                    let (u, a) = match &unit.built.contacts[local].body {
+                        Some(p) => (LinearUnit::point(p, x), LinearUnit::point(p, &acceleration)),
+                        None => (0.0, 0.0),
+                    };
+                    per_contact[c] = [force, u, a];
+                }
+                if let Some(j) = self.coaches.iter().position(|&u| u == k) {
+                    per_coach[j] = [x[0], acceleration[0], x[1]];
+                }
+            }
+            self.outputs = Some((per_contact, per_coach));
         }
+        self.outputs.as_ref().expect("computed")
     }
 }
 
@@ -131,6 +144,7 @@ impl Model for VehicleFmu {
             experiment: (0.0, s.end_time(), s.run.step),
             rail: vec![[0.0; 3]; n],
             rail_rates: vec![[0.0; 4]; n],
+            outputs: None,
         };
         fmu.slots = fmu.variable_slots();
         Ok(fmu)
@@ -244,20 +258,17 @@ impl Model for VehicleFmu {
             Slot::RailV(c) => self.rail[c][1],
             Slot::RailA(c) => self.rail[c][2],
             Slot::X(c) => self.speed * self.time - self.offsets[c],
-            Slot::Force(c) => {
-                let (unit, local) = self.owner[c];
-                let (x, xd) = self.state(unit);
-                self.units[unit].built.contact_force(local, x, xd, &self.rail_of(unit), self.rail[c][2])
-            }
-            Slot::BodyU(c) => self.body(c, false),
-            Slot::BodyA(c) => self.body(c, true),
-            Slot::CoachU(j) => self.state(self.coaches[j]).0[0],
-            Slot::CoachA(j) => self.accelerations(self.coaches[j])[0],
-            Slot::CoachPitch(j) => self.state(self.coaches[j]).0[1],
+            Slot::Force(c) => self.outputs().0[c][0],
+            Slot::BodyU(c) => self.outputs().0[c][1],
+            Slot::BodyA(c) => self.outputs().0[c][2],
+            Slot::CoachU(j) => self.outputs().1[j][0],
+            Slot::CoachA(j) => self.outputs().1[j][1],
+            Slot::CoachPitch(j) => self.outputs().1[j][2],
         }
     }
 
     fn set_real(&mut self, vr: usize, value: f64) {
+        self.outputs = None;
         match self.slots[vr] {
             Slot::Speed => self.speed = value,
             Slot::Gravity => self.gravity = value,
@@ -281,6 +292,7 @@ impl Model for VehicleFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
+        self.outputs = None;
         if self.speed < 0.0 {
             return Err(format!("parameter `speed` must be >= 0, got {}", self.speed));
         }
@@ -296,6 +308,7 @@ impl Model for VehicleFmu {
     }
 
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        self.outputs = None;
         let (rail, rates) = (&self.rail, &self.rail_rates);
         for (k, unit) in self.units.iter_mut().enumerate() {
             if unit.built.dofs() == 0 {
