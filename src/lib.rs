@@ -5,5 +5,6 @@ pub mod import;
 pub mod master;
 pub mod package;
 pub mod reference_table;
+pub mod ssp;
 pub mod summary;
 pub mod table;

@@ -43,6 +43,9 @@ enum Command {
         /// Print the FMUs' log messages.
         #[arg(long)]
         log: bool,
+        /// Also write the system as an SSP 1.0 archive (both FMUs, connections) for other tools.
+        #[arg(long)]
+        ssp: Option<PathBuf>,
     },
     /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
     Reference {
@@ -104,14 +107,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Run { scenario, out, every, variables, quiet, log } => commands::run::run(commands::run::RunArgs {
-            scenario: &scenario,
-            out: out.as_deref(),
-            every,
-            variables,
-            quiet,
-            log,
-        }),
+        Command::Run { scenario, out, every, variables, quiet, log, ssp } => {
+            commands::run::run(commands::run::RunArgs {
+                scenario: &scenario,
+                out: out.as_deref(),
+                every,
+                variables,
+                quiet,
+                log,
+                ssp: ssp.as_deref(),
+            })
+        }
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
         Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
         Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),

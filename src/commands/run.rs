@@ -22,6 +22,8 @@ pub struct RunArgs<'a> {
     pub quiet: bool,
     /// Print the FMUs' log messages.
     pub log: bool,
+    /// Also write the system as SSP here.
+    pub ssp: Option<&'a Path>,
 }
 
 /// The subcommand.
@@ -30,6 +32,12 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         std::fs::read_to_string(args.scenario).with_context(|| format!("cannot read {}", args.scenario.display()))?;
     let scenario = Scenario::parse(&text, &args.scenario.display().to_string())?;
     let fmus = ScenarioFmus::new(&scenario, &text)?;
+    if let Some(path) = args.ssp {
+        fmus.write_ssp(path, scenario.end_time())?;
+        if !args.quiet {
+            eprintln!("wrote {}", path.display());
+        }
+    }
     let columns = if args.variables.is_empty() {
         fmus.default_columns()?
     } else {

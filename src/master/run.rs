@@ -22,6 +22,8 @@ pub struct ScenarioFmus {
     pub bridge: Fmu,
     /// Wheel–rail contacts.
     pub contacts: usize,
+    /// The .fmu files (vehicle, bridge).
+    pub files: [std::path::PathBuf; 2],
     _folder: tempfile::TempDir,
 }
 
@@ -30,13 +32,16 @@ impl ScenarioFmus {
     pub fn new(scenario: &Scenario, text: &str) -> Result<Self> {
         let folder = tempfile::Builder::new().prefix("vbi-run-").tempdir()?;
         let mut opened = Vec::new();
+        let mut files = Vec::new();
         for (identifier, library) in fmu_libraries()? {
             let path = package(&identifier, &library, text, folder.path())?;
             opened.push(Fmu::open(&path)?);
+            files.push(path);
         }
         let bridge = opened.pop().context("Bridge.fmu")?;
         let vehicle = opened.pop().context("Vehicle.fmu")?;
-        Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), _folder: folder })
+        let files = [files[0].clone(), files[1].clone()];
+        Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), files, _folder: folder })
     }
 
     /// Opens given FMU files (for tests and for FMUs made elsewhere) for a scenario's contacts.
@@ -45,6 +50,7 @@ impl ScenarioFmus {
             vehicle: Fmu::open(vehicle)?,
             bridge: Fmu::open(bridge)?,
             contacts,
+            files: [vehicle.to_path_buf(), bridge.to_path_buf()],
             _folder: tempfile::Builder::new().prefix("vbi-run-").tempdir()?,
         })
     }
@@ -78,6 +84,46 @@ impl ScenarioFmus {
         }
         let accepts = fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
         Ok(CoSimulation::new(instances, names.iter().map(|s| s.to_string()).collect(), accepts, connections, bonds))
+    }
+
+    /// The system as SSP: both FMUs, a connector per connected variable and per recorded output, and
+    /// the connections of [`ScenarioFmus::system`].
+    pub fn system_structure(&self, stop_time: f64) -> Result<crate::ssp::SystemStructure> {
+        use crate::ssp::{Component, SspConnection, SystemStructure};
+        let sim = self.system(false)?;
+        let names = ["vehicle", "bridge"];
+        let sources = ["resources/Vehicle.fmu", "resources/Bridge.fmu"];
+        let mut connectors: [Vec<(String, String)>; 2] = [vec![], vec![]];
+        let mut connections = Vec::new();
+        let local = |p: &Port| p.name.split_once('.').map(|(_, v)| v.to_string()).unwrap_or_default();
+        for c in &sim.connections {
+            connectors[c.from.instance].push((local(&c.from), "output".into()));
+            connectors[c.to.instance].push((local(&c.to), "input".into()));
+            connections.push(SspConnection {
+                from: (names[c.from.instance].into(), local(&c.from)),
+                to: (names[c.to.instance].into(), local(&c.to)),
+            });
+        }
+        for column in self.default_columns()? {
+            let name = column.name.split_once('.').map(|(_, v)| v.to_string()).unwrap_or_default();
+            if !connectors[column.instance].iter().any(|(n, _)| *n == name) {
+                connectors[column.instance].push((name, "output".into()));
+            }
+        }
+        let components = (0..2)
+            .map(|k| Component {
+                name: names[k].into(),
+                source: sources[k].into(),
+                connectors: connectors[k].clone(),
+                parameters: vec![],
+            })
+            .collect();
+        Ok(SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time) })
+    }
+
+    /// Writes the system as a .ssp with both FMUs inside.
+    pub fn write_ssp(&self, out: &std::path::Path, stop_time: f64) -> Result<()> {
+        self.system_structure(stop_time)?.write_ssp(out, &[("vehicle", &self.files[0]), ("bridge", &self.files[1])])
     }
 
     /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan

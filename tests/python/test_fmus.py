@@ -327,3 +327,22 @@ def test_missing_resource_folder_gives_null_with_a_message(fmus):
     with pytest.raises(Exception, match="Failed to instantiate"):
         slave(fmus["single"]["Vehicle"], log, unzipdir=unzipdir)
     assert "resource folder" in log.text() and "does not exist" in log.text()
+
+
+def test_the_ssp_of_vbi_run_runs_in_fmpy_and_agrees(tmp_path):
+    """`vbi run --ssp` writes the system (both FMUs, the connections); fmpy's simulate_ssp (Jacobi,
+    inputs held, the same 1 ms step) gives the peak midspan deflection of `vbi run` with Jacobi of
+    degree 0 within 1 %."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from conftest import ROOT, vbi_command
+
+    scenario = tmp_path / "jacobi.toml"
+    text = (ROOT / "scenarios" / "thesis-e1-single-25m.toml").read_text().replace("step = 0.001", 'step = 0.001\ncoupling = "jacobi"\nextrapolation = 0')
+    scenario.write_text(text)
+    csv, ssp = tmp_path / "ours.csv", tmp_path / "system.ssp"
+    subprocess.run(vbi_command() + ["run", str(scenario), "--out", str(csv), "--ssp", str(ssp), "--quiet"], check=True, cwd=ROOT)
+    theirs = simulate_ssp(str(ssp), stop_time=1.8, step_size=0.001)
+    ours = np.genfromtxt(csv, delimiter=",", names=True)
+    peak_ours = np.max(np.abs(ours["bridgemidspanu"]))
+    peak_theirs = np.max(np.abs(theirs["bridge.midspan.u"]))
+    assert abs(peak_theirs / peak_ours - 1) < 0.01, (peak_theirs, peak_ours)

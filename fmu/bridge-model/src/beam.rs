@@ -219,7 +219,19 @@ impl ModalBeam {
 
     /// The rail under each contact (all zero off the span), with the contacts' current forces.
     pub fn rails(&self, contacts: &[ContactLoad]) -> Vec<Rail> {
+        self.rails_and_acceleration(contacts, 0.0).0
+    }
+
+    /// The rails under the contacts and the acceleration at the fixed point x, from one evaluation of
+    /// the modal accelerations.
+    pub fn rails_and_acceleration(&self, contacts: &[ContactLoad], x: f64) -> (Vec<Rail>, f64) {
         let qdd = self.modal_accelerations(contacts);
+        let mut at_x = 0.0;
+        self.for_each_mode(x, |n, s, _| at_x += qdd[n] * s);
+        (self.rails_with(contacts, &qdd), at_x)
+    }
+
+    fn rails_with(&self, contacts: &[ContactLoad], qdd: &[f64]) -> Vec<Rail> {
         let b1 = self.beta1();
         contacts
             .iter()

@@ -76,10 +76,11 @@ impl BridgeFmu {
     fn compute_outputs(&self) -> Vec<f64> {
         let b = &self.beam;
         let loads = self.loads();
-        let mut out: Vec<f64> = b.rails(&loads).iter().flat_map(|r| [r.u, r.v, r.a]).collect();
+        let (rails, midspan_a) = b.rails_and_acceleration(&loads, 0.5 * b.length);
+        let mut out: Vec<f64> = rails.iter().flat_map(|r| [r.u, r.v, r.a]).collect();
         out.push(b.deflection(0.5 * b.length));
         out.push(b.deflection(0.25 * b.length));
-        out.push(b.acceleration(0.5 * b.length, &loads));
+        out.push(midspan_a);
         out
     }
 
