@@ -38,7 +38,11 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
     } else {
         let exe = std::env::current_exe().context("cannot find the vbi executable")?;
         let dir = exe.parent().context("the executable has no folder")?.to_path_buf();
-        let dir = if dir.ends_with("deps") { dir.parent().unwrap_or(&dir).to_path_buf() } else { dir };
+        let dir = if dir.ends_with("deps") || dir.ends_with("examples") {
+            dir.parent().unwrap_or(&dir).to_path_buf()
+        } else {
+            dir
+        };
         build_in_source_tree(&dir)?;
         dir
     };
