@@ -10,16 +10,13 @@
 //! reaches 3 only between the two finest steps.
 
 use vbi::master::convergence::{ErrorRow, Study, observed_order};
-use vbi::master::coupling::{CouplingScheme, GaussSeidel, Jacobi};
+use vbi::master::coupling::{CouplingScheme, GaussSeidel, Jacobi, SchemeFactory};
 
 const STEPS: [f64; 6] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
 
 fn scenario() -> String {
     std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml")).unwrap()
 }
-
-/// Makes a fresh scheme for each run.
-type SchemeMaker = Box<dyn Fn() -> Box<dyn CouplingScheme>>;
 
 fn study_rows(study: &Study, make: &dyn Fn() -> Box<dyn CouplingScheme>) -> Vec<ErrorRow> {
     STEPS.iter().map(|&h| study.errors(make().as_mut(), h).unwrap()).collect()
@@ -30,7 +27,7 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
     let mut study = Study::new(&scenario(), 8e-3).unwrap();
     study.until = 25.0 / 27.78;
     for degree in 0..=2usize {
-        let schemes: [(&str, SchemeMaker); 3] = [
+        let schemes: [(&str, SchemeFactory); 3] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
             ("gauss-seidel vehicle first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
             ("gauss-seidel bridge first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),

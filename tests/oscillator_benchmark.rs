@@ -9,7 +9,7 @@ use nalgebra::{Matrix4, Vector4};
 use vbi::import::{Fmu, Instance};
 use vbi::master::acceleration::IqnIls;
 use vbi::master::convergence::{ErrorRow, observed_order};
-use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+use vbi::master::coupling::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
 use vbi::master::extrapolation::History;
 use vbi::master::observer::{Column, Recorder};
 use vbi::master::run::simulate;
@@ -105,7 +105,7 @@ fn explicit_schemes_reach_the_order_of_their_polynomials() {
     let dir = tempfile::tempdir().unwrap();
     let fmus = fmus(dir.path());
     for degree in 0..=2usize {
-        let makers: [(&str, Box<dyn Fn() -> Box<dyn CouplingScheme>>); 3] = [
+        let makers: [(&str, SchemeFactory); 3] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
             ("gauss-seidel, mass first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
             ("gauss-seidel, coupled first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),

@@ -15,7 +15,7 @@ use vbi_verification::scenario_reference::reference_problem;
 pub fn cosim_report(path: &Path) -> Result<()> {
     use vbi::master::acceleration::IqnIls;
     use vbi::master::convergence::{Study, observed_order};
-    use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+    use vbi::master::coupling::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let scenario = Scenario::parse(&text, &path.display().to_string())?;
     let mut study = Study::new(&text, 8e-3)?;
@@ -29,7 +29,7 @@ pub fn cosim_report(path: &Path) -> Result<()> {
     );
     println!("{:<38} {:>8} {:>11} {:>11} {:>6} {:>11}", "scheme", "H ms", "|du| m", "|da| m/s2", "iter", "dE J");
     for degree in 0..=2usize {
-        let makers: Vec<(String, Box<dyn Fn() -> Box<dyn CouplingScheme>>)> = vec![
+        let makers: Vec<(String, SchemeFactory)> = vec![
             ("jacobi".into(), Box::new(move || Box::new(Jacobi { degree }))),
             ("gauss-seidel, vehicle first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
             ("gauss-seidel, bridge first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),

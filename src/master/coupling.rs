@@ -15,6 +15,9 @@ pub struct StepReport {
     pub residual: f64,
 }
 
+/// Makes a fresh scheme (for studies that run one scheme at several steps).
+pub type SchemeFactory = Box<dyn Fn() -> Box<dyn CouplingScheme>>;
+
 /// A way to advance the coupled system by one macro step.
 pub trait CouplingScheme {
     /// A name for reports.

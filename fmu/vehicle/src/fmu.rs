@@ -24,6 +24,9 @@ struct Unit {
     scratch: Vec<f64>,
 }
 
+/// Per contact (force, body u, body a) and per coach (u, a, pitch).
+type Outputs = (Vec<[f64; 3]>, Vec<[f64; 3]>);
+
 /// What a value reference means.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 enum Slot {
@@ -62,7 +65,7 @@ pub struct VehicleFmu {
     /// Outputs per contact (force, body u, body a) and per coach (u, a, pitch), computed together from
     /// the current state and inputs until either changes.
     #[serde(skip)]
-    outputs: Option<(Vec<[f64; 3]>, Vec<[f64; 3]>)>,
+    outputs: Option<Outputs>,
 }
 
 const PER_CONTACT: [fn(usize) -> Slot; 7] =
@@ -80,7 +83,7 @@ impl VehicleFmu {
     }
 
     /// All outputs at once: per unit one evaluation of the accelerations and of its contact forces.
-    fn outputs(&mut self) -> &(Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    fn outputs(&mut self) -> &Outputs {
         if self.outputs.is_none() {
             let mut per_contact = vec![[0.0; 3]; self.offsets.len()];
             let mut per_coach = vec![[0.0; 3]; self.coaches.len()];
