@@ -9,7 +9,7 @@ use nalgebra::{Matrix4, Vector4};
 use vbi::import::{Fmu, Instance};
 use vbi::master::acceleration::IqnIls;
 use vbi::master::convergence::{ErrorRow, observed_order};
-use vbi::master::coupling::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
+use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
 use vbi::master::extrapolation::History;
 use vbi::master::observer::{Column, Recorder};
 use vbi::master::run::simulate;
