@@ -85,3 +85,15 @@ fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
         assert!(gs_residual > 100.0 * residual, "explicit {gs_residual:e} vs implicit {residual:e}");
     }
 }
+
+/// An implicit scheme that cannot converge within its iteration limit stops the run with a message
+/// that says so and what to change.
+#[test]
+fn an_iteration_limit_stops_the_run_with_a_clear_message() {
+    use vbi::master::acceleration::Constant;
+    use vbi::master::coupling::Implicit;
+    let study = Study::new(&scenario(), 8e-3).unwrap();
+    let mut scheme = Implicit::new(1, Box::new(Constant { relaxation: 0.1 }), 1e-14, 2);
+    let e = format!("{:#}", study.errors(&mut scheme, 1e-3).unwrap_err());
+    assert!(e.contains("did not converge") && e.contains("max_iterations"), "{e}");
+}

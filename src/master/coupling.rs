@@ -22,6 +22,8 @@ pub type SchemeFactory = Box<dyn Fn() -> Box<dyn CouplingScheme>>;
 pub trait CouplingScheme {
     /// A name for reports.
     fn name(&self) -> String;
+    /// The degree of the input polynomials it hands over.
+    fn degree(&self) -> usize;
     /// Called once after initialization, before the first step.
     fn prepare(&mut self, _sim: &mut CoSimulation) -> Result<()> {
         Ok(())
@@ -40,6 +42,10 @@ pub struct Jacobi {
 impl CouplingScheme for Jacobi {
     fn name(&self) -> String {
         format!("jacobi, extrapolation {}", self.degree)
+    }
+
+    fn degree(&self) -> usize {
+        self.degree
     }
 
     fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
@@ -70,6 +76,10 @@ pub struct GaussSeidel {
 impl CouplingScheme for GaussSeidel {
     fn name(&self) -> String {
         format!("gauss-seidel ({} first), degree {}", if self.first == 0 { "vehicle" } else { "bridge" }, self.degree)
+    }
+
+    fn degree(&self) -> usize {
+        self.degree
     }
 
     fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
@@ -124,6 +134,10 @@ impl Implicit {
 impl CouplingScheme for Implicit {
     fn name(&self) -> String {
         format!("implicit ({}), degree {}", self.accelerator.name(), self.degree)
+    }
+
+    fn degree(&self) -> usize {
+        self.degree
     }
 
     fn prepare(&mut self, sim: &mut CoSimulation) -> Result<()> {

@@ -216,6 +216,13 @@ pub fn simulate(
     mut progress: impl FnMut(f64),
 ) -> Result<RunReport> {
     let started = Instant::now();
+    for (k, name) in sim.names.iter().enumerate() {
+        if sim.accepts_degree[k] < scheme.degree() {
+            eprintln!(
+                "note: {name} cannot interpolate inputs (canInterpolateInputs = false): its inputs are held constant over each step"
+            );
+        }
+    }
     sim.initialize(0.0)?;
     scheme.prepare(sim)?;
     for o in observers.iter_mut() {
