@@ -116,4 +116,12 @@ fn demo_runs_with_nothing_prepared() {
     assert_eq!((header[0].as_str(), rows.len()), ("time", 1801));
     assert!(dir.join("scenario.toml").exists());
     assert!(dir.join("Vehicle.fmu").exists() && dir.join("Bridge.fmu").exists());
+    // The co-simulation of the demo is within 1e-6 of the reference's 2.4 mm peak.
+    let (header, cosim) = read_csv(&dir.join("cosim.csv"));
+    let (_, reference) = read_csv(&dir.join("reference.csv"));
+    let k = header.iter().position(|h| h == "bridge.midspan.u").unwrap();
+    assert_eq!(cosim.len(), reference.len());
+    let worst = cosim.iter().zip(&reference).map(|(a, b)| (a[k] - b[1]).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-6, "co-simulation vs reference: {worst:e}");
+    assert!(String::from_utf8_lossy(&run.stdout).contains("co-simulation through the FMUs"));
 }

@@ -1,10 +1,14 @@
-//! `vbi demo`: the built-in default scenario, with nothing to prepare.
+//! `vbi demo`: the built-in default scenario, with nothing to prepare: the reference solution, the two
+//! FMUs, and their co-simulation compared with the reference.
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use vbi::master::observer::Recorder;
+use vbi::master::run::{ScenarioFmus, scheme_of, simulate};
 use vbi::package::{fmu_libraries, package};
 use vbi::summary::reference_summary;
+use vbi_reference::peak;
 use vbi_scenario::Scenario;
 
 use super::reference::{solve_scenario, write_results};
@@ -34,5 +38,38 @@ pub fn run(out_dir: &Path) -> Result<()> {
         let path = package(&identifier, &library, DEMO_SCENARIO, out_dir)?;
         println!("wrote {} (FMI 2.0 Co-Simulation; try it in fmpy)", path.display());
     }
+
+    // The main job: the co-simulation of the two FMUs, against the reference.
+    let fmus = ScenarioFmus::new(&scenario, DEMO_SCENARIO)?;
+    let cosim_csv = out_dir.join("cosim.csv");
+    let sink: Box<dyn std::io::Write> = Box::new(std::io::BufWriter::new(
+        std::fs::File::create(&cosim_csv).with_context(|| format!("cannot create {}", cosim_csv.display()))?,
+    ));
+    let mut recorder = Recorder::new(fmus.default_columns()?, 1, 2, Some(sink))?;
+    let mut sim = fmus.system(false)?;
+    let mut scheme = scheme_of(&scenario);
+    let report =
+        simulate(&mut sim, scheme.as_mut(), scenario.run.step, scenario.end_time(), &mut [&mut recorder], |_| {})?;
+    recorder.flush()?;
+    let cosim = recorder.column("bridge.midspan.u").unwrap_or_default();
+    let accel = recorder.column("vehicle.body[1].a").unwrap_or_default();
+    let worst = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    println!(
+        "
+co-simulation through the FMUs ({}, {} steps of {} s) in {:.1} ms:",
+        report.scheme,
+        report.steps,
+        scenario.run.step,
+        report.elapsed.as_secs_f64() * 1e3
+    );
+    println!("  peak midspan deflection {:.6e} m (reference {:.6e} m)", peak(&cosim), peak(&solution.midspan_u));
+    println!(
+        "  largest difference from the reference: {:.3e} m midspan, {:.3e} m/s² vehicle acceleration",
+        worst(&cosim, &solution.midspan_u),
+        worst(&accel, &solution.bodies[0].a)
+    );
+    let (residual, scale) = report.energy_residual();
+    println!("  interface energy residual {residual:.3e} J (of {scale:.3e} J)");
+    println!("wrote {}", cosim_csv.display());
     Ok(())
 }
