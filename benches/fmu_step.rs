@@ -8,32 +8,14 @@ use std::time::Instant;
 
 use vbi::import::{Callbacks, Fmi2Library};
 
-const SCENARIO: &str = r#"
-[bridge]
-length = 25.0
-EI = 8.323e9
-mass_per_length = 2303.0
-modes = 10
-[train]
-speed_kmh = 125.0
-model = "coach"
-preset = "virm6"
-[run]
-step = 0.001
-"#;
+const SCENARIO: &str = include_str!("../scenarios/virm6-coach-25m.toml");
 
 fn main() {
     let libraries = vbi::package::fmu_libraries().expect("FMU libraries");
     let resources = tempfile::tempdir().expect("temp dir");
     std::fs::write(resources.path().join("config.toml"), SCENARIO).expect("config");
     let location = CString::new(format!("file://{}", resources.path().display())).unwrap();
-    let callbacks = Callbacks {
-        logger: None,
-        allocate_memory: std::ptr::null(),
-        free_memory: std::ptr::null(),
-        step_finished: std::ptr::null(),
-        environment: std::ptr::null_mut(),
-    };
+    let callbacks = Callbacks::silent();
     println!("fmi2DoStep, h = 1 ms, release build, median of 7 runs of 20 000 steps");
     for (identifier, path) in libraries {
         let (xml, _) = vbi::package::describe(&path, SCENARIO).expect("describe");

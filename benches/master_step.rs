@@ -12,20 +12,7 @@ use vbi::master::coupling::GaussSeidel;
 use vbi::master::run::{ScenarioFmus, simulate};
 use vbi_scenario::Scenario;
 
-const VIRM6: &str = r#"
-[bridge]
-length = 25.0
-E = 2.87e9
-I = 2.90
-mass_per_length = 2303.0
-modes = 10
-[train]
-speed_kmh = 125.0
-model = "coach"
-preset = "virm6"
-[run]
-step = 0.001
-"#;
+const VIRM6: &str = include_str!("../scenarios/virm6-coach-25m.toml");
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

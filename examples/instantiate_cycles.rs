@@ -19,13 +19,7 @@ fn main() {
     std::fs::write(resources.path().join("config.toml"), &config).expect("write config");
     let location = CString::new(format!("file://{}", resources.path().display())).unwrap();
     let (name, guid) = (CString::new("cycle").unwrap(), CString::new(guid).unwrap());
-    let callbacks = Callbacks {
-        logger: None,
-        allocate_memory: std::ptr::null(),
-        free_memory: std::ptr::null(),
-        step_finished: std::ptr::null(),
-        environment: std::ptr::null_mut(),
-    };
+    let callbacks = Callbacks::silent();
     let fmu = Fmi2Library::open(library).expect("load");
     let f = &fmu.functions;
     // SAFETY: the calls follow the standard's sequence with valid arguments.

@@ -1,21 +1,10 @@
 //! 1000 instantiate / initialize / step / get-state / free cycles of each FMU leak no memory
 //! (valgrind's memcheck: no bytes definitely or indirectly lost, no invalid accesses).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-/// Builds the example (`cargo test --test` alone does not) and returns its path.
-fn example(name: &str) -> PathBuf {
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "--example", name])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "building example {name} failed");
-    let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
-    profile_dir.join("examples").join(name)
-}
+use std::path::Path;
+use std::process::Command;
 
 #[test]
 fn a_thousand_instances_leak_nothing() {
@@ -30,7 +19,7 @@ fn a_thousand_instances_leak_nothing() {
     for (identifier, library) in libraries {
         let out = Command::new("valgrind")
             .args(["--leak-check=full", "--errors-for-leak-kinds=definite,indirect", "--error-exitcode=3", "--quiet"])
-            .arg(example("instantiate_cycles"))
+            .arg(common::example("instantiate_cycles"))
             .args([library.to_str().unwrap(), scenario.to_str().unwrap(), "1000"])
             .output()
             .expect("valgrind runs");

@@ -1,5 +1,7 @@
 //! Bad FMUs and bad connections are refused by the master with a message that names the cause.
 
+mod common;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,8 +2,9 @@
 //! made with vbi-fmi2: Jacobi and Gauss–Seidel converge with order p + 1 for input polynomials of
 //! degree p, and the implicit scheme closes the interface energy balance.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use nalgebra::{Matrix4, Vector4};
 use vbi::import::{Fmu, Instance};
@@ -20,15 +21,8 @@ const P: &str =
 const END: f64 = 2.0;
 
 fn library() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "-p", "vbi-oscillator-fmu"])
-        .current_dir(root)
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let (_, vehicle) = vbi::package::fmu_libraries().unwrap().into_iter().next().unwrap();
-    vehicle.with_file_name(format!("{}oscillator{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX))
+    common::cargo_build(&["-p", "vbi-oscillator-fmu"]);
+    common::library("oscillator")
 }
 
 fn fmus(dir: &Path) -> [Fmu; 2] {

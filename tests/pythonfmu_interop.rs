@@ -1,6 +1,8 @@
 //! A third-party FMU made with PythonFMU (from PyPI, built here) runs in the master with the same
 //! results as fmpy's simulate_fmu. Needs the `.venv` of scripts/test (it installs pythonfmu).
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -46,13 +48,7 @@ fn a_pythonfmu_fmu_runs_in_the_master_as_in_fmpy() {
     let text = String::from_utf8_lossy(&out.stdout).to_string();
     let mut lines = text.lines();
     let (site, libpython) = (lines.next().unwrap().to_string(), lines.next().unwrap().to_string());
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "--example", "run_fmu"])
-        .current_dir(root)
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let exe = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("examples/run_fmu");
+    let exe = common::example("run_fmu");
     let ours = Command::new(exe)
         .arg(&fmu)
         .args(["0.01", "2.0"])

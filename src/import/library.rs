@@ -27,6 +27,19 @@ pub struct Callbacks {
     pub environment: *mut c_void,
 }
 
+impl Callbacks {
+    /// No logger and no memory functions (the FMUs of this project need none).
+    pub fn silent() -> Self {
+        Callbacks {
+            logger: None,
+            allocate_memory: std::ptr::null(),
+            free_memory: std::ptr::null(),
+            step_finished: std::ptr::null(),
+            environment: std::ptr::null_mut(),
+        }
+    }
+}
+
 macro_rules! fmi2_functions {
     ($($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
         /// The FMI 2.0 functions of one library.

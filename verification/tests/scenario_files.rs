@@ -19,7 +19,12 @@ fn all_scenarios_load() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            reference_problem(&s).unwrap();
+            // Presets carry unsprung masses and multi-DOF vehicles, which the reference does not cover.
+            if s.train.preset.is_none() {
+                reference_problem(&s).unwrap();
+            } else {
+                assert!(reference_problem(&s).unwrap_err().to_string().contains("train.preset"));
+            }
             count += 1;
         }
     }
