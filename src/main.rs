@@ -24,9 +24,10 @@ enum Command {
         #[arg(long, default_value = "vbi-demo")]
         out_dir: PathBuf,
     },
-    /// The co-simulation of a scenario through Vehicle.fmu and Bridge.fmu.
+    /// The co-simulation of a scenario through Vehicle.fmu and Bridge.fmu (or of the system in an
+    /// SSP 1.0 archive, SYSTEM.ssp).
     Run {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML), or a .ssp.
         scenario: PathBuf,
         /// Write the CSV here instead of standard output.
         #[arg(long)]
@@ -46,6 +47,12 @@ enum Command {
         /// Also write the system as an SSP 1.0 archive (both FMUs, connections) for other tools.
         #[arg(long)]
         ssp: Option<PathBuf>,
+        /// Macro step, s (overrides [run].step; 1 ms for a .ssp).
+        #[arg(long)]
+        step: Option<f64>,
+        /// End time, s (overrides [run].end; a .ssp's stopTime by default).
+        #[arg(long)]
+        end: Option<f64>,
     },
     /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
     Reference {
@@ -107,7 +114,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Run { scenario, out, every, variables, quiet, log, ssp } => {
+        Command::Run { scenario, out, every, variables, quiet, log, ssp, step, end } => {
             commands::run::run(commands::run::RunArgs {
                 scenario: &scenario,
                 out: out.as_deref(),
@@ -116,6 +123,8 @@ fn main() -> ExitCode {
                 quiet,
                 log,
                 ssp: ssp.as_deref(),
+                step,
+                end,
             })
         }
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),

@@ -125,3 +125,28 @@ fn demo_runs_with_nothing_prepared() {
     assert!(worst < 1e-6, "co-simulation vs reference: {worst:e}");
     assert!(String::from_utf8_lossy(&run.stdout).contains("co-simulation through the FMUs"));
 }
+
+#[test]
+fn a_system_written_as_ssp_runs_again_from_the_ssp_with_the_same_numbers() {
+    let dir = scratch("ssp");
+    let (a, b, ssp) = (dir.join("a.csv"), dir.join("b.csv"), dir.join("system.ssp"));
+    let first = vbi(&[
+        "run",
+        "scenarios/thesis-e1-single-25m.toml",
+        "--quiet",
+        "--out",
+        a.to_str().unwrap(),
+        "--ssp",
+        ssp.to_str().unwrap(),
+    ]);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let second = vbi(&["run", ssp.to_str().unwrap(), "--quiet", "--out", b.to_str().unwrap()]);
+    assert!(second.status.success(), "{}", String::from_utf8_lossy(&second.stderr));
+    let ((ha, ra), (hb, rb)) = (read_csv(&a), read_csv(&b));
+    let (ka, kb) = (
+        ha.iter().position(|h| h == "bridge.midspan.u").unwrap(),
+        hb.iter().position(|h| h == "bridge.midspan.u").unwrap(),
+    );
+    assert_eq!(ra.len(), rb.len());
+    assert!(ra.iter().zip(&rb).all(|(x, y)| x[ka] == y[kb]), "the .ssp run differs from the scenario run");
+}

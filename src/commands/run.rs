@@ -24,13 +24,52 @@ pub struct RunArgs<'a> {
     pub log: bool,
     /// Also write the system as SSP here.
     pub ssp: Option<&'a Path>,
+    /// Macro step override, s.
+    pub step: Option<f64>,
+    /// End time override, s.
+    pub end: Option<f64>,
+}
+
+/// `vbi run SYSTEM.ssp`: the system of an SSP archive, Gauss–Seidel of degree 1 (the first component
+/// first), every output connector recorded.
+fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
+    use vbi::master::coupling::GaussSeidel;
+    use vbi::master::run::SspSystem;
+    let system = SspSystem::open(args.scenario)?;
+    let h = args.step.unwrap_or(1e-3);
+    let end =
+        args.end.or(system.structure.stop_time).context("the .ssp has no DefaultExperiment stopTime: give --end")?;
+    let sink: Box<dyn Write> = match args.out {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+    };
+    let mut recorder = Recorder::new(system.output_columns()?, args.every, system.fmus.len(), Some(sink))?;
+    let mut sim = system.system()?;
+    let result = simulate(&mut sim, &mut GaussSeidel { degree: 1, first: 0 }, h, end, &mut [&mut recorder], |_| {});
+    recorder.flush()?;
+    let report = result.context("the co-simulation stopped; what was recorded so far is written")?;
+    if !args.quiet {
+        eprintln!("{}: {} steps of {h} s in {:.1} ms", report.scheme, report.steps, report.elapsed.as_secs_f64() * 1e3);
+    }
+    Ok(())
 }
 
 /// The subcommand.
 pub fn run(args: RunArgs<'_>) -> Result<()> {
+    if args.scenario.extension().is_some_and(|e| e == "ssp") {
+        return run_ssp(&args);
+    }
     let text =
         std::fs::read_to_string(args.scenario).with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    let scenario = Scenario::parse(&text, &args.scenario.display().to_string())?;
+    let mut scenario = Scenario::parse(&text, &args.scenario.display().to_string())?;
+    if let Some(h) = args.step {
+        scenario.run.step = h;
+    }
+    if let Some(end) = args.end {
+        scenario.run.end = Some(end);
+    }
     let fmus = ScenarioFmus::new(&scenario, &text)?;
     if let Some(path) = args.ssp {
         fmus.write_ssp(path, scenario.end_time())?;

@@ -247,3 +247,78 @@ pub fn simulate(
     report.elapsed = started.elapsed();
     Ok(report)
 }
+
+/// A system read from an SSP archive: its FMUs unpacked and instantiated, joined by its connections,
+/// with every output connector as a recorded column. (Power bonds are not known for a general system.)
+pub struct SspSystem {
+    /// The opened FMUs, in the order of the components.
+    pub fmus: Vec<Fmu>,
+    /// The component names.
+    pub names: Vec<String>,
+    /// The connections.
+    pub structure: crate::ssp::SystemStructure,
+    _folder: tempfile::TempDir,
+}
+
+impl SspSystem {
+    /// Opens the .ssp: reads SystemStructure.ssd and opens each component's FMU.
+    pub fn open(path: &std::path::Path) -> Result<Self> {
+        let structure = crate::ssp::SystemStructure::read_ssp(path)?;
+        let folder = tempfile::Builder::new().prefix("vbi-ssp-").tempdir()?;
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(path)?)?;
+        archive.extract(folder.path()).with_context(|| format!("cannot unpack {}", path.display()))?;
+        let fmus = structure
+            .components
+            .iter()
+            .map(|c| Fmu::open(&folder.path().join(&c.source)))
+            .collect::<Result<Vec<_>>>()?;
+        let names = structure.components.iter().map(|c| c.name.clone()).collect();
+        Ok(SspSystem { fmus, names, structure, _folder: folder })
+    }
+
+    /// Fresh instances, the parameter bindings applied at instantiation, joined by the connections.
+    pub fn system(&self) -> Result<CoSimulation> {
+        let index =
+            |name: &str| self.names.iter().position(|n| n == name).with_context(|| format!("no component `{name}`"));
+        let mut instances = Vec::new();
+        for (k, c) in self.structure.components.iter().enumerate() {
+            let mut i = Instance::new(&self.fmus[k], &c.name, false)?;
+            for (name, value) in &c.parameters {
+                let vr = self.fmus[k].description.variable(name)?.value_reference;
+                i.set_real(&[vr], &[*value])?;
+            }
+            instances.push(i);
+        }
+        let mut connections = Vec::new();
+        for c in &self.structure.connections {
+            let port = |(element, connector): &(String, String)| -> Result<Port> {
+                let k = index(element)?;
+                let vr = self.fmus[k].description.variable(connector)?.value_reference;
+                Ok(Port { instance: k, vr, name: format!("{element}.{connector}") })
+            };
+            connections.push(Connection {
+                from: port(&c.from)?,
+                to: port(&c.to)?,
+                history: History::default(),
+                sent: [0.0; 3],
+            });
+        }
+        let accepts =
+            self.fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
+        Ok(CoSimulation::new(instances, self.names.clone(), accepts, connections, vec![]))
+    }
+
+    /// Every output connector, as `<component>.<connector>`.
+    pub fn output_columns(&self) -> Result<Vec<Column>> {
+        let mut columns = Vec::new();
+        for (k, c) in self.structure.components.iter().enumerate() {
+            for (name, kind) in &c.connectors {
+                if kind == "output" {
+                    let vr = self.fmus[k].description.variable(name)?.value_reference;
+                    columns.push(Column { instance: k, vr, name: format!("{}.{name}", c.name) });
+                }
+            }
+        }
+        Ok(columns)
+    }
+}
