@@ -128,30 +128,34 @@ fn main() {
     // inputs held), against vbi's Jacobi of degree 0.
     let ssp = dir.path().join("virm6.ssp");
     fmus.write_ssp(&ssp, end).unwrap();
-    let ours = median(
-        (0..5)
-            .map(|_| {
-                let mut sim = fmus.system(false).unwrap();
-                let start = Instant::now();
-                simulate(&mut sim, &mut vbi::master::coupling::Jacobi { degree: 0 }, h, end, &mut [], |_| {}).unwrap();
-                start.elapsed().as_secs_f64()
-            })
-            .collect(),
-    );
-    let out = Command::new(&python)
-        .arg(root.join("benches/fmpy_ssp_peer.py"))
-        .args([ssp.to_str().unwrap(), &end.to_string(), "0.001"])
-        .output();
-    match out {
-        Ok(o) if o.status.success() => {
-            let theirs: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
-            println!(
-                "fmpy simulate_ssp (Jacobi): {:.0} ms; vbi jacobi degree 0: {:.1} ms: {:.0}x faster",
-                theirs * 1e3,
-                ours * 1e3,
-                theirs / ours
-            );
+    // The fastest of several runs on each side: the least disturbed by the machine's other work.
+    let ours = (0..9)
+        .map(|_| {
+            let mut sim = fmus.system(false).unwrap();
+            let start = Instant::now();
+            simulate(&mut sim, &mut vbi::master::coupling::Jacobi { degree: 0 }, h, end, &mut [], |_| {}).unwrap();
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let mut theirs = f64::INFINITY;
+    for _ in 0..3 {
+        let script = root.join("benches/fmpy_ssp_peer.py");
+        let out = Command::new(&python).arg(script).args([ssp.to_str().unwrap(), &end.to_string(), "0.001"]).output();
+        match out {
+            Ok(o) if o.status.success() => {
+                theirs = theirs.min(String::from_utf8_lossy(&o.stdout).trim().parse().unwrap())
+            }
+            _ => break,
         }
-        _ => println!("fmpy simulate_ssp peer not run"),
+    }
+    if theirs.is_finite() {
+        println!(
+            "fmpy simulate_ssp (Jacobi), fastest of 3: {:.0} ms; vbi jacobi degree 0, fastest of 9: {:.1} ms: {:.0}x faster",
+            theirs * 1e3,
+            ours * 1e3,
+            theirs / ours
+        );
+    } else {
+        println!("fmpy simulate_ssp peer not run");
     }
 }

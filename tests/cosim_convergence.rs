@@ -97,3 +97,23 @@ fn an_iteration_limit_stops_the_run_with_a_clear_message() {
     let e = format!("{:#}", study.errors(&mut scheme, 1e-3).unwrap_err());
     assert!(e.contains("did not converge") && e.contains("max_iterations"), "{e}");
 }
+
+/// The explanation of the exception above, checked: with 2 modes (highest 19 Hz, resolved by every H
+/// here) the vehicle acceleration of Jacobi and Gauss–Seidel vehicle-first with degree 2 has order 3.
+#[test]
+fn with_two_modes_the_vehicle_acceleration_is_third_order_too() {
+    let text = scenario().replace("modes = 10", "modes = 2");
+    let mut study = Study::new(&text, 8e-3).unwrap();
+    study.until = 25.0 / 27.78;
+    for first in [None, Some(0)] {
+        let rows: Vec<ErrorRow> = STEPS
+            .iter()
+            .map(|&h| match first {
+                None => study.errors(&mut Jacobi { degree: 2 }, h).unwrap(),
+                Some(f) => study.errors(&mut GaussSeidel { degree: 2, first: f }, h).unwrap(),
+            })
+            .collect();
+        let pa = observed_order(&rows, |r| r.acceleration_error);
+        assert!((pa - 3.0).abs() <= 0.15, "{first:?}: acceleration order {pa:.2} with 2 modes");
+    }
+}
