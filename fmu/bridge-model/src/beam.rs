@@ -223,24 +223,29 @@ impl ModalBeam {
     }
 
     /// The rails under the contacts and the acceleration at the fixed point x, from one evaluation of
-    /// the modal accelerations.
+    /// the modal accelerations and of each contact's mode shapes.
     pub fn rails_and_acceleration(&self, contacts: &[ContactLoad], x: f64) -> (Vec<Rail>, f64) {
-        let qdd = self.modal_accelerations(contacts);
+        let shapes: Vec<Option<Vec<(f64, f64)>>> =
+            contacts.iter().map(|c| self.on_span(c.x).then(|| self.shapes(c.x))).collect();
+        let mut force = vec![0.0; self.modes()];
+        for (c, shape) in contacts.iter().zip(&shapes) {
+            if let Some(shape) = shape {
+                for (f, (s, _)) in force.iter_mut().zip(shape) {
+                    *f -= c.force[0] * s;
+                }
+            }
+        }
+        let qdd = self.modal_accelerations_from(&force);
         let mut at_x = 0.0;
         self.for_each_mode(x, |n, s, _| at_x += qdd[n] * s);
-        (self.rails_with(contacts, &qdd), at_x)
-    }
-
-    fn rails_with(&self, contacts: &[ContactLoad], qdd: &[f64]) -> Vec<Rail> {
         let b1 = self.beta1();
-        contacts
+        let rails = contacts
             .iter()
-            .map(|c| {
-                if !self.on_span(c.x) {
-                    return Rail::default();
-                }
+            .zip(&shapes)
+            .map(|(c, shape)| {
+                let Some(shape) = shape else { return Rail::default() };
                 let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-                self.for_each_mode(c.x, |n, s, co| {
+                for (n, (s, co)) in shape.iter().enumerate() {
                     let beta = b1 * (n + 1) as f64;
                     w += self.q[n] * s;
                     w_t += self.qd[n] * s;
@@ -248,9 +253,29 @@ impl ModalBeam {
                     w_tt += qdd[n] * s;
                     w_xt += self.qd[n] * beta * co;
                     w_xx -= self.q[n] * beta * beta * s;
-                });
+                }
                 let v = c.speed;
                 Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }
+            })
+            .collect();
+        (rails, at_x)
+    }
+
+    /// (sin β_n x, cos β_n x) for every mode.
+    fn shapes(&self, x: f64) -> Vec<(f64, f64)> {
+        let mut v = Vec::with_capacity(self.modes());
+        self.for_each_mode(x, |_, s, c| v.push((s, c)));
+        v
+    }
+
+    /// q̈_n from the generalised forces Q_n.
+    fn modal_accelerations_from(&self, force: &[f64]) -> Vec<f64> {
+        let root = (self.bending_stiffness / self.mass_per_length).sqrt();
+        let b1 = self.beta1();
+        (0..self.modes())
+            .map(|n| {
+                let w = (b1 * (n + 1) as f64).powi(2) * root;
+                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
             })
             .collect()
     }
