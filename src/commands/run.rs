@@ -30,6 +30,16 @@ pub struct RunArgs<'a> {
     pub end: Option<f64>,
 }
 
+/// The CSV destination: the file, or standard output.
+fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write>> {
+    Ok(match out {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+    })
+}
+
 /// `vbi run SYSTEM.ssp`: the system of an SSP archive, Gauss–Seidel of degree 1 (the first component
 /// first), every output connector recorded.
 fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
@@ -39,12 +49,7 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let h = args.step.unwrap_or(1e-3);
     let end =
         args.end.or(system.structure.stop_time).context("the .ssp has no DefaultExperiment stopTime: give --end")?;
-    let sink: Box<dyn Write> = match args.out {
-        Some(p) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
-    };
+    let sink = csv_sink(args.out)?;
     let mut recorder = Recorder::new(system.output_columns()?, args.every, system.fmus.len(), Some(sink))?;
     let mut sim = system.system()?;
     let result = simulate(&mut sim, &mut GaussSeidel { degree: 1, first: 0 }, h, end, &mut [&mut recorder], |_| {});
@@ -90,12 +95,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         }
         fmus.columns(&names)?
     };
-    let sink: Box<dyn Write> = match args.out {
-        Some(p) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
-    };
+    let sink = csv_sink(args.out)?;
     let mut recorder = Recorder::new(columns, args.every, 2, Some(sink))?;
     let mut sim = fmus.system(args.log)?;
     let mut scheme = scheme_of(&scenario);

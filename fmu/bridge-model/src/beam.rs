@@ -175,20 +175,6 @@ impl ModalBeam {
         }
     }
 
-    /// Modal accelerations q̈_n under the given forces at their positions now.
-    fn modal_accelerations(&self, contacts: &[ContactLoad]) -> Vec<f64> {
-        let mut force = vec![0.0; self.modes()];
-        for c in contacts.iter().filter(|c| self.on_span(c.x)) {
-            self.for_each_mode(c.x, |n, s, _| force[n] -= c.force[0] * s);
-        }
-        (0..self.modes())
-            .map(|n| {
-                let w = self.circular_frequency(n + 1);
-                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
-            })
-            .collect()
-    }
-
     /// Calls `f(n, sin β_n x, cos β_n x)` for n = 0.. (0-based) by the rotation recurrence.
     fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64)) {
         let (s1, c1) = (self.beta1() * x).sin_cos();
@@ -211,10 +197,7 @@ impl ModalBeam {
 
     /// Acceleration ∂²w/∂t² at a fixed point x, under the contacts' current forces.
     pub fn acceleration(&self, x: f64, contacts: &[ContactLoad]) -> f64 {
-        let qdd = self.modal_accelerations(contacts);
-        let mut a = 0.0;
-        self.for_each_mode(x, |n, s, _| a += qdd[n] * s);
-        a
+        self.rails_and_acceleration(contacts, x).1
     }
 
     /// The rail under each contact (all zero off the span), with the contacts' current forces.
@@ -270,11 +253,9 @@ impl ModalBeam {
 
     /// q̈_n from the generalised forces Q_n.
     fn modal_accelerations_from(&self, force: &[f64]) -> Vec<f64> {
-        let root = (self.bending_stiffness / self.mass_per_length).sqrt();
-        let b1 = self.beta1();
         (0..self.modes())
             .map(|n| {
-                let w = (b1 * (n + 1) as f64).powi(2) * root;
+                let w = self.circular_frequency(n + 1);
                 force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
             })
             .collect()

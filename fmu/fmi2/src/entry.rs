@@ -250,6 +250,20 @@ pub fn no_variables_of_type<M: Model>(c: Fmi2Component, n: usize, function: &str
     })
 }
 
+/// Puts a snapshot behind `*state`: a new box if it is null, else over the state of ours it holds.
+///
+/// # Safety
+/// `state` is non-null and `*state` is null or a `Snapshot<M>` this FMU made.
+unsafe fn store<M: Model>(state: *mut Fmi2FmuState, snapshot: Snapshot<M>) {
+    unsafe {
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
+        } else {
+            *((*state) as *mut Snapshot<M>) = snapshot;
+        }
+    }
+}
+
 /// fmi2GetFMUstate.
 ///
 /// # Safety
@@ -259,15 +273,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
         if state.is_null() {
             return i.fail("fmi2GetFMUstate", "FMUstate is NULL");
         }
-        let snapshot = i.snapshot();
-        // SAFETY: non-null out pointer; an existing state of ours is overwritten in place.
-        unsafe {
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-            } else {
-                *((*state) as *mut Snapshot<M>) = snapshot;
-            }
-        }
+        // SAFETY: non-null out pointer to null or to a state of ours.
+        unsafe { store(state, i.snapshot()) };
         Fmi2Status::Ok
     })
 }
@@ -367,15 +374,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             return i.fail("fmi2DeSerializeFMUstate", "serializedState is NULL");
         };
         match Snapshot::<M>::from_bytes(data) {
-            // SAFETY: out pointer; an existing state of ours is replaced.
-            Ok(snapshot) => unsafe {
-                if (*state).is_null() {
-                    *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-                } else {
-                    *((*state) as *mut Snapshot<M>) = snapshot;
-                }
+            Ok(snapshot) => {
+                // SAFETY: non-null out pointer to null or to a state of ours.
+                unsafe { store(state, snapshot) };
                 Fmi2Status::Ok
-            },
+            }
             Err(e) => i.fail("fmi2DeSerializeFMUstate", &e),
         }
     })
