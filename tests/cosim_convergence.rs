@@ -3,14 +3,18 @@
 //! Errors are taken every 8 ms while the mass is on the span, at H = 8 … 0.25 ms; the order is the
 //! least-squares slope of log error against log H.
 //!
-//! One exception, measured and explained: with degree 2, when the vehicle extrapolates (Jacobi,
-//! Gauss–Seidel vehicle first) its acceleration output contains the extrapolation error of the rail
-//! under the wheel at t + H, and that rail carries the higher beam modes (mode 10 at 478 Hz:
-//! ω₁₀ H = 0.75 … 24 over the range). Its order is pre-asymptotic over this range (slope ≈ 2.5) and
-//! reaches 3 only between the two finest steps.
+//! The vehicle acceleration is an output with direct feedthrough from the rail under the wheel; it is
+//! third order with degree 2 only because the master makes the interface consistent at each
+//! communication point (`CoSimulation::communicate`). Read after a step on extrapolated rail inputs it
+//! would carry their extrapolation error, in which mode 10 (478 Hz, ω₁₀ H = 0.75 … 24) is not yet
+//! asymptotic: slope 2.48 (measured before that change).
 
+use vbi::master::acceleration::IqnIls;
 use vbi::master::convergence::{ErrorRow, Study, observed_order};
-use vbi::master::coupling::{CouplingScheme, GaussSeidel, Jacobi, SchemeFactory};
+use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
+use vbi::master::observer::Observer;
+use vbi::master::run::{ScenarioFmus, simulate};
+use vbi::master::system::CoSimulation;
 
 const STEPS: [f64; 6] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
 
@@ -27,31 +31,28 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
     let mut study = Study::new(&scenario(), 8e-3).unwrap();
     study.until = 25.0 / 27.78;
     for degree in 0..=2usize {
-        let schemes: [(&str, SchemeFactory); 3] = [
+        let schemes: [(&str, SchemeFactory); 4] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
             ("gauss-seidel vehicle first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
             ("gauss-seidel bridge first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+            (
+                "implicit iqn-ils",
+                Box::new(move || Box::new(Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50))),
+            ),
         ];
         for (name, make) in schemes.iter() {
             let rows = study_rows(&study, make.as_ref());
             let (pu, pa) =
                 (observed_order(&rows, |r| r.midspan_error), observed_order(&rows, |r| r.acceleration_error));
             println!(
-                "{name}, degree {degree}: order {pu:.2} (midspan), {pa:.2} (acceleration); errors {:?}",
+                "{name}, degree {degree}: order {pu:.3} (midspan), {pa:.3} (acceleration); errors {:?}",
                 rows.iter().map(|r| (r.midspan_error, r.acceleration_error)).collect::<Vec<_>>()
             );
             let expected = (degree + 1) as f64;
-            if degree < 2 {
-                assert!(
-                    (pu - expected).abs() <= 0.15 && (pa - expected).abs() <= 0.15,
-                    "{name}, degree {degree}: {pu:.2} / {pa:.2}"
-                );
-            } else {
-                assert!(pu >= 1.85 && pa >= 1.85, "{name}, degree 2: at least second order, got {pu:.2} / {pa:.2}");
-                if name.contains("vehicle first") {
-                    assert!((pu - 3.0).abs() <= 0.15, "{name}, degree 2: midspan order {pu:.2}");
-                }
-            }
+            assert!(
+                (pu - expected).abs() <= 0.15 && (pa - expected).abs() <= 0.15,
+                "{name}, degree {degree}: {pu:.2} / {pa:.2}"
+            );
         }
     }
 }
@@ -61,8 +62,6 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
 /// energy balance (vehicle-side and bridge-side work agree to 1e-9 of the work).
 #[test]
 fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
-    use vbi::master::acceleration::IqnIls;
-    use vbi::master::coupling::Implicit;
     let mut study = Study::new(&scenario(), 8e-3).unwrap();
     study.until = 25.0 / 27.78;
     for degree in [1usize, 2] {
@@ -91,29 +90,75 @@ fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
 #[test]
 fn an_iteration_limit_stops_the_run_with_a_clear_message() {
     use vbi::master::acceleration::Constant;
-    use vbi::master::coupling::Implicit;
     let study = Study::new(&scenario(), 8e-3).unwrap();
     let mut scheme = Implicit::new(1, Box::new(Constant { relaxation: 0.1 }), 1e-14, 2);
     let e = format!("{:#}", study.errors(&mut scheme, 1e-3).unwrap_err());
     assert!(e.contains("did not converge") && e.contains("max_iterations"), "{e}");
 }
 
-/// The explanation of the exception above, checked: with 2 modes (highest 19 Hz, resolved by every H
-/// here) the vehicle acceleration of Jacobi and Gauss–Seidel vehicle-first with degree 2 has order 3.
+/// Records the largest |input − its source output| over all connections at every communication point.
+struct CouplingConditions {
+    worst: f64,
+}
+
+impl Observer for CouplingConditions {
+    fn observe(&mut self, step: usize, _t: f64, sim: &mut CoSimulation) -> anyhow::Result<()> {
+        if step == 0 {
+            return Ok(());
+        }
+        for c in 0..sim.connections.len() {
+            let (from, to) = (sim.connections[c].from.clone(), sim.connections[c].to.clone());
+            let (mut source, mut input) = ([0.0], [0.0]);
+            sim.instances[from.instance].get_real(&[from.vr], &mut source)?;
+            sim.instances[to.instance].get_real(&[to.vr], &mut input)?;
+            self.worst = self.worst.max((source[0] - input[0]).abs());
+        }
+        Ok(())
+    }
+}
+
+/// At every communication point of the explicit schemes each input holds exactly its source's output
+/// (the coupling conditions), so that outputs with feedthrough are read consistent.
 #[test]
-fn with_two_modes_the_vehicle_acceleration_is_third_order_too() {
-    let text = scenario().replace("modes = 10", "modes = 2");
-    let mut study = Study::new(&text, 8e-3).unwrap();
-    study.until = 25.0 / 27.78;
+fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
+    let scenario = vbi_scenario::Scenario::parse(&scenario(), "25 m").unwrap();
+    let fmus = ScenarioFmus::new(&scenario, &self::scenario()).unwrap();
+    let schemes: [Box<dyn CouplingScheme>; 3] = [
+        Box::new(Jacobi { degree: 2 }),
+        Box::new(GaussSeidel { degree: 2, first: 0 }),
+        Box::new(GaussSeidel { degree: 1, first: 1 }),
+    ];
+    for mut scheme in schemes {
+        let mut sim = fmus.system(false).unwrap();
+        let mut check = CouplingConditions { worst: 0.0 };
+        simulate(&mut sim, scheme.as_mut(), 1e-3, 0.3, &mut [&mut check], |_| {}).unwrap();
+        assert_eq!(check.worst, 0.0, "{}", scheme.name());
+    }
+}
+
+/// Making the interface consistent for observers does not change the trajectory: recording every
+/// step or every 5th gives the same numbers, bit for bit, where both record.
+#[test]
+fn what_is_recorded_does_not_change_the_results() {
+    use vbi::master::observer::Recorder;
+    let text = scenario();
+    let fmus = ScenarioFmus::new(&vbi_scenario::Scenario::parse(&text, "25 m").unwrap(), &text).unwrap();
+    let columns = fmus.default_columns().unwrap();
     for first in [None, Some(0)] {
-        let rows: Vec<ErrorRow> = STEPS
-            .iter()
-            .map(|&h| match first {
-                None => study.errors(&mut Jacobi { degree: 2 }, h).unwrap(),
-                Some(f) => study.errors(&mut GaussSeidel { degree: 2, first: f }, h).unwrap(),
-            })
-            .collect();
-        let pa = observed_order(&rows, |r| r.acceleration_error);
-        assert!((pa - 3.0).abs() <= 0.15, "{first:?}: acceleration order {pa:.2} with 2 modes");
+        let rows = |every: usize| {
+            let mut recorder = Recorder::new(columns.clone(), every, 2, None).unwrap();
+            let mut scheme: Box<dyn CouplingScheme> = match first {
+                None => Box::new(Jacobi { degree: 2 }),
+                Some(f) => Box::new(GaussSeidel { degree: 2, first: f }),
+            };
+            let mut sim = fmus.system(false).unwrap();
+            simulate(&mut sim, scheme.as_mut(), 1e-3, 0.5, &mut [&mut recorder], |_| {}).unwrap();
+            std::mem::take(&mut recorder.rows)
+        };
+        let (all, fifth) = (rows(1), rows(5));
+        assert_eq!(fifth.len(), 101);
+        for (k, row) in fifth.iter().enumerate() {
+            assert_eq!(row, &all[5 * k], "{first:?}: row at t = {}", row[0]);
+        }
     }
 }

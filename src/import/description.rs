@@ -16,6 +16,28 @@ struct RawDescription {
     co_simulation: Option<RawCoSimulation>,
     #[serde(rename = "ModelVariables")]
     model_variables: Option<RawVariables>,
+    #[serde(rename = "ModelStructure", default)]
+    model_structure: Option<RawStructure>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawStructure {
+    #[serde(rename = "Outputs", default)]
+    outputs: Option<RawUnknowns>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawUnknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<RawUnknown>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawUnknown {
+    #[serde(rename = "@index")]
+    index: Option<String>,
+    #[serde(rename = "@dependencies", default)]
+    dependencies: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -92,6 +114,25 @@ pub struct Capabilities {
     pub serialize_state: bool,
 }
 
+/// What an output depends on directly (ModelStructure/Outputs/Unknown, FMI 2.0 §2.2.8).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Dependencies {
+    /// Not stated: the output may depend on every input (the standard's default).
+    All,
+    /// The value references of the variables it depends on directly (empty: on none).
+    Only(Vec<u32>),
+}
+
+impl Dependencies {
+    /// Whether the variable `vr` is among them.
+    pub fn contains(&self, vr: u32) -> bool {
+        match self {
+            Dependencies::All => true,
+            Dependencies::Only(v) => v.contains(&vr),
+        }
+    }
+}
+
 /// The parts of a modelDescription.xml a master needs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelDescription {
@@ -105,6 +146,8 @@ pub struct ModelDescription {
     pub capabilities: Capabilities,
     /// ModelVariables.
     pub variables: Vec<ScalarVariable>,
+    /// The outputs listed in ModelStructure/Outputs, by value reference, with their dependencies.
+    pub output_dependencies: Vec<(u32, Dependencies)>,
 }
 
 fn flag(value: &Option<String>, name: &str) -> Result<bool> {
@@ -163,13 +206,44 @@ impl ModelDescription {
                 start,
             });
         }
+        let unknowns = raw.model_structure.and_then(|s| s.outputs).map(|o| o.unknowns).unwrap_or_default();
+        let mut output_dependencies = Vec::new();
+        for (k, u) in unknowns.into_iter().enumerate() {
+            let at = format!("ModelStructure/Outputs/Unknown {}", k + 1);
+            let variable = |text: &str, what: &str| -> Result<u32> {
+                let i: usize =
+                    text.parse().with_context(|| format!("{origin}: {what} `{text}` of {at} is not a number"))?;
+                match i.checked_sub(1).and_then(|i| variables.get(i)) {
+                    Some(v) => Ok(v.value_reference),
+                    None => bail!(
+                        "{origin}: {what} {i} of {at} is not the index of a ScalarVariable (1…{})",
+                        variables.len()
+                    ),
+                }
+            };
+            let index = required(u.index, &format!("attribute @index of {at}"))?;
+            let output = variable(&index, "index")?;
+            let dependencies = match u.dependencies {
+                None => Dependencies::All,
+                Some(list) => Dependencies::Only(
+                    list.split_whitespace().map(|d| variable(d, "dependency")).collect::<Result<_>>()?,
+                ),
+            };
+            output_dependencies.push((output, dependencies));
+        }
         Ok(ModelDescription {
             model_name: required(raw.model_name, "attribute @modelName")?,
             guid: required(raw.guid, "attribute @guid")?,
             model_identifier: required(cs.model_identifier, "attribute CoSimulation/@modelIdentifier")?,
             capabilities,
             variables,
+            output_dependencies,
         })
+    }
+
+    /// What the output `vr` depends on directly (`All` when ModelStructure does not list it).
+    pub fn dependencies(&self, vr: u32) -> &Dependencies {
+        self.output_dependencies.iter().find(|(o, _)| *o == vr).map_or(&Dependencies::All, |(_, d)| d)
     }
 
     /// The variable called `name`.
@@ -192,8 +266,17 @@ mod tests {
   <ModelVariables>
     <ScalarVariable name="a" valueReference="0" causality="input"><Real start="1.5" unit="m"/></ScalarVariable>
     <ScalarVariable name="n" valueReference="1"><Integer start="2"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="7" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="z" valueReference="8" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="w" valueReference="9" causality="output"><Real/></ScalarVariable>
   </ModelVariables>
-  <ModelStructure/>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies="1"/>
+      <Unknown index="4" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns><Unknown index="3"/></InitialUnknowns>
+  </ModelStructure>
 </fmiModelDescription>"#;
 
     #[test]
@@ -204,6 +287,20 @@ mod tests {
         assert_eq!(d.capabilities.max_output_derivative_order, 1);
         assert_eq!(d.variable("a").unwrap().start, Some(1.5));
         assert!(!d.variable("n").unwrap().is_real && d.variable("n").unwrap().causality == "local");
+    }
+
+    #[test]
+    fn reads_the_direct_dependencies_of_outputs() {
+        let d = ModelDescription::parse(XML, "test").unwrap();
+        assert_eq!(d.dependencies(7), &Dependencies::Only(vec![0]));
+        assert!(d.dependencies(7).contains(0) && !d.dependencies(8).contains(0));
+        assert_eq!(d.dependencies(9), &Dependencies::All, "an output not listed may depend on everything");
+        let without = XML.replace(r#" dependencies="1""#, "");
+        assert_eq!(ModelDescription::parse(&without, "test").unwrap().dependencies(7), &Dependencies::All);
+        let e = |xml: String| ModelDescription::parse(&xml, "test").unwrap_err().to_string();
+        assert!(e(XML.replace(r#"dependencies="1""#, r#"dependencies="12""#)).contains("dependency 12"));
+        assert!(e(XML.replace(r#"index="3" dependencies"#, r#"index="x" dependencies"#)).contains("index `x`"));
+        assert!(e(XML.replace(r#"<Unknown index="4" "#, "<Unknown ")).contains("@index of ModelStructure"));
     }
 
     #[test]

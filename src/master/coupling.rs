@@ -28,6 +28,8 @@ pub trait CouplingScheme {
     fn prepare(&mut self, _sim: &mut CoSimulation) -> Result<()> {
         Ok(())
     }
+    /// Whether instance k holds its sources' outputs at t_next after a step (not an extrapolation).
+    fn settled(&self, k: usize) -> bool;
     /// Advances from t to t_next (the step is t_next − t; samples are taken at t_next exactly, so that
     /// the next step starts at the same floating-point time).
     fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport>;
@@ -46,6 +48,10 @@ impl CouplingScheme for Jacobi {
 
     fn degree(&self) -> usize {
         self.degree
+    }
+
+    fn settled(&self, _k: usize) -> bool {
+        false
     }
 
     fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
@@ -80,6 +86,10 @@ impl CouplingScheme for GaussSeidel {
 
     fn degree(&self) -> usize {
         self.degree
+    }
+
+    fn settled(&self, k: usize) -> bool {
+        k != self.first
     }
 
     fn step(&mut self, sim: &mut CoSimulation, t: f64, t_next: f64) -> Result<StepReport> {
@@ -138,6 +148,11 @@ impl CouplingScheme for Implicit {
 
     fn degree(&self) -> usize {
         self.degree
+    }
+
+    /// Converged: every input holds its source's output to the tolerance.
+    fn settled(&self, _k: usize) -> bool {
+        true
     }
 
     fn prepare(&mut self, sim: &mut CoSimulation) -> Result<()> {

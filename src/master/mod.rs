@@ -2,6 +2,7 @@
 //! accelerations, observers, and the run loop.
 
 pub mod acceleration;
+pub mod communication;
 pub mod convergence;
 pub mod coupling;
 pub mod extrapolation;

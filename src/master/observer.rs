@@ -12,6 +12,10 @@ use crate::master::system::CoSimulation;
 pub trait Observer {
     /// Called at time t (step count `step`, 0 after initialization).
     fn observe(&mut self, step: usize, t: f64, sim: &mut CoSimulation) -> Result<()>;
+    /// Whether it looks at step `step` (the master makes the interface consistent only then).
+    fn looks_at(&self, _step: usize) -> bool {
+        true
+    }
 }
 
 /// A recorded column: `<instance>.<variable>`.
@@ -73,8 +77,12 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    fn looks_at(&self, step: usize) -> bool {
+        step % self.every == 0
+    }
+
     fn observe(&mut self, step: usize, t: f64, sim: &mut CoSimulation) -> Result<()> {
-        if step % self.every != 0 {
+        if !self.looks_at(step) {
             return Ok(());
         }
         let mut row = vec![0.0; self.columns.len() + 1];

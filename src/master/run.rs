@@ -8,6 +8,7 @@ use vbi_scenario::{Acceleration, Coupling, FirstFmu, Scenario};
 
 use crate::import::{Fmu, Instance};
 use crate::master::acceleration::{Aitken, Constant, IqnIls};
+use crate::master::communication::Feedthrough;
 use crate::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
 use crate::master::extrapolation::History;
 use crate::master::observer::{Column, Observer};
@@ -83,7 +84,9 @@ impl ScenarioFmus {
             }
         }
         let accepts = fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
-        Ok(CoSimulation::new(instances, names.iter().map(|s| s.to_string()).collect(), accepts, connections, bonds))
+        let feedthrough = fmus.map(|f| Feedthrough::of(&f.description));
+        Ok(CoSimulation::new(instances, names.iter().map(|s| s.to_string()).collect(), accepts, connections, bonds)
+            .with_feedthrough(&feedthrough))
     }
 
     /// The system as SSP: both FMUs, a connector per connected variable and per recorded output, and
@@ -236,6 +239,9 @@ pub fn simulate(
         report.iterations += s.iterations;
         report.max_iterations = report.max_iterations.max(s.iterations);
         report.max_residual = report.max_residual.max(s.residual);
+        if observers.iter().any(|o| o.looks_at(k + 1)) {
+            sim.make_consistent(|i| scheme.settled(i))?;
+        }
         for o in observers.iter_mut() {
             o.observe(k + 1, t_next, sim)?;
         }
@@ -305,7 +311,9 @@ impl SspSystem {
         }
         let accepts =
             self.fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
-        Ok(CoSimulation::new(instances, self.names.clone(), accepts, connections, vec![]))
+        let feedthrough: Vec<Feedthrough> = self.fmus.iter().map(|f| Feedthrough::of(&f.description)).collect();
+        Ok(CoSimulation::new(instances, self.names.clone(), accepts, connections, vec![])
+            .with_feedthrough(&feedthrough))
     }
 
     /// Every output connector, as `<component>.<connector>`.

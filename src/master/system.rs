@@ -4,6 +4,7 @@
 use anyhow::Result;
 
 use crate::import::Instance;
+use crate::master::communication::Feedthrough;
 use crate::master::extrapolation::History;
 
 /// One end of a connection.
@@ -66,8 +67,14 @@ pub struct CoSimulation {
     pub bonds: Vec<PowerBond>,
     /// Work per bond.
     pub work: Vec<InterfaceWork>,
-    inputs: Vec<Vec<usize>>,
+    pub(super) inputs: Vec<Vec<usize>>,
     outputs: Vec<Vec<usize>>,
+    /// Per connection: its source's output at the current communication point.
+    pub(super) point: Vec<f64>,
+    /// Per connection: the value its destination holds at the current communication point.
+    pub(super) held: Vec<f64>,
+    /// Per connection: whether its input reaches an output of its destination directly.
+    pub(super) reaches: Vec<bool>,
     vrs: Vec<u32>,
     values: Vec<f64>,
     orders: Vec<i32>,
@@ -88,6 +95,8 @@ impl CoSimulation {
         let outputs =
             (0..n).map(|k| (0..connections.len()).filter(|&c| connections[c].from.instance == k).collect()).collect();
         let work = vec![InterfaceWork::default(); bonds.len()];
+        let (point, held, reaches) =
+            (vec![0.0; connections.len()], vec![f64::NAN; connections.len()], vec![true; connections.len()]);
         CoSimulation {
             instances,
             names,
@@ -97,10 +106,22 @@ impl CoSimulation {
             work,
             inputs,
             outputs,
+            point,
+            held,
+            reaches,
             vrs: vec![],
             values: vec![],
             orders: vec![],
         }
+    }
+
+    /// Tells the system which outputs of each instance depend directly on which inputs (without it,
+    /// every output is taken to depend on every input).
+    pub fn with_feedthrough(mut self, feedthrough: &[Feedthrough]) -> Self {
+        for (c, conn) in self.connections.iter().enumerate() {
+            self.reaches[c] = feedthrough[conn.to.instance].reaches_outputs(conn.to.vr);
+        }
+        self
     }
 
     /// Initialization at t0: both enter initialization mode, outputs are passed to inputs (vehicle
@@ -164,14 +185,38 @@ impl CoSimulation {
 
     /// Reads instance k's connected outputs and records them as samples at t.
     pub fn read_outputs(&mut self, k: usize, t: f64) -> Result<()> {
-        self.vrs.clear();
-        self.vrs.extend(self.outputs[k].iter().map(|&c| self.connections[c].from.vr));
-        self.values.resize(self.vrs.len(), 0.0);
-        self.instances[k].get_real(&self.vrs, &mut self.values)?;
+        self.get_connected_outputs(k)?;
         for (&c, &v) in self.outputs[k].iter().zip(&self.values) {
             self.connections[c].history.push(t, v);
         }
         Ok(())
+    }
+
+    /// Reads instance k's connected outputs into the communication-point values (not the histories).
+    pub(super) fn read_point_outputs(&mut self, k: usize) -> Result<()> {
+        self.get_connected_outputs(k)?;
+        for (&c, &v) in self.outputs[k].iter().zip(&self.values) {
+            self.point[c] = v;
+        }
+        Ok(())
+    }
+
+    /// Sets instance k's inputs to the communication-point values.
+    pub(super) fn set_point_inputs(&mut self, k: usize) -> Result<()> {
+        self.vrs.clear();
+        self.values.clear();
+        for &c in &self.inputs[k] {
+            self.vrs.push(self.connections[c].to.vr);
+            self.values.push(self.point[c]);
+        }
+        self.instances[k].set_real(&self.vrs, &self.values)
+    }
+
+    fn get_connected_outputs(&mut self, k: usize) -> Result<()> {
+        self.vrs.clear();
+        self.vrs.extend(self.outputs[k].iter().map(|&c| self.connections[c].from.vr));
+        self.values.resize(self.vrs.len(), 0.0);
+        self.instances[k].get_real(&self.vrs, &mut self.values)
     }
 
     /// Drops samples after t on every connection (before a repeated step).

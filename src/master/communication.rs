@@ -1,0 +1,78 @@
+//! The coupling conditions at a communication point, for what observers read. After a step the FMUs
+//! that stepped on extrapolated inputs hold inputs that differ from their sources' new outputs, and so
+//! do their outputs with direct feedthrough (ModelStructure/Outputs dependencies): a vehicle's wheel
+//! load and body acceleration depend on the rail under it, a bridge's accelerations on the wheel
+//! loads. Before observers look, the master sets each such FMU's inputs to its sources' values at the
+//! point and reads its outputs again, passing changes on in sweeps until no input changes, so that
+//! u = y(x, u) holds where results are recorded (Arnold, Clauß & Schierz 2013, §2). The histories
+//! that the next step extrapolates from are left alone, and the next step sets every input again, so
+//! the trajectory does not depend on what is recorded. An algebraic loop (an output that depends on
+//! itself through the other FMUs) is swept n + 1 times, not solved: the implicit scheme solves it.
+
+use anyhow::Result;
+
+use crate::import::ModelDescription;
+use crate::import::description::Dependencies;
+use crate::master::system::CoSimulation;
+
+/// Which outputs of one FMU depend directly on which of its inputs.
+#[derive(Clone, Debug)]
+pub enum Feedthrough {
+    /// Unknown: every output may depend on every input.
+    Unknown,
+    /// Per output value reference, its direct dependencies.
+    Declared(Vec<(u32, Dependencies)>),
+}
+
+impl Feedthrough {
+    /// As the modelDescription declares it.
+    pub fn of(description: &ModelDescription) -> Self {
+        let outputs = description.variables.iter().filter(|v| v.causality == "output");
+        Feedthrough::Declared(
+            outputs.map(|v| (v.value_reference, description.dependencies(v.value_reference).clone())).collect(),
+        )
+    }
+
+    /// Whether any output depends directly on the input `vr`.
+    pub fn reaches_outputs(&self, vr: u32) -> bool {
+        match self {
+            Feedthrough::Unknown => true,
+            Feedthrough::Declared(outputs) => outputs.iter().any(|(_, d)| d.contains(vr)),
+        }
+    }
+}
+
+impl CoSimulation {
+    /// Makes the inputs consistent at communication point t (the newest samples are at t) for the
+    /// observers: `settled(k)` says instance k already holds its sources' values at t (the second FMU
+    /// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
+    pub fn make_consistent(&mut self, settled: impl Fn(usize) -> bool) -> Result<usize> {
+        for (c, conn) in self.connections.iter().enumerate() {
+            self.point[c] = conn.history.latest();
+            self.held[c] = if settled(conn.to.instance) { self.point[c] } else { f64::NAN };
+        }
+        let n = self.instances.len();
+        for sweep in 0..=n {
+            let mut changed = false;
+            for k in 0..n {
+                // An input whose change reaches no output is left for the next step to set.
+                let mut reaches = false;
+                for &c in &self.inputs[k] {
+                    if self.held[c] != self.point[c] {
+                        reaches |= self.reaches[c];
+                        self.held[c] = self.point[c];
+                    }
+                }
+                if reaches {
+                    self.set_point_inputs(k)?;
+                    self.read_point_outputs(k)?;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return Ok(sweep);
+            }
+        }
+        Ok(n + 1)
+    }
+}
