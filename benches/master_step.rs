@@ -27,8 +27,9 @@ fn run(fmus: &ScenarioFmus, h: f64, end: f64, degree: usize) -> (f64, usize) {
     (start.elapsed().as_secs_f64(), report.steps)
 }
 
-/// Seconds spent in the FMU calls alone for `steps` steps of the same exchange pattern (the values
-/// are passed back and forth as the master does, with none of its logic).
+/// Seconds spent in the FMU calls alone for `steps` steps of the same exchange pattern (Gauss–Seidel,
+/// vehicle first: the values are passed back and forth as the master does, with first differences
+/// for derivatives, and none of the master's logic).
 fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f64 {
     let mut sim = fmus.system(false).unwrap();
     sim.initialize(0.0).unwrap();
@@ -43,6 +44,11 @@ fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f6
     let b_out: Vec<u32> = (1..=n).flat_map(|i| ["u", "v", "a"].map(|k| vr(1, format!("contact[{i}].{k}")))).collect();
     let v_in: Vec<u32> = (1..=n).flat_map(|i| ["u", "v", "a"].map(|k| vr(0, format!("contact[{i}].{k}")))).collect();
     let (mut to_b, mut to_v) = (vec![0.0; v_out.len()], vec![0.0; b_out.len()]);
+    // Derivatives as first differences of the last two samples, so that the FMUs do the same work
+    // as under the master's degree-1 polynomials.
+    let (mut last_b, mut last_v) = (to_b.clone(), to_v.clone());
+    sim.instances[0].get_real(&v_out, &mut last_b).unwrap();
+    let (mut rates_b, mut rates_v) = (to_b.clone(), to_v.clone());
     let orders_b: Vec<i32> = vec![1; b_in.len()];
     let orders_v: Vec<i32> = vec![1; v_in.len()];
     let start = Instant::now();
@@ -50,18 +56,25 @@ fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f6
         let t = k as f64 * h;
         sim.instances[1].get_real(&b_out, &mut to_v).unwrap();
         sim.instances[0].set_real(&v_in, &to_v).unwrap();
-        if degree > 0 {
-            sim.instances[0]
-                .set_input_derivatives(&v_in, &orders_v, &to_v.iter().map(|_| 0.0).collect::<Vec<_>>())
-                .unwrap();
+        if degree > 0 && k > 0 {
+            for ((r, now), last) in rates_v.iter_mut().zip(&to_v).zip(&last_v) {
+                *r = (now - last) / h;
+            }
+            sim.instances[0].set_input_derivatives(&v_in, &orders_v, &rates_v).unwrap();
         }
+        last_v.copy_from_slice(&to_v);
         sim.instances[0].do_step(t, h).unwrap();
         sim.instances[0].get_real(&v_out, &mut to_b).unwrap();
-        sim.instances[1].set_real(&b_in, &to_b).unwrap();
+        // The bridge steps second: held at the vehicle's new output (degree 0), or from the value at
+        // t towards it (degree 1).
+        sim.instances[1].set_real(&b_in, if degree == 0 { &to_b } else { &last_b }).unwrap();
         if degree > 0 {
-            let speeds: Vec<f64> = b_in.iter().enumerate().map(|(j, _)| if j % 2 == 0 { 34.72 } else { 0.0 }).collect();
-            sim.instances[1].set_input_derivatives(&b_in, &orders_b, &speeds).unwrap();
+            for ((r, now), last) in rates_b.iter_mut().zip(&to_b).zip(&last_b) {
+                *r = (now - last) / h;
+            }
+            sim.instances[1].set_input_derivatives(&b_in, &orders_b, &rates_b).unwrap();
         }
+        last_b.copy_from_slice(&to_b);
         sim.instances[1].do_step(t, h).unwrap();
     }
     start.elapsed().as_secs_f64()

@@ -1,20 +1,22 @@
-//! Runs a scenario's co-simulation once (Gauss–Seidel, degree 0), for profiling.
+//! Runs a scenario's co-simulation once (Gauss–Seidel, vehicle first, degree 0 unless given), for
+//! profiling.
 //!
-//! Usage: profile_run SCENARIO
+//! Usage: profile_run SCENARIO [DEGREE]
 
 use vbi::master::coupling::GaussSeidel;
 use vbi::master::run::{ScenarioFmus, simulate};
 use vbi_scenario::Scenario;
 
 fn main() {
-    let path = std::env::args().nth(1).expect("usage: profile_run SCENARIO");
+    let path = std::env::args().nth(1).expect("usage: profile_run SCENARIO [DEGREE]");
+    let degree: usize = std::env::args().nth(2).map_or(0, |d| d.parse().expect("DEGREE: 0, 1 or 2"));
     let text = std::fs::read_to_string(&path).expect("scenario");
     let scenario = Scenario::parse(&text, &path).expect("valid");
     let fmus = ScenarioFmus::new(&scenario, &text).expect("FMUs");
     let mut sim = fmus.system(false).expect("system");
     let report = simulate(
         &mut sim,
-        &mut GaussSeidel { degree: 0, first: 0 },
+        &mut GaussSeidel { degree, first: 0 },
         scenario.run.step,
         scenario.end_time(),
         &mut [],

@@ -11,7 +11,6 @@ use vbi::import::{Fmu, Instance};
 use vbi::master::acceleration::IqnIls;
 use vbi::master::convergence::{ErrorRow, observed_order};
 use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
-use vbi::master::extrapolation::History;
 use vbi::master::observer::{Column, Recorder};
 use vbi::master::run::simulate;
 use vbi::master::system::{CoSimulation, Connection, Port, PowerBond};
@@ -41,7 +40,7 @@ fn system(fmus: &[Fmu; 2]) -> CoSimulation {
         vr: fmus[k].description.variable(name).unwrap().value_reference,
         name: format!("{k}.{name}"),
     };
-    let connect = |from: Port, to: Port| Connection { from, to, history: History::default(), sent: [0.0; 3] };
+    let connect = |from: Port, to: Port| Connection { from, to };
     let connections = vec![
         connect(port(1, "F"), port(0, "F")),
         connect(port(0, "x1"), port(1, "x1")),

@@ -48,7 +48,7 @@ impl CoSimulation {
     /// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
     pub fn make_consistent(&mut self, settled: impl Fn(usize) -> bool) -> Result<usize> {
         for (c, conn) in self.connections.iter().enumerate() {
-            self.point[c] = conn.history.latest();
+            self.point[c] = self.histories[c].latest();
             self.held[c] = if settled(conn.to.instance) { self.point[c] } else { f64::NAN };
         }
         let n = self.instances.len();

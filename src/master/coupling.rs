@@ -169,15 +169,15 @@ impl CouplingScheme for Implicit {
         let m = sim.connections.len();
         // First guess: every connection extrapolated to t + h.
         self.guess.clear();
-        self.guess.extend(sim.connections.iter().map(|c| {
-            let [v, d1, d2] = c.history.taylor(t, self.degree.max(1));
+        self.guess.extend(sim.histories.iter().map(|history| {
+            let [v, d1, d2] = history.taylor(t, self.degree.max(1));
             v + d1 * h + 0.5 * d2 * h * h
         }));
         // Scales, frozen for the step: per kind of variable (the part after the last '.', e.g. all
         // contact forces together), the largest magnitude seen so far.
         for (i, c) in sim.connections.iter().enumerate() {
             let kind = c.to.name.rsplit('.').next().unwrap_or("").to_string();
-            let magnitude = c.history.latest().abs().max(self.guess[i].abs());
+            let magnitude = sim.histories[i].latest().abs().max(self.guess[i].abs());
             let entry = self.magnitudes.entry(kind).or_insert(0.0);
             *entry = entry.max(magnitude);
         }
@@ -196,8 +196,8 @@ impl CouplingScheme for Implicit {
                 }
             }
             sim.rollback_histories(t);
-            for (c, g) in sim.connections.iter_mut().zip(&self.guess) {
-                c.history.push(t_next, *g);
+            for (history, g) in sim.histories.iter_mut().zip(&self.guess) {
+                history.push(t_next, *g);
             }
             for k in 0..n {
                 sim.set_inputs(k, t, self.degree)?;
@@ -208,7 +208,7 @@ impl CouplingScheme for Implicit {
                 sim.read_outputs(k, t_next)?;
             }
             self.output.clear();
-            self.output.extend(sim.connections.iter().map(|c| c.history.latest()));
+            self.output.extend(sim.histories.iter().map(|h| h.latest()));
             // Residual: the largest change of any connection, relative to its kind's scale.
             residual = 0.0;
             for i in 0..m {

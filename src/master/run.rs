@@ -10,7 +10,6 @@ use crate::import::{Fmu, Instance};
 use crate::master::acceleration::{Aitken, Constant, IqnIls};
 use crate::master::communication::Feedthrough;
 use crate::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
-use crate::master::extrapolation::History;
 use crate::master::observer::{Column, Observer};
 use crate::master::system::{CoSimulation, Connection, InterfaceWork, Port, PowerBond};
 use crate::package::{fmu_libraries, package};
@@ -75,12 +74,7 @@ impl ScenarioFmus {
                 if variable == "force" {
                     bonds.push(PowerBond { force: connections.len(), velocity: connections.len() + 2 });
                 }
-                connections.push(Connection {
-                    from: port(from, &name)?,
-                    to: port(to, &name)?,
-                    history: History::default(),
-                    sent: [0.0; 3],
-                });
+                connections.push(Connection { from: port(from, &name)?, to: port(to, &name)? });
             }
         }
         let accepts = fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();
@@ -302,12 +296,7 @@ impl SspSystem {
                 let vr = self.fmus[k].description.variable(connector)?.value_reference;
                 Ok(Port { instance: k, vr, name: format!("{element}.{connector}") })
             };
-            connections.push(Connection {
-                from: port(&c.from)?,
-                to: port(&c.to)?,
-                history: History::default(),
-                sent: [0.0; 3],
-            });
+            connections.push(Connection { from: port(&c.from)?, to: port(&c.to)? });
         }
         let accepts =
             self.fmus.iter().map(|f| if f.description.capabilities.interpolate_inputs { 2 } else { 0 }).collect();

@@ -5,7 +5,7 @@ use anyhow::Result;
 
 use crate::import::Instance;
 use crate::master::communication::Feedthrough;
-use crate::master::extrapolation::History;
+use crate::master::extrapolation::{History, TaylorWeights};
 
 /// One end of a connection.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,10 +25,6 @@ pub struct Connection {
     pub from: Port,
     /// Destination (an input).
     pub to: Port,
-    /// Samples of the source at communication points.
-    pub history: History,
-    /// The input polynomial (value, d1, d2) handed over for the current step.
-    pub sent: [f64; 3],
 }
 
 /// A power bond between the two sides of one wheel–rail contact, for the energy monitor: the force
@@ -63,21 +59,29 @@ pub struct CoSimulation {
     pub accepts_degree: Vec<usize>,
     /// The connections.
     pub connections: Vec<Connection>,
+    /// Per connection: samples of the source at communication points.
+    pub histories: Vec<History>,
+    /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
+    pub sent: Vec<[f64; 3]>,
     /// Power bonds for the energy monitor.
     pub bonds: Vec<PowerBond>,
     /// Work per bond.
     pub work: Vec<InterfaceWork>,
     pub(super) inputs: Vec<Vec<usize>>,
     outputs: Vec<Vec<usize>>,
+    /// Per instance: value references of its connected inputs, of the same for derivative orders 1
+    /// and 2 in a row (with the orders), and of its connected outputs.
+    input_vrs: Vec<Vec<u32>>,
+    derivative_vrs: Vec<Vec<u32>>,
+    derivative_orders: Vec<Vec<i32>>,
+    output_vrs: Vec<Vec<u32>>,
     /// Per connection: its source's output at the current communication point.
     pub(super) point: Vec<f64>,
     /// Per connection: the value its destination holds at the current communication point.
     pub(super) held: Vec<f64>,
     /// Per connection: whether its input reaches an output of its destination directly.
     pub(super) reaches: Vec<bool>,
-    vrs: Vec<u32>,
     values: Vec<f64>,
-    orders: Vec<i32>,
 }
 
 impl CoSimulation {
@@ -90,11 +94,17 @@ impl CoSimulation {
         bonds: Vec<PowerBond>,
     ) -> Self {
         let n = instances.len();
-        let inputs =
+        let inputs: Vec<Vec<usize>> =
             (0..n).map(|k| (0..connections.len()).filter(|&c| connections[c].to.instance == k).collect()).collect();
-        let outputs =
+        let outputs: Vec<Vec<usize>> =
             (0..n).map(|k| (0..connections.len()).filter(|&c| connections[c].from.instance == k).collect()).collect();
+        let input_vrs: Vec<Vec<u32>> =
+            inputs.iter().map(|cs| cs.iter().map(|&c| connections[c].to.vr).collect()).collect();
+        let derivative_vrs = input_vrs.iter().map(|v| v.repeat(2)).collect();
+        let derivative_orders = input_vrs.iter().map(|v| [vec![1; v.len()], vec![2; v.len()]].concat()).collect();
+        let output_vrs = outputs.iter().map(|cs| cs.iter().map(|&c| connections[c].from.vr).collect()).collect();
         let work = vec![InterfaceWork::default(); bonds.len()];
+        let (histories, sent) = (vec![History::default(); connections.len()], vec![[0.0; 3]; connections.len()]);
         let (point, held, reaches) =
             (vec![0.0; connections.len()], vec![f64::NAN; connections.len()], vec![true; connections.len()]);
         CoSimulation {
@@ -102,16 +112,20 @@ impl CoSimulation {
             names,
             accepts_degree,
             connections,
+            histories,
+            sent,
             bonds,
             work,
             inputs,
             outputs,
+            input_vrs,
+            derivative_vrs,
+            derivative_orders,
+            output_vrs,
             point,
             held,
             reaches,
-            vrs: vec![],
             values: vec![],
-            orders: vec![],
         }
     }
 
@@ -152,33 +166,38 @@ impl CoSimulation {
     /// newest samples. (A derivative the master does not have is not sent: at the first step an FMU
     /// is left to its own assumption instead of being told "0".)
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
-        let available =
-            self.inputs[k].iter().map(|&c| self.connections[c].history.len().saturating_sub(1)).min().unwrap_or(0);
-        let degree = degree.min(self.accepts_degree[k]).min(available);
-        self.vrs.clear();
+        let degree = match degree.min(self.accepts_degree[k]) {
+            0 => 0,
+            d => self.inputs[k].iter().map(|&c| self.histories[c].len().saturating_sub(1)).fold(d, usize::min),
+        };
         self.values.clear();
+        let weights = match self.inputs[k].first() {
+            Some(&c) if degree > 0 => self.histories[c].weights(t, degree),
+            _ => TaylorWeights::default(),
+        };
         for &c in &self.inputs[k] {
-            let conn = &mut self.connections[c];
-            conn.sent = conn.history.taylor(t, degree);
-            self.vrs.push(conn.to.vr);
-            self.values.push(conn.sent[0]);
-        }
-        self.instances[k].set_real(&self.vrs, &self.values)?;
-        if degree > 0 && !self.vrs.is_empty() {
-            self.orders.clear();
-            self.values.clear();
-            let count = self.vrs.len();
-            for order in 1..=degree {
-                for (idx, &c) in self.inputs[k].iter().enumerate() {
-                    self.orders.push(order as i32);
-                    self.values.push(self.connections[c].sent[order]);
-                    if order > 1 {
-                        self.vrs.push(self.vrs[idx]);
-                    }
-                }
+            let (history, sent) = (&self.histories[c], &mut self.sent[c]);
+            // Element by element: a whole-array copy through the stack stalls store forwarding.
+            if degree == 0 {
+                (sent[0], sent[1], sent[2]) = (history.latest(), 0.0, 0.0);
+            } else {
+                let [v, d1, d2] = history.taylor_with(&weights, t, degree);
+                (sent[0], sent[1], sent[2]) = (v, d1, d2);
             }
-            debug_assert_eq!(self.vrs.len(), count * degree);
-            self.instances[k].set_input_derivatives(&self.vrs, &self.orders, &self.values)?;
+            self.values.push(sent[0]);
+        }
+        self.instances[k].set_real(&self.input_vrs[k], &self.values)?;
+        let count = self.inputs[k].len() * degree;
+        if count > 0 {
+            self.values.clear();
+            for order in 1..=degree {
+                self.values.extend(self.inputs[k].iter().map(|&c| self.sent[c][order]));
+            }
+            self.instances[k].set_input_derivatives(
+                &self.derivative_vrs[k][..count],
+                &self.derivative_orders[k][..count],
+                &self.values,
+            )?;
         }
         Ok(())
     }
@@ -187,7 +206,7 @@ impl CoSimulation {
     pub fn read_outputs(&mut self, k: usize, t: f64) -> Result<()> {
         self.get_connected_outputs(k)?;
         for (&c, &v) in self.outputs[k].iter().zip(&self.values) {
-            self.connections[c].history.push(t, v);
+            self.histories[c].push(t, v);
         }
         Ok(())
     }
@@ -203,26 +222,20 @@ impl CoSimulation {
 
     /// Sets instance k's inputs to the communication-point values.
     pub(super) fn set_point_inputs(&mut self, k: usize) -> Result<()> {
-        self.vrs.clear();
         self.values.clear();
-        for &c in &self.inputs[k] {
-            self.vrs.push(self.connections[c].to.vr);
-            self.values.push(self.point[c]);
-        }
-        self.instances[k].set_real(&self.vrs, &self.values)
+        self.values.extend(self.inputs[k].iter().map(|&c| self.point[c]));
+        self.instances[k].set_real(&self.input_vrs[k], &self.values)
     }
 
     fn get_connected_outputs(&mut self, k: usize) -> Result<()> {
-        self.vrs.clear();
-        self.vrs.extend(self.outputs[k].iter().map(|&c| self.connections[c].from.vr));
-        self.values.resize(self.vrs.len(), 0.0);
-        self.instances[k].get_real(&self.vrs, &mut self.values)
+        self.values.resize(self.output_vrs[k].len(), 0.0);
+        self.instances[k].get_real(&self.output_vrs[k], &mut self.values)
     }
 
     /// Drops samples after t on every connection (before a repeated step).
     pub fn rollback_histories(&mut self, t: f64) {
-        for c in &mut self.connections {
-            c.history.truncate_after(t);
+        for history in &mut self.histories {
+            history.truncate_after(t);
         }
     }
 
@@ -231,13 +244,13 @@ impl CoSimulation {
     pub fn account_energy(&mut self, t: f64, t_next: f64) {
         let h = t_next - t;
         for (bond, work) in self.bonds.iter().zip(&mut self.work) {
-            let (f, v) = (&self.connections[bond.force], &self.connections[bond.velocity]);
-            let at = |p: [f64; 3], tau: f64| p[0] + p[1] * tau + 0.5 * p[2] * tau * tau;
-            let (f0, f1) = (f.history.value_at(t), f.history.value_at(t_next));
-            let (v0, v1) = (v.history.value_at(t), v.history.value_at(t_next));
+            let (f_sent, v_sent) = (self.sent[bond.force], self.sent[bond.velocity]);
+            let end = |p: [f64; 3]| p[0] + p[1] * h + 0.5 * p[2] * h * h;
+            let (f0, f1) = self.histories[bond.force].step_ends(t, t_next);
+            let (v0, v1) = self.histories[bond.velocity].step_ends(t, t_next);
             // Power into the bridge = force (down) × rail velocity (down) = −F v.
-            let bridge = -0.5 * h * (at(f.sent, 0.0) * v0 + at(f.sent, h) * v1);
-            let vehicle = -0.5 * h * (f0 * at(v.sent, 0.0) + f1 * at(v.sent, h));
+            let bridge = -0.5 * h * (f_sent[0] * v0 + end(f_sent) * v1);
+            let vehicle = -0.5 * h * (f0 * v_sent[0] + f1 * end(v_sent));
             work.bridge_side += bridge;
             work.vehicle_side += vehicle;
             work.worst_step = work.worst_step.max((bridge - vehicle).abs());

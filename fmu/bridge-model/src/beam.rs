@@ -33,6 +33,15 @@ pub struct Rail {
     pub a: f64,
 }
 
+/// Scratch space of [`ModalBeam::rails_and_acceleration_into`]: mode shapes per contact, generalised
+/// forces and modal accelerations.
+#[derive(Clone, Debug, Default)]
+pub struct RailScratch {
+    shapes: Vec<(f64, f64)>,
+    force: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
 /// The beam and its modal state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModalBeam {
@@ -208,56 +217,65 @@ impl ModalBeam {
     /// The rails under the contacts and the acceleration at the fixed point x, from one evaluation of
     /// the modal accelerations and of each contact's mode shapes.
     pub fn rails_and_acceleration(&self, contacts: &[ContactLoad], x: f64) -> (Vec<Rail>, f64) {
-        let shapes: Vec<Option<Vec<(f64, f64)>>> =
-            contacts.iter().map(|c| self.on_span(c.x).then(|| self.shapes(c.x))).collect();
-        let mut force = vec![0.0; self.modes()];
-        for (c, shape) in contacts.iter().zip(&shapes) {
-            if let Some(shape) = shape {
+        let mut rails = Vec::new();
+        let at_x = self.rails_and_acceleration_into(contacts, x, &mut RailScratch::default(), &mut rails);
+        (rails, at_x)
+    }
+
+    /// [`ModalBeam::rails_and_acceleration`] into `rails`, with scratch space kept by the caller (no
+    /// allocation once the buffers are large enough).
+    pub fn rails_and_acceleration_into(
+        &self,
+        contacts: &[ContactLoad],
+        x: f64,
+        scratch: &mut RailScratch,
+        rails: &mut Vec<Rail>,
+    ) -> f64 {
+        let modes = self.modes();
+        let RailScratch { shapes, force, qdd } = scratch;
+        shapes.clear();
+        for c in contacts {
+            if self.on_span(c.x) {
+                self.for_each_mode(c.x, |_, s, co| shapes.push((s, co)));
+            } else {
+                shapes.resize(shapes.len() + modes, (0.0, 0.0));
+            }
+        }
+        force.clear();
+        force.resize(modes, 0.0);
+        for (c, shape) in contacts.iter().zip(shapes.chunks_exact(modes)) {
+            if self.on_span(c.x) {
                 for (f, (s, _)) in force.iter_mut().zip(shape) {
                     *f -= c.force[0] * s;
                 }
             }
         }
-        let qdd = self.modal_accelerations_from(&force);
+        qdd.clear();
+        qdd.extend((0..modes).map(|n| {
+            let w = self.circular_frequency(n + 1);
+            force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
+        }));
         let mut at_x = 0.0;
         self.for_each_mode(x, |n, s, _| at_x += qdd[n] * s);
         let b1 = self.beta1();
-        let rails = contacts
-            .iter()
-            .zip(&shapes)
-            .map(|(c, shape)| {
-                let Some(shape) = shape else { return Rail::default() };
-                let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-                for (n, (s, co)) in shape.iter().enumerate() {
-                    let beta = b1 * (n + 1) as f64;
-                    w += self.q[n] * s;
-                    w_t += self.qd[n] * s;
-                    w_x += self.q[n] * beta * co;
-                    w_tt += qdd[n] * s;
-                    w_xt += self.qd[n] * beta * co;
-                    w_xx -= self.q[n] * beta * beta * s;
-                }
-                let v = c.speed;
-                Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }
-            })
-            .collect();
-        (rails, at_x)
-    }
-
-    /// (sin β_n x, cos β_n x) for every mode.
-    fn shapes(&self, x: f64) -> Vec<(f64, f64)> {
-        let mut v = Vec::with_capacity(self.modes());
-        self.for_each_mode(x, |_, s, c| v.push((s, c)));
-        v
-    }
-
-    /// q̈_n from the generalised forces Q_n.
-    fn modal_accelerations_from(&self, force: &[f64]) -> Vec<f64> {
-        (0..self.modes())
-            .map(|n| {
-                let w = self.circular_frequency(n + 1);
-                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
-            })
-            .collect()
+        rails.clear();
+        rails.extend(contacts.iter().zip(shapes.chunks_exact(modes)).map(|(c, shape)| {
+            if !self.on_span(c.x) {
+                return Rail::default();
+            }
+            let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for (n, (s, co)) in shape.iter().enumerate() {
+                let beta = b1 * (n + 1) as f64;
+                w += self.q[n] * s;
+                w_t += self.qd[n] * s;
+                w_x += self.q[n] * beta * co;
+                w_tt += qdd[n] * s;
+                w_xt += self.qd[n] * beta * co;
+                w_xx -= self.q[n] * beta * beta * s;
+            }
+            let v = c.speed;
+            Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }
+        }));
+        at_x
     }
 }

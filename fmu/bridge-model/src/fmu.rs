@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
 use vbi_scenario::{BridgeModel, Scenario};
 
-use crate::beam::{ContactLoad, ModalBeam, StepCache};
+use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
 
 const PARAMETERS: usize = 5;
 const PER_CONTACT: usize = 5;
@@ -42,10 +42,20 @@ pub struct BridgeFmu {
     previous_x: Option<(Vec<f64>, f64)>,
     #[serde(skip)]
     cache: StepCache,
-    /// Outputs computed from the current state and inputs (u, v, a per contact, then the three
-    /// section outputs), until an input or the state changes.
     #[serde(skip)]
-    outputs: Option<Vec<f64>>,
+    outputs: Outputs,
+}
+
+/// Outputs computed from the current state and inputs (u, v, a per contact, then the three section
+/// outputs), until an input or the state changes; with scratch space, so that nothing is allocated
+/// per step.
+#[derive(Clone, Default)]
+struct Outputs {
+    valid: bool,
+    values: Vec<f64>,
+    loads: Vec<ContactLoad>,
+    rails: Vec<Rail>,
+    scratch: RailScratch,
 }
 
 impl BridgeFmu {
@@ -73,32 +83,28 @@ impl BridgeFmu {
         }
     }
 
-    fn compute_outputs(&self) -> Vec<f64> {
-        let b = &self.beam;
-        let loads = self.loads();
-        let (rails, midspan_a) = b.rails_and_acceleration(&loads, 0.5 * b.length);
-        let mut out: Vec<f64> = rails.iter().flat_map(|r| [r.u, r.v, r.a]).collect();
-        out.push(b.deflection(0.5 * b.length));
-        out.push(b.deflection(0.25 * b.length));
-        out.push(midspan_a);
-        out
-    }
-
     fn output(&mut self, k: usize) -> f64 {
-        if self.outputs.is_none() {
-            self.outputs = Some(self.compute_outputs());
+        if !self.outputs.valid {
+            let mut o = std::mem::take(&mut self.outputs);
+            self.loads_into(&mut o.loads);
+            let b = &self.beam;
+            let midspan_a = b.rails_and_acceleration_into(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
+            o.values.clear();
+            o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
+            o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
+            o.valid = true;
+            self.outputs = o;
         }
-        self.outputs.as_ref().expect("computed")[k]
+        self.outputs.values[k]
     }
 
-    fn loads(&self) -> Vec<ContactLoad> {
-        (0..self.contacts)
-            .map(|i| ContactLoad {
-                x: self.x[i],
-                speed: self.speed(i),
-                force: [self.force[i], self.force_rate[i][0], 0.5 * self.force_rate[i][1]],
-            })
-            .collect()
+    fn loads_into(&self, loads: &mut Vec<ContactLoad>) {
+        loads.clear();
+        loads.extend((0..self.contacts).map(|i| ContactLoad {
+            x: self.x[i],
+            speed: self.speed(i),
+            force: [self.force[i], self.force_rate[i][0], 0.5 * self.force_rate[i][1]],
+        }));
     }
 }
 
@@ -131,7 +137,7 @@ impl Model for BridgeFmu {
             force_rate: vec![[0.0; 2]; n],
             previous_x: None,
             cache: StepCache::default(),
-            outputs: None,
+            outputs: Outputs::default(),
         })
     }
 
@@ -218,7 +224,7 @@ impl Model for BridgeFmu {
     }
 
     fn set_real(&mut self, vr: usize, value: f64) {
-        self.outputs = None;
+        self.outputs.valid = false;
         match self.slot(vr) {
             Slot::Parameter(0) => self.beam.length = value,
             Slot::Parameter(1) => self.beam.bending_stiffness = value,
@@ -232,7 +238,7 @@ impl Model for BridgeFmu {
     }
 
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
-        self.outputs = None;
+        self.outputs.valid = false;
         match (self.slot(vr), order) {
             (Slot::X(i), 1) => self.x_rate[i] = Some(value),
             // Contacts move at constant speed: a second derivative is taken as 0; one above
@@ -265,14 +271,21 @@ impl Model for BridgeFmu {
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> Result<(), String> {
-        self.outputs = None;
-        let loads = self.loads();
+        self.outputs.valid = false;
+        let mut loads = std::mem::take(&mut self.outputs.loads);
+        self.loads_into(&mut loads);
         self.beam.advance(step, &loads, &mut self.cache);
         if self.beam.q.iter().chain(&self.beam.qd).any(|v| !v.is_finite()) {
             return Err("the modal state is no longer finite".into());
         }
         // Positions move on with the speed used; the master overwrites them with its own values.
-        self.previous_x = Some((self.x.clone(), step));
+        match &mut self.previous_x {
+            Some((x, h)) => {
+                x.copy_from_slice(&self.x);
+                *h = step;
+            }
+            None => self.previous_x = Some((self.x.clone(), step)),
+        }
         for (i, load) in loads.iter().enumerate() {
             self.x[i] = load.x + load.speed * step;
             let [f0, f1, f2] = load.force;
@@ -280,6 +293,7 @@ impl Model for BridgeFmu {
         }
         self.x_rate.iter_mut().for_each(|r| *r = None);
         self.force_rate.iter_mut().for_each(|r| *r = [0.0; 2]);
+        self.outputs.loads = loads;
         Ok(())
     }
 }

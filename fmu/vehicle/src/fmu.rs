@@ -24,8 +24,17 @@ struct Unit {
     scratch: Vec<f64>,
 }
 
-/// Per contact (force, body u, body a) and per coach (u, a, pitch).
-type Outputs = (Vec<[f64; 3]>, Vec<[f64; 3]>);
+/// Outputs per contact (force, body u, body a) and per coach (u, a, pitch), computed together from
+/// the current state and inputs until either changes; with scratch space, so that nothing is
+/// allocated per step.
+#[derive(Clone, Default)]
+struct Outputs {
+    valid: bool,
+    per_contact: Vec<[f64; 3]>,
+    per_coach: Vec<[f64; 3]>,
+    rail: Vec<(f64, f64)>,
+    acceleration: Vec<f64>,
+}
 
 /// What a value reference means.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,50 +71,41 @@ pub struct VehicleFmu {
     /// Rail inputs (u, v, a) per contact, and the derivatives of u and v set for the next step.
     rail: Vec<[f64; 3]>,
     rail_rates: Vec<[f64; 4]>,
-    /// Outputs per contact (force, body u, body a) and per coach (u, a, pitch), computed together from
-    /// the current state and inputs until either changes.
     #[serde(skip)]
-    outputs: Option<Outputs>,
+    outputs: Outputs,
 }
 
 const PER_CONTACT: [fn(usize) -> Slot; 7] =
     [Slot::RailU, Slot::RailV, Slot::RailA, Slot::X, Slot::Force, Slot::BodyU, Slot::BodyA];
 
 impl VehicleFmu {
-    fn rail_of(&self, unit: usize) -> Vec<(f64, f64)> {
-        self.units[unit].spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])).collect()
-    }
-
-    fn state(&self, unit: usize) -> (&[f64], &[f64]) {
-        let u = &self.units[unit];
-        let n = u.built.dofs();
-        (&u.z[..n], &u.z[n..])
-    }
-
     /// All outputs at once: per unit one evaluation of the accelerations and of its contact forces.
     fn outputs(&mut self) -> &Outputs {
-        if self.outputs.is_none() {
-            let mut per_contact = vec![[0.0; 3]; self.offsets.len()];
-            let mut per_coach = vec![[0.0; 3]; self.coaches.len()];
+        if !self.outputs.valid {
+            let o = &mut self.outputs;
+            o.per_contact.resize(self.offsets.len(), [0.0; 3]);
+            o.per_coach.resize(self.coaches.len(), [0.0; 3]);
             for (k, unit) in self.units.iter().enumerate() {
-                let rail = self.rail_of(k);
-                let (x, xd) = self.state(k);
-                let acceleration = unit.built.accelerations(x, xd, &rail);
+                o.rail.clear();
+                o.rail.extend(unit.spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])));
+                let n = unit.built.dofs();
+                let (x, xd) = unit.z.split_at(n);
+                unit.built.accelerations_into(x, xd, &o.rail, &mut o.acceleration);
                 for (local, &c) in unit.spec.contacts.iter().enumerate() {
-                    let force = unit.built.contact_force(local, x, xd, &rail, self.rail[c][2]);
+                    let force = unit.built.contact_force(local, x, xd, &o.rail, self.rail[c][2]);
                     let (u, a) = match &unit.built.contacts[local].body {
-                        Some(p) => (LinearUnit::point(p, x), LinearUnit::point(p, &acceleration)),
+                        Some(p) => (LinearUnit::point(p, x), LinearUnit::point(p, &o.acceleration)),
                         None => (0.0, 0.0),
                     };
-                    per_contact[c] = [force, u, a];
+                    o.per_contact[c] = [force, u, a];
                 }
                 if let Some(j) = self.coaches.iter().position(|&u| u == k) {
-                    per_coach[j] = [x[0], acceleration[0], x[1]];
+                    o.per_coach[j] = [x[0], o.acceleration[0], x[1]];
                 }
             }
-            self.outputs = Some((per_contact, per_coach));
+            o.valid = true;
         }
-        self.outputs.as_ref().expect("computed")
+        &self.outputs
     }
 }
 
@@ -147,7 +147,7 @@ impl Model for VehicleFmu {
             experiment: (0.0, s.end_time(), s.run.step),
             rail: vec![[0.0; 3]; n],
             rail_rates: vec![[0.0; 4]; n],
-            outputs: None,
+            outputs: Outputs::default(),
         };
         fmu.slots = fmu.variable_slots();
         Ok(fmu)
@@ -261,17 +261,17 @@ impl Model for VehicleFmu {
             Slot::RailV(c) => self.rail[c][1],
             Slot::RailA(c) => self.rail[c][2],
             Slot::X(c) => self.speed * self.time - self.offsets[c],
-            Slot::Force(c) => self.outputs().0[c][0],
-            Slot::BodyU(c) => self.outputs().0[c][1],
-            Slot::BodyA(c) => self.outputs().0[c][2],
-            Slot::CoachU(j) => self.outputs().1[j][0],
-            Slot::CoachA(j) => self.outputs().1[j][1],
-            Slot::CoachPitch(j) => self.outputs().1[j][2],
+            Slot::Force(c) => self.outputs().per_contact[c][0],
+            Slot::BodyU(c) => self.outputs().per_contact[c][1],
+            Slot::BodyA(c) => self.outputs().per_contact[c][2],
+            Slot::CoachU(j) => self.outputs().per_coach[j][0],
+            Slot::CoachA(j) => self.outputs().per_coach[j][1],
+            Slot::CoachPitch(j) => self.outputs().per_coach[j][2],
         }
     }
 
     fn set_real(&mut self, vr: usize, value: f64) {
-        self.outputs = None;
+        self.outputs.valid = false;
         match self.slots[vr] {
             Slot::Speed => self.speed = value,
             Slot::Gravity => self.gravity = value,
@@ -295,7 +295,7 @@ impl Model for VehicleFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        self.outputs = None;
+        self.outputs.valid = false;
         if self.speed < 0.0 {
             return Err(format!("parameter `speed` must be >= 0, got {}", self.speed));
         }
@@ -311,7 +311,7 @@ impl Model for VehicleFmu {
     }
 
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
-        self.outputs = None;
+        self.outputs.valid = false;
         let (rail, rates) = (&self.rail, &self.rail_rates);
         for (k, unit) in self.units.iter_mut().enumerate() {
             if unit.built.dofs() == 0 {

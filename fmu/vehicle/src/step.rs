@@ -52,10 +52,19 @@ impl UnitStep {
     pub fn apply(&self, z: &mut [f64], w: &[f64], scratch: &mut [f64]) {
         debug_assert_eq!((z.len(), w.len()), (self.states, 3 * self.inputs));
         scratch.copy_from_slice(z);
+        // Input derivatives that are all zero (inputs held, or of degree 1) add nothing: skip them.
+        let m = self.inputs;
+        let used = if w[m..].iter().all(|v| *v == 0.0) {
+            m
+        } else if w[2 * m..].iter().all(|v| *v == 0.0) {
+            2 * m
+        } else {
+            3 * m
+        };
         for (i, zi) in z.iter_mut().enumerate() {
             let row = &self.phi[i * self.states..(i + 1) * self.states];
             let mut v: f64 = row.iter().zip(scratch.iter()).map(|(a, b)| a * b).sum();
-            let row = &self.psi[i * 3 * self.inputs..(i + 1) * 3 * self.inputs];
+            let row = &self.psi[i * 3 * m..i * 3 * m + used];
             v += row.iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
             *zi = v;
         }

@@ -123,20 +123,30 @@ impl LinearUnit {
 
     /// Accelerations ẍ = M⁻¹ (−Σ links' forces on the dofs), for the state and rail (r, ṙ) per contact.
     pub fn accelerations(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)]) -> Vec<f64> {
-        let mut force = vec![0.0; self.dofs()];
+        let mut a = Vec::new();
+        self.accelerations_into(x, xd, rail, &mut a);
+        a
+    }
+
+    /// [`LinearUnit::accelerations`] into `out` (resized, not reallocated once large enough).
+    pub fn accelerations_into(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)], out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(self.dofs(), 0.0);
         for link in &self.links {
             let (e, ed) = self.elongation(link, x, xd, rail);
             let tension = link.stiffness * e + link.damping * ed;
             for (i, w) in &link.upper {
-                force[*i] -= w * tension;
+                out[*i] -= w * tension;
             }
             if let Lower::Point(p) = &link.lower {
                 for (i, w) in p {
-                    force[*i] += w * tension;
+                    out[*i] += w * tension;
                 }
             }
         }
-        force.iter().zip(&self.masses).map(|(f, m)| f / m).collect()
+        for (f, m) in out.iter_mut().zip(&self.masses) {
+            *f /= m;
+        }
     }
 
     /// Wheel load on the rail at contact j, downward positive: static load + unsprung mass × rail
