@@ -47,9 +47,9 @@ impl CoSimulation {
     /// observers: `settled(k)` says instance k already holds its sources' values at t (the second FMU
     /// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
     pub fn make_consistent(&mut self, settled: impl Fn(usize) -> bool) -> Result<usize> {
-        for (c, conn) in self.connections.iter().enumerate() {
-            self.point[c] = self.histories[c].latest();
-            self.held[c] = if settled(conn.to.instance) { self.point[c] } else { f64::NAN };
+        for c in 0..self.connections.len() {
+            self.point[c] = self.latest(c);
+            self.held[c] = if settled(self.connections[c].to.instance) { self.point[c] } else { f64::NAN };
         }
         let n = self.instances.len();
         for sweep in 0..=n {

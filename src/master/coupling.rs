@@ -168,16 +168,12 @@ impl CouplingScheme for Implicit {
         }
         let m = sim.connections.len();
         // First guess: every connection extrapolated to t + h.
-        self.guess.clear();
-        self.guess.extend(sim.histories.iter().map(|history| {
-            let [v, d1, d2] = history.taylor(t, self.degree.max(1));
-            v + d1 * h + 0.5 * d2 * h * h
-        }));
+        sim.extrapolate(t, h, self.degree.max(1), &mut self.guess);
         // Scales, frozen for the step: per kind of variable (the part after the last '.', e.g. all
         // contact forces together), the largest magnitude seen so far.
         for (i, c) in sim.connections.iter().enumerate() {
             let kind = c.to.name.rsplit('.').next().unwrap_or("").to_string();
-            let magnitude = sim.histories[i].latest().abs().max(self.guess[i].abs());
+            let magnitude = sim.latest(i).abs().max(self.guess[i].abs());
             let entry = self.magnitudes.entry(kind).or_insert(0.0);
             *entry = entry.max(magnitude);
         }
@@ -196,9 +192,7 @@ impl CouplingScheme for Implicit {
                 }
             }
             sim.rollback_histories(t);
-            for (history, g) in sim.histories.iter_mut().zip(&self.guess) {
-                history.push(t_next, *g);
-            }
+            sim.record(t_next, &self.guess);
             for k in 0..n {
                 sim.set_inputs(k, t, self.degree)?;
                 sim.instances[k].do_step(t, h)?;
@@ -208,7 +202,7 @@ impl CouplingScheme for Implicit {
                 sim.read_outputs(k, t_next)?;
             }
             self.output.clear();
-            self.output.extend(sim.histories.iter().map(|h| h.latest()));
+            self.output.extend((0..m).map(|c| sim.latest(c)));
             // Residual: the largest change of any connection, relative to its kind's scale.
             residual = 0.0;
             for i in 0..m {

@@ -1,87 +1,100 @@
 //! Input polynomials from output samples at communication points: the value and first two time
 //! derivatives at the start of a step of the polynomial through the most recent samples (Newton's
-//! divided differences, any spacing). Through past samples only it extrapolates (Jacobi, the first
-//! FMU of Gauss–Seidel); with the sample at the step's end it interpolates (the second FMU).
+//! form, any spacing). Through past samples only it extrapolates (Jacobi, the first FMU of
+//! Gauss–Seidel); with the sample at the step's end it interpolates (the second FMU).
+//!
+//! The samples of one FMU's connected outputs are kept together, one row per communication point,
+//! so that an FMU's outputs are read straight into a row and the polynomial weights, which depend on
+//! the sample times only, are formed once for all of them.
 
-/// The last few (t, value) samples of one signal, in a ring (no shifting on a push).
+/// The last few rows of samples of one FMU's connected outputs, newest last, in a ring.
 #[derive(Clone, Debug, Default)]
-pub struct History {
-    samples: [(f64, f64); 4],
+pub struct SampleRing {
+    times: [f64; 4],
+    /// Row r holds columns `r * width .. (r + 1) * width`.
+    values: Vec<f64>,
+    width: usize,
     newest: usize,
     len: usize,
 }
 
-impl History {
-    /// The k-th newest sample (0: the newest); k < len.
-    #[inline]
-    fn nth_newest(&self, k: usize) -> (f64, f64) {
-        self.samples[(self.newest + 4 - k) & 3]
+impl SampleRing {
+    /// A ring for `width` signals.
+    pub fn new(width: usize) -> Self {
+        SampleRing { values: vec![0.0; 4 * width], width, ..Default::default() }
     }
 
-    /// Adds a sample (a repeated time replaces the newest).
-    #[inline]
-    pub fn push(&mut self, t: f64, value: f64) {
-        if self.len > 0 && self.samples[self.newest].0 == t {
-            self.samples[self.newest].1 = value;
-            return;
+    /// Ring slot of the k-th newest row (0: the newest); k < len.
+    #[inline(always)]
+    fn slot(&self, k: usize) -> usize {
+        (self.newest + 4 - k) & 3
+    }
+
+    /// The row for time t to be written: a new row, or the newest if it is at t already.
+    pub fn row_at(&mut self, t: f64) -> &mut [f64] {
+        if self.len == 0 || self.times[self.newest] != t {
+            self.newest = (self.newest + 1) & 3;
+            self.times[self.newest] = t;
+            self.len = (self.len + 1).min(4);
         }
-        self.newest = (self.newest + 1) & 3;
-        self.samples[self.newest] = (t, value);
-        self.len = (self.len + 1).min(4);
+        let w = self.width;
+        &mut self.values[self.newest * w..(self.newest + 1) * w]
     }
 
-    /// Drops samples after time t (after a rollback).
+    /// Drops rows after time t (after a rollback).
     pub fn truncate_after(&mut self, t: f64) {
-        while self.len > 0 && self.samples[self.newest].0 > t {
+        while self.len > 0 && self.times[self.newest] > t {
             self.newest = (self.newest + 3) & 3;
             self.len -= 1;
         }
     }
 
-    /// The sample value at time t (the newest at or before t).
-    pub fn value_at(&self, t: f64) -> f64 {
-        (0..self.len).map(|k| self.nth_newest(k)).find(|(ts, _)| *ts <= t).map_or(0.0, |(_, v)| v)
-    }
-
-    /// (value_at(t0), value_at(t1)) for the step [t0, t1] that ends at the newest sample.
-    #[inline]
-    pub fn step_ends(&self, t0: f64, t1: f64) -> (f64, f64) {
-        if self.len >= 2 && self.samples[self.newest].0 == t1 && self.nth_newest(1).0 == t0 {
-            (self.nth_newest(1).1, self.samples[self.newest].1)
-        } else {
-            (self.value_at(t0), self.value_at(t1))
-        }
-    }
-
-    /// Samples held.
+    /// Rows held.
     pub fn len(&self) -> usize {
         self.len
     }
 
-    /// Whether it holds no sample.
+    /// Whether it holds no row.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
-    /// The newest value.
-    pub fn latest(&self) -> f64 {
-        if self.len == 0 { 0.0 } else { self.samples[self.newest].1 }
-    }
-
-    /// Value, first and second derivative at `t0` of the polynomial of degree ≤ `degree` through the
-    /// newest degree + 1 samples (fewer if fewer exist).
+    /// The newest value of signal `column` (0 before any sample).
     #[inline(always)]
-    pub fn taylor(&self, t0: f64, degree: usize) -> [f64; 3] {
-        self.taylor_with(&self.weights(t0, degree), t0, degree)
+    pub fn latest(&self, column: usize) -> f64 {
+        if self.len == 0 { 0.0 } else { self.values[self.newest * self.width + column] }
     }
 
-    /// The weights of [`History::taylor`] at `t0` for this history's sample times; they serve every
-    /// history sampled at the same times (all connections of a system are).
+    /// (value at t0, value at t1) of signal `column` for the step [t0, t1]: the newest rows at or
+    /// before each time.
+    #[inline(always)]
+    pub fn step_ends(&self, column: usize, t0: f64, t1: f64) -> (f64, f64) {
+        let (s1, s0) = (self.newest, self.slot(1));
+        if self.len >= 2 && self.times[s1] == t1 && self.times[s0] == t0 {
+            (self.values[s0 * self.width + column], self.values[s1 * self.width + column])
+        } else {
+            (self.value_at(column, t0), self.value_at(column, t1))
+        }
+    }
+
+    /// The value of signal `column` in the newest row at or before t (0 if none).
+    #[inline(always)]
+    pub fn value_at(&self, column: usize, t: f64) -> f64 {
+        (0..self.len)
+            .map(|k| self.slot(k))
+            .find(|&s| self.times[s] <= t)
+            .map_or(0.0, |s| self.values[s * self.width + column])
+    }
+
+    /// The weights of the polynomial of degree ≤ `degree` through the newest degree + 1 rows (fewer
+    /// if fewer exist), for its value and first two derivatives at t0.
     pub fn weights(&self, t0: f64, degree: usize) -> TaylorWeights {
         let n = (degree + 1).min(self.len);
-        let mut times = [0.0; 3];
-        for (k, time) in times.iter_mut().enumerate().take(n) {
-            *time = self.nth_newest(k).0;
+        let mut slots = [0; 3];
+        let mut x = [0.0; 3];
+        for k in 0..n {
+            slots[k] = self.slot(k);
+            x[k] = self.times[slots[k]];
         }
         let mut w = [[0.0; 3]; 3];
         if n >= 1 {
@@ -89,12 +102,11 @@ impl History {
         }
         if n >= 2 {
             // Newton's form p = a0 + a1 u + a2 u v (u = t0 − x0, v = t0 − x1), a_j linear in the samples.
-            let [x0, x1, x2] = times;
-            let (u, v) = (t0 - x0, t0 - x1);
-            let h01 = 1.0 / (x0 - x1);
+            let (u, v) = (t0 - x[0], t0 - x[1]);
+            let h01 = 1.0 / (x[0] - x[1]);
             let a1 = [h01, -h01, 0.0];
             let a2 = if n == 3 {
-                let (h12, h02) = (1.0 / (x1 - x2), 1.0 / (x0 - x2));
+                let (h12, h02) = (1.0 / (x[1] - x[2]), 1.0 / (x[0] - x[2]));
                 [h02 * h01, -h02 * (h01 + h12), h02 * h12]
             } else {
                 [0.0; 3]
@@ -105,43 +117,36 @@ impl History {
                 w[2][j] = 2.0 * a2[j];
             }
         }
-        TaylorWeights { times, n, w }
+        TaylorWeights { n, offsets: slots.map(|s| s * self.width), w }
     }
 
-    /// [`History::taylor`] with weights made at (t0, degree) for another history: used when the
-    /// sample times are the same, else the polynomial is formed afresh.
+    /// Value, first and second derivative of signal `column` with weights from [`SampleRing::weights`].
     #[inline(always)]
-    pub fn taylor_with(&self, weights: &TaylorWeights, t0: f64, degree: usize) -> [f64; 3] {
-        let (n, x, w) = (weights.n, &weights.times, &weights.w);
-        let same = (degree + 1).min(self.len) == n;
-        let (s0, s1, s2) = (self.samples[self.newest], self.nth_newest(1), self.nth_newest(2));
-        match n {
-            1 if same && s0.0 == x[0] => [s0.1, 0.0, 0.0],
-            2 if same && s0.0 == x[0] && s1.0 == x[1] => {
-                [w[0][0] * s0.1 + w[0][1] * s1.1, w[1][0] * s0.1 + w[1][1] * s1.1, 0.0]
+    pub fn taylor(&self, weights: &TaylorWeights, column: usize) -> [f64; 3] {
+        let (o, w) = (&weights.offsets, &weights.w);
+        let y = |k: usize| self.values[o[k] + column];
+        match weights.n {
+            0 => [0.0; 3],
+            1 => [y(0), 0.0, 0.0],
+            2 => {
+                let (y0, y1) = (y(0), y(1));
+                [w[0][0] * y0 + w[0][1] * y1, w[1][0] * y0 + w[1][1] * y1, 0.0]
             }
-            3 if same && s0.0 == x[0] && s1.0 == x[1] && s2.0 == x[2] => {
-                let y = [s0.1, s1.1, s2.1];
-                let dot = |r: &[f64; 3]| r[0] * y[0] + r[1] * y[1] + r[2] * y[2];
+            _ => {
+                let (y0, y1, y2) = (y(0), y(1), y(2));
+                let dot = |r: &[f64; 3]| r[0] * y0 + r[1] * y1 + r[2] * y2;
                 [dot(&w[0]), dot(&w[1]), dot(&w[2])]
             }
-            0 if self.len == 0 => [0.0; 3],
-            _ => self.taylor_at_own_times(t0, degree),
         }
-    }
-
-    #[cold]
-    fn taylor_at_own_times(&self, t0: f64, degree: usize) -> [f64; 3] {
-        self.taylor_with(&self.weights(t0, degree), t0, degree)
     }
 }
 
-/// The value and the first two derivatives at a time t0 as linear combinations of the newest samples
-/// (`w[order][k]` for the k-th newest), for given sample times.
+/// The value and the first two derivatives at a time t0 as linear combinations of the newest rows
+/// of one [`SampleRing`] (`w[order][k]` for the k-th newest, at `offsets[k]`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TaylorWeights {
-    times: [f64; 3],
     n: usize,
+    offsets: [usize; 3],
     w: [[f64; 3]; 3],
 }
 
@@ -149,47 +154,51 @@ pub struct TaylorWeights {
 mod tests {
     use super::*;
 
-    #[test]
-    fn polynomials_are_reproduced_exactly() {
-        let p = |t: f64| 1.0 + 2.0 * t - 3.0 * t * t;
-        let mut h = History::default();
-        for t in [0.0, 0.1, 0.25, 0.3] {
-            h.push(t, p(t));
+    fn ring(times: &[f64], signals: &[&dyn Fn(f64) -> f64]) -> SampleRing {
+        let mut r = SampleRing::new(signals.len());
+        for &t in times {
+            for (v, f) in r.row_at(t).iter_mut().zip(signals) {
+                *v = f(t);
+            }
         }
-        let [v, d1, d2] = h.taylor(0.3, 2);
-        assert!((v - p(0.3)).abs() < 1e-12 && (d1 - (2.0 - 6.0 * 0.3)).abs() < 1e-10 && (d2 + 6.0).abs() < 1e-9);
-        // Interpolation: expand at an interior node.
-        let [v, d1, _] = h.taylor(0.25, 2);
-        assert!((v - p(0.25)).abs() < 1e-12 && (d1 - (2.0 - 6.0 * 0.25)).abs() < 1e-10);
-        assert_eq!(h.taylor(0.3, 0), [p(0.3), 0.0, 0.0]);
+        r
     }
 
     #[test]
-    fn weights_of_one_history_serve_another_sampled_at_the_same_times() {
-        let times = [0.0, 0.1, 0.25, 0.3];
-        let (mut a, mut b, mut c) = (History::default(), History::default(), History::default());
-        for (k, &t) in times.iter().enumerate() {
-            a.push(t, (3.0 * t).sin());
-            b.push(t, 1.0 + t * t - 4.0 * t);
-            c.push(t + if k == 3 { 1e-3 } else { 0.0 }, 1.0 + t * t - 4.0 * t);
-        }
-        for degree in 0..=2 {
-            let w = a.weights(0.3, degree);
-            assert_eq!(b.taylor_with(&w, 0.3, degree), b.taylor(0.3, degree));
-            // Other times: formed afresh, not with the wrong weights.
-            assert_eq!(c.taylor_with(&w, 0.3, degree), c.taylor(0.3, degree));
-        }
-        assert_ne!(c.taylor(0.3, 2), b.taylor(0.3, 2));
+    fn polynomials_are_reproduced_exactly() {
+        let p = |t: f64| 1.0 + 2.0 * t - 3.0 * t * t;
+        let q = |t: f64| 4.0 - t;
+        let r = ring(&[0.0, 0.1, 0.25, 0.3], &[&p, &q]);
+        let w = r.weights(0.3, 2);
+        let [v, d1, d2] = r.taylor(&w, 0);
+        assert!((v - p(0.3)).abs() < 1e-12 && (d1 - (2.0 - 6.0 * 0.3)).abs() < 1e-10 && (d2 + 6.0).abs() < 1e-9);
+        let [v, d1, d2] = r.taylor(&w, 1);
+        assert!((v - q(0.3)).abs() < 1e-12 && (d1 + 1.0).abs() < 1e-10 && d2.abs() < 1e-9);
+        // Interpolation: expand at an interior node.
+        let [v, d1, _] = r.taylor(&r.weights(0.25, 2), 0);
+        assert!((v - p(0.25)).abs() < 1e-12 && (d1 - (2.0 - 6.0 * 0.25)).abs() < 1e-10);
+        assert_eq!(r.taylor(&r.weights(0.3, 0), 0), [p(0.3), 0.0, 0.0]);
     }
 
     #[test]
     fn fewer_samples_lower_the_degree() {
-        let mut h = History::default();
-        h.push(0.0, 5.0);
-        assert_eq!(h.taylor(0.0, 2), [5.0, 0.0, 0.0]);
-        h.push(1.0, 7.0);
-        assert_eq!(h.taylor(1.0, 2), [7.0, 2.0, 0.0]);
-        h.truncate_after(0.5);
-        assert_eq!(h.latest(), 5.0);
+        let mut r = SampleRing::new(1);
+        r.row_at(0.0)[0] = 5.0;
+        assert_eq!(r.taylor(&r.weights(0.0, 2), 0), [5.0, 0.0, 0.0]);
+        r.row_at(1.0)[0] = 7.0;
+        assert_eq!(r.taylor(&r.weights(1.0, 2), 0), [7.0, 2.0, 0.0]);
+        r.truncate_after(0.5);
+        assert_eq!((r.len(), r.latest(0)), (1, 5.0));
+    }
+
+    #[test]
+    fn a_repeated_time_replaces_the_newest_row_and_old_rows_drop_out() {
+        let mut r = SampleRing::new(1);
+        for (k, t) in [0.0, 1.0, 2.0, 3.0, 4.0].into_iter().enumerate() {
+            r.row_at(t)[0] = k as f64;
+        }
+        r.row_at(4.0)[0] = 9.0;
+        assert_eq!((r.len(), r.latest(0), r.value_at(0, 3.5), r.value_at(0, 0.5)), (4, 9.0, 3.0, 0.0));
+        assert_eq!(r.step_ends(0, 3.0, 4.0), (3.0, 9.0));
     }
 }

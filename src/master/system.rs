@@ -1,11 +1,11 @@
-//! The coupled system: FMU instances and the connections from outputs to inputs, with the sample
-//! history of each connection for extrapolation, and the interface energy monitor.
+//! The coupled system: FMU instances and the connections from outputs to inputs, with the samples of
+//! each FMU's connected outputs for extrapolation, and the interface energy monitor.
 
 use anyhow::Result;
 
 use crate::import::Instance;
 use crate::master::communication::Feedthrough;
-use crate::master::extrapolation::{History, TaylorWeights};
+use crate::master::extrapolation::{SampleRing, TaylorWeights};
 
 /// One end of a connection.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,8 +59,16 @@ pub struct CoSimulation {
     pub accepts_degree: Vec<usize>,
     /// The connections.
     pub connections: Vec<Connection>,
-    /// Per connection: samples of the source at communication points.
-    pub histories: Vec<History>,
+    /// Per instance: samples of its connected outputs at communication points (connection c is
+    /// column `column[c]` of its source's ring).
+    rings: Vec<SampleRing>,
+    source: Vec<usize>,
+    column: Vec<usize>,
+    /// Per instance: its inputs as (connection, source instance, column), the distinct source
+    /// instances, and the polynomial weights of each ring for the current call.
+    input_slots: Vec<Vec<(usize, usize, usize)>>,
+    sources: Vec<Vec<usize>>,
+    weights: Vec<TaylorWeights>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
     pub sent: Vec<[f64; 3]>,
     /// Power bonds for the energy monitor.
@@ -82,6 +90,7 @@ pub struct CoSimulation {
     /// Per connection: whether its input reaches an output of its destination directly.
     pub(super) reaches: Vec<bool>,
     values: Vec<f64>,
+    derivatives: Vec<f64>,
 }
 
 impl CoSimulation {
@@ -104,7 +113,29 @@ impl CoSimulation {
         let derivative_orders = input_vrs.iter().map(|v| [vec![1; v.len()], vec![2; v.len()]].concat()).collect();
         let output_vrs = outputs.iter().map(|cs| cs.iter().map(|&c| connections[c].from.vr).collect()).collect();
         let work = vec![InterfaceWork::default(); bonds.len()];
-        let (histories, sent) = (vec![History::default(); connections.len()], vec![[0.0; 3]; connections.len()]);
+        let rings = outputs.iter().map(|cs| SampleRing::new(cs.len())).collect();
+        let mut column = vec![0; connections.len()];
+        for cs in &outputs {
+            for (j, &c) in cs.iter().enumerate() {
+                column[c] = j;
+            }
+        }
+        let sources = inputs
+            .iter()
+            .map(|cs| {
+                let mut s: Vec<usize> = cs.iter().map(|&c| connections[c].from.instance).collect();
+                s.sort_unstable();
+                s.dedup();
+                s
+            })
+            .collect();
+        let source = connections.iter().map(|c| c.from.instance).collect();
+        let input_slots = inputs
+            .iter()
+            .map(|cs| cs.iter().map(|&c| (c, connections[c].from.instance, column[c])).collect())
+            .collect();
+        let weights = vec![TaylorWeights::default(); n];
+        let sent = vec![[0.0; 3]; connections.len()];
         let (point, held, reaches) =
             (vec![0.0; connections.len()], vec![f64::NAN; connections.len()], vec![true; connections.len()]);
         CoSimulation {
@@ -112,7 +143,12 @@ impl CoSimulation {
             names,
             accepts_degree,
             connections,
-            histories,
+            rings,
+            source,
+            column,
+            input_slots,
+            sources,
+            weights,
             sent,
             bonds,
             work,
@@ -126,6 +162,7 @@ impl CoSimulation {
             held,
             reaches,
             values: vec![],
+            derivatives: vec![],
         }
     }
 
@@ -168,35 +205,30 @@ impl CoSimulation {
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
         let degree = match degree.min(self.accepts_degree[k]) {
             0 => 0,
-            d => self.inputs[k].iter().map(|&c| self.histories[c].len().saturating_sub(1)).fold(d, usize::min),
+            d => self.sources[k].iter().map(|&s| self.rings[s].len().saturating_sub(1)).fold(d, usize::min),
         };
-        self.values.clear();
-        let weights = match self.inputs[k].first() {
-            Some(&c) if degree > 0 => self.histories[c].weights(t, degree),
-            _ => TaylorWeights::default(),
-        };
-        for &c in &self.inputs[k] {
-            let (history, sent) = (&self.histories[c], &mut self.sent[c]);
+        for &s in &self.sources[k] {
+            self.weights[s] = self.rings[s].weights(t, degree);
+        }
+        let slots = &self.input_slots[k];
+        let m = slots.len();
+        self.values.resize(m, 0.0);
+        self.derivatives.resize(2 * m, 0.0);
+        let (first, second) = self.derivatives.split_at_mut(m);
+        for (j, &(c, s, column)) in slots.iter().enumerate() {
+            let [v, d1, d2] = self.rings[s].taylor(&self.weights[s], column);
             // Element by element: a whole-array copy through the stack stalls store forwarding.
-            if degree == 0 {
-                (sent[0], sent[1], sent[2]) = (history.latest(), 0.0, 0.0);
-            } else {
-                let [v, d1, d2] = history.taylor_with(&weights, t, degree);
-                (sent[0], sent[1], sent[2]) = (v, d1, d2);
-            }
-            self.values.push(sent[0]);
+            let sent = &mut self.sent[c];
+            (sent[0], sent[1], sent[2]) = (v, d1, d2);
+            (self.values[j], first[j], second[j]) = (v, d1, d2);
         }
         self.instances[k].set_real(&self.input_vrs[k], &self.values)?;
-        let count = self.inputs[k].len() * degree;
+        let count = m * degree;
         if count > 0 {
-            self.values.clear();
-            for order in 1..=degree {
-                self.values.extend(self.inputs[k].iter().map(|&c| self.sent[c][order]));
-            }
             self.instances[k].set_input_derivatives(
                 &self.derivative_vrs[k][..count],
                 &self.derivative_orders[k][..count],
-                &self.values,
+                &self.derivatives[..count],
             )?;
         }
         Ok(())
@@ -204,11 +236,36 @@ impl CoSimulation {
 
     /// Reads instance k's connected outputs and records them as samples at t.
     pub fn read_outputs(&mut self, k: usize, t: f64) -> Result<()> {
-        self.get_connected_outputs(k)?;
-        for (&c, &v) in self.outputs[k].iter().zip(&self.values) {
-            self.histories[c].push(t, v);
+        let row = self.rings[k].row_at(t);
+        self.instances[k].get_real(&self.output_vrs[k], row)
+    }
+
+    /// The newest sample of connection c's source.
+    pub fn latest(&self, c: usize) -> f64 {
+        self.rings[self.source[c]].latest(self.column[c])
+    }
+
+    /// Every connection's source extrapolated from t to t + h with the polynomial of `degree`.
+    pub fn extrapolate(&mut self, t: f64, h: f64, degree: usize, out: &mut Vec<f64>) {
+        for (ring, w) in self.rings.iter().zip(&mut self.weights) {
+            *w = ring.weights(t, degree);
         }
-        Ok(())
+        out.clear();
+        out.extend(self.connections.iter().zip(&self.column).map(|(conn, &column)| {
+            let s = conn.from.instance;
+            let [v, d1, d2] = self.rings[s].taylor(&self.weights[s], column);
+            v + d1 * h + 0.5 * d2 * h * h
+        }));
+    }
+
+    /// Records one sample per connection at t (a guess of the interface, for the implicit scheme).
+    pub fn record(&mut self, t: f64, values: &[f64]) {
+        for (k, ring) in self.rings.iter_mut().enumerate().filter(|(k, _)| !self.outputs[*k].is_empty()) {
+            let row = ring.row_at(t);
+            for (&c, v) in self.outputs[k].iter().zip(row.iter_mut()) {
+                *v = values[c];
+            }
+        }
     }
 
     /// Reads instance k's connected outputs into the communication-point values (not the histories).
@@ -234,8 +291,8 @@ impl CoSimulation {
 
     /// Drops samples after t on every connection (before a repeated step).
     pub fn rollback_histories(&mut self, t: f64) {
-        for history in &mut self.histories {
-            history.truncate_after(t);
+        for ring in &mut self.rings {
+            ring.truncate_after(t);
         }
     }
 
@@ -244,13 +301,15 @@ impl CoSimulation {
     pub fn account_energy(&mut self, t: f64, t_next: f64) {
         let h = t_next - t;
         for (bond, work) in self.bonds.iter().zip(&mut self.work) {
-            let (f_sent, v_sent) = (self.sent[bond.force], self.sent[bond.velocity]);
-            let end = |p: [f64; 3]| p[0] + p[1] * h + 0.5 * p[2] * h * h;
-            let (f0, f1) = self.histories[bond.force].step_ends(t, t_next);
-            let (v0, v1) = self.histories[bond.velocity].step_ends(t, t_next);
+            let (f, v) = (bond.force, bond.velocity);
+            let (f_sent, v_sent) = (&self.sent[f], &self.sent[v]);
+            let (f0, f1) = self.rings[self.source[f]].step_ends(self.column[f], t, t_next);
+            let (v0, v1) = self.rings[self.source[v]].step_ends(self.column[v], t, t_next);
+            let f_end = f_sent[0] + f_sent[1] * h + 0.5 * f_sent[2] * h * h;
+            let v_end = v_sent[0] + v_sent[1] * h + 0.5 * v_sent[2] * h * h;
             // Power into the bridge = force (down) × rail velocity (down) = −F v.
-            let bridge = -0.5 * h * (f_sent[0] * v0 + end(f_sent) * v1);
-            let vehicle = -0.5 * h * (f0 * v_sent[0] + f1 * end(v_sent));
+            let bridge = -0.5 * h * (f_sent[0] * v0 + f_end * v1);
+            let vehicle = -0.5 * h * (f0 * v_sent[0] + f1 * v_end);
             work.bridge_side += bridge;
             work.vehicle_side += vehicle;
             work.worst_step = work.worst_step.max((bridge - vehicle).abs());
