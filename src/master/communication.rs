@@ -57,7 +57,7 @@ impl CoSimulation {
             for k in 0..n {
                 // An input whose change reaches no output is left for the next step to set.
                 let mut reaches = false;
-                for &c in &self.inputs[k] {
+                for &c in &self.wiring.inputs[k] {
                     if self.held[c] != self.point[c] {
                         reaches |= self.reaches[c];
                         self.held[c] = self.point[c];

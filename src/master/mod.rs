@@ -9,3 +9,4 @@ pub mod extrapolation;
 pub mod observer;
 pub mod run;
 pub mod system;
+pub mod wiring;

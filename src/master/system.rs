@@ -6,6 +6,7 @@ use anyhow::Result;
 use crate::import::Instance;
 use crate::master::communication::Feedthrough;
 use crate::master::extrapolation::{SampleRing, TaylorWeights};
+use crate::master::wiring::Wiring;
 
 /// One end of a connection.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,15 +60,12 @@ pub struct CoSimulation {
     pub accepts_degree: Vec<usize>,
     /// The connections.
     pub connections: Vec<Connection>,
+    /// Index tables from the connections.
+    pub(super) wiring: Wiring,
     /// Per instance: samples of its connected outputs at communication points (connection c is
-    /// column `column[c]` of its source's ring).
+    /// column `wiring.column[c]` of ring `wiring.source[c]`), and their polynomial weights for the
+    /// current call.
     rings: Vec<SampleRing>,
-    source: Vec<usize>,
-    column: Vec<usize>,
-    /// Per instance: its inputs as (connection, source instance, column), the distinct source
-    /// instances, and the polynomial weights of each ring for the current call.
-    input_slots: Vec<Vec<(usize, usize, usize)>>,
-    sources: Vec<Vec<usize>>,
     weights: Vec<TaylorWeights>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
     pub sent: Vec<[f64; 3]>,
@@ -75,14 +73,6 @@ pub struct CoSimulation {
     pub bonds: Vec<PowerBond>,
     /// Work per bond.
     pub work: Vec<InterfaceWork>,
-    pub(super) inputs: Vec<Vec<usize>>,
-    outputs: Vec<Vec<usize>>,
-    /// Per instance: value references of its connected inputs, of the same for derivative orders 1
-    /// and 2 in a row (with the orders), and of its connected outputs.
-    input_vrs: Vec<Vec<u32>>,
-    derivative_vrs: Vec<Vec<u32>>,
-    derivative_orders: Vec<Vec<i32>>,
-    output_vrs: Vec<Vec<u32>>,
     /// Per connection: its source's output at the current communication point.
     pub(super) point: Vec<f64>,
     /// Per connection: the value its destination holds at the current communication point.
@@ -103,37 +93,9 @@ impl CoSimulation {
         bonds: Vec<PowerBond>,
     ) -> Self {
         let n = instances.len();
-        let inputs: Vec<Vec<usize>> =
-            (0..n).map(|k| (0..connections.len()).filter(|&c| connections[c].to.instance == k).collect()).collect();
-        let outputs: Vec<Vec<usize>> =
-            (0..n).map(|k| (0..connections.len()).filter(|&c| connections[c].from.instance == k).collect()).collect();
-        let input_vrs: Vec<Vec<u32>> =
-            inputs.iter().map(|cs| cs.iter().map(|&c| connections[c].to.vr).collect()).collect();
-        let derivative_vrs = input_vrs.iter().map(|v| v.repeat(2)).collect();
-        let derivative_orders = input_vrs.iter().map(|v| [vec![1; v.len()], vec![2; v.len()]].concat()).collect();
-        let output_vrs = outputs.iter().map(|cs| cs.iter().map(|&c| connections[c].from.vr).collect()).collect();
+        let wiring = Wiring::new(n, &connections);
         let work = vec![InterfaceWork::default(); bonds.len()];
-        let rings = outputs.iter().map(|cs| SampleRing::new(cs.len())).collect();
-        let mut column = vec![0; connections.len()];
-        for cs in &outputs {
-            for (j, &c) in cs.iter().enumerate() {
-                column[c] = j;
-            }
-        }
-        let sources = inputs
-            .iter()
-            .map(|cs| {
-                let mut s: Vec<usize> = cs.iter().map(|&c| connections[c].from.instance).collect();
-                s.sort_unstable();
-                s.dedup();
-                s
-            })
-            .collect();
-        let source = connections.iter().map(|c| c.from.instance).collect();
-        let input_slots = inputs
-            .iter()
-            .map(|cs| cs.iter().map(|&c| (c, connections[c].from.instance, column[c])).collect())
-            .collect();
+        let rings = wiring.outputs.iter().map(|cs| SampleRing::new(cs.len())).collect();
         let weights = vec![TaylorWeights::default(); n];
         let sent = vec![[0.0; 3]; connections.len()];
         let (point, held, reaches) =
@@ -143,21 +105,12 @@ impl CoSimulation {
             names,
             accepts_degree,
             connections,
+            wiring,
             rings,
-            source,
-            column,
-            input_slots,
-            sources,
             weights,
             sent,
             bonds,
             work,
-            inputs,
-            outputs,
-            input_vrs,
-            derivative_vrs,
-            derivative_orders,
-            output_vrs,
             point,
             held,
             reaches,
@@ -205,12 +158,12 @@ impl CoSimulation {
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
         let degree = match degree.min(self.accepts_degree[k]) {
             0 => 0,
-            d => self.sources[k].iter().map(|&s| self.rings[s].len().saturating_sub(1)).fold(d, usize::min),
+            d => self.wiring.sources[k].iter().map(|&s| self.rings[s].len().saturating_sub(1)).fold(d, usize::min),
         };
-        for &s in &self.sources[k] {
+        for &s in &self.wiring.sources[k] {
             self.weights[s] = self.rings[s].weights(t, degree);
         }
-        let slots = &self.input_slots[k];
+        let slots = &self.wiring.input_slots[k];
         let m = slots.len();
         self.values.resize(m, 0.0);
         self.derivatives.resize(2 * m, 0.0);
@@ -222,12 +175,12 @@ impl CoSimulation {
             (sent[0], sent[1], sent[2]) = (v, d1, d2);
             (self.values[j], first[j], second[j]) = (v, d1, d2);
         }
-        self.instances[k].set_real(&self.input_vrs[k], &self.values)?;
+        self.instances[k].set_real(&self.wiring.input_vrs[k], &self.values)?;
         let count = m * degree;
         if count > 0 {
             self.instances[k].set_input_derivatives(
-                &self.derivative_vrs[k][..count],
-                &self.derivative_orders[k][..count],
+                &self.wiring.derivative_vrs[k][..count],
+                &self.wiring.derivative_orders[k][..count],
                 &self.derivatives[..count],
             )?;
         }
@@ -237,12 +190,12 @@ impl CoSimulation {
     /// Reads instance k's connected outputs and records them as samples at t.
     pub fn read_outputs(&mut self, k: usize, t: f64) -> Result<()> {
         let row = self.rings[k].row_at(t);
-        self.instances[k].get_real(&self.output_vrs[k], row)
+        self.instances[k].get_real(&self.wiring.output_vrs[k], row)
     }
 
     /// The newest sample of connection c's source.
     pub fn latest(&self, c: usize) -> f64 {
-        self.rings[self.source[c]].latest(self.column[c])
+        self.rings[self.wiring.source[c]].latest(self.wiring.column[c])
     }
 
     /// Every connection's source extrapolated from t to t + h with the polynomial of `degree`.
@@ -251,7 +204,7 @@ impl CoSimulation {
             *w = ring.weights(t, degree);
         }
         out.clear();
-        out.extend(self.connections.iter().zip(&self.column).map(|(conn, &column)| {
+        out.extend(self.connections.iter().zip(&self.wiring.column).map(|(conn, &column)| {
             let s = conn.from.instance;
             let [v, d1, d2] = self.rings[s].taylor(&self.weights[s], column);
             v + d1 * h + 0.5 * d2 * h * h
@@ -260,9 +213,9 @@ impl CoSimulation {
 
     /// Records one sample per connection at t (a guess of the interface, for the implicit scheme).
     pub fn record(&mut self, t: f64, values: &[f64]) {
-        for (k, ring) in self.rings.iter_mut().enumerate().filter(|(k, _)| !self.outputs[*k].is_empty()) {
+        for (k, ring) in self.rings.iter_mut().enumerate().filter(|(k, _)| !self.wiring.outputs[*k].is_empty()) {
             let row = ring.row_at(t);
-            for (&c, v) in self.outputs[k].iter().zip(row.iter_mut()) {
+            for (&c, v) in self.wiring.outputs[k].iter().zip(row.iter_mut()) {
                 *v = values[c];
             }
         }
@@ -271,7 +224,7 @@ impl CoSimulation {
     /// Reads instance k's connected outputs into the communication-point values (not the histories).
     pub(super) fn read_point_outputs(&mut self, k: usize) -> Result<()> {
         self.get_connected_outputs(k)?;
-        for (&c, &v) in self.outputs[k].iter().zip(&self.values) {
+        for (&c, &v) in self.wiring.outputs[k].iter().zip(&self.values) {
             self.point[c] = v;
         }
         Ok(())
@@ -280,13 +233,13 @@ impl CoSimulation {
     /// Sets instance k's inputs to the communication-point values.
     pub(super) fn set_point_inputs(&mut self, k: usize) -> Result<()> {
         self.values.clear();
-        self.values.extend(self.inputs[k].iter().map(|&c| self.point[c]));
-        self.instances[k].set_real(&self.input_vrs[k], &self.values)
+        self.values.extend(self.wiring.inputs[k].iter().map(|&c| self.point[c]));
+        self.instances[k].set_real(&self.wiring.input_vrs[k], &self.values)
     }
 
     fn get_connected_outputs(&mut self, k: usize) -> Result<()> {
-        self.values.resize(self.output_vrs[k].len(), 0.0);
-        self.instances[k].get_real(&self.output_vrs[k], &mut self.values)
+        self.values.resize(self.wiring.output_vrs[k].len(), 0.0);
+        self.instances[k].get_real(&self.wiring.output_vrs[k], &mut self.values)
     }
 
     /// Drops samples after t on every connection (before a repeated step).
@@ -303,8 +256,8 @@ impl CoSimulation {
         for (bond, work) in self.bonds.iter().zip(&mut self.work) {
             let (f, v) = (bond.force, bond.velocity);
             let (f_sent, v_sent) = (&self.sent[f], &self.sent[v]);
-            let (f0, f1) = self.rings[self.source[f]].step_ends(self.column[f], t, t_next);
-            let (v0, v1) = self.rings[self.source[v]].step_ends(self.column[v], t, t_next);
+            let (f0, f1) = self.rings[self.wiring.source[f]].step_ends(self.wiring.column[f], t, t_next);
+            let (v0, v1) = self.rings[self.wiring.source[v]].step_ends(self.wiring.column[v], t, t_next);
             let f_end = f_sent[0] + f_sent[1] * h + 0.5 * f_sent[2] * h * h;
             let v_end = v_sent[0] + v_sent[1] * h + 0.5 * v_sent[2] * h * h;
             // Power into the bridge = force (down) × rail velocity (down) = −F v.
