@@ -58,8 +58,8 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
 }
 
 /// Implicit coupling with IQN-ILS: every step converges to 1e-12 in at most 4 iterations on average,
-/// is more accurate than Gauss–Seidel of the same degree at the same step, and closes the interface
-/// energy balance (vehicle-side and bridge-side work agree to 1e-9 of the work).
+/// is more accurate than Gauss–Seidel of the same degree (either order) at the same step, and closes
+/// the interface energy balance (vehicle-side and bridge-side work agree to 1e-9 of the work).
 #[test]
 fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
     let mut study = Study::new(&scenario(), 8e-3).unwrap();
@@ -78,6 +78,8 @@ fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
         );
         assert!(r.mean_iterations() <= 4.0 && r.max_residual <= 1e-12, "{r:?}");
         assert!(implicit.midspan_error < explicit.midspan_error);
+        let other_order = study.errors(&mut GaussSeidel { degree, first: 1 }, 1e-3).unwrap();
+        assert!(implicit.midspan_error < other_order.midspan_error, "bridge first {:e}", other_order.midspan_error);
         let (residual, scale) = r.energy_residual();
         assert!(residual <= 1e-9 * scale, "energy residual {residual:e} of {scale:e}");
         let (gs_residual, _) = explicit.report.energy_residual();

@@ -168,12 +168,13 @@ impl CoSimulation {
         self.values.resize(m, 0.0);
         self.derivatives.resize(2 * m, 0.0);
         let (first, second) = self.derivatives.split_at_mut(m);
-        for (j, &(c, s, column)) in slots.iter().enumerate() {
-            let [v, d1, d2] = self.rings[s].taylor(&self.weights[s], column);
+        let outs = self.values.iter_mut().zip(first.iter_mut()).zip(second.iter_mut());
+        for (&(c, s, column), ((value, d1), d2)) in slots.iter().zip(outs) {
+            let [v, e1, e2] = self.rings[s].taylor(&self.weights[s], column);
             // Element by element: a whole-array copy through the stack stalls store forwarding.
             let sent = &mut self.sent[c];
-            (sent[0], sent[1], sent[2]) = (v, d1, d2);
-            (self.values[j], first[j], second[j]) = (v, d1, d2);
+            (sent[0], sent[1], sent[2]) = (v, e1, e2);
+            (*value, *d1, *d2) = (v, e1, e2);
         }
         self.instances[k].set_real(&self.wiring.input_vrs[k], &self.values)?;
         let count = m * degree;
