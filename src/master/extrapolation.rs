@@ -139,6 +139,49 @@ impl SampleRing {
             }
         }
     }
+
+    /// [`SampleRing::taylor`] for many signals: for each (j, c, column) of `slots`, the polynomial of
+    /// signal `column` into `sent[c]` and its value and derivatives into `out[0][j]`, `out[1][j]`,
+    /// `out[2][j]` (one pass, the rows and weights fetched once).
+    pub fn taylor_into(
+        &self,
+        weights: &TaylorWeights,
+        slots: &[crate::master::wiring::InputSlot],
+        sent: &mut [[f64; 3]],
+        out: [&mut [f64]; 3],
+    ) {
+        let [values, first, second] = out;
+        let (o, w, width) = (&weights.offsets, &weights.w, self.width);
+        let row = |k: usize| &self.values[o[k]..o[k] + width];
+        let mut put = |j: usize, c: usize, p: [f64; 3]| {
+            // Element by element: a whole-array copy through the stack stalls store forwarding.
+            let s = &mut sent[c];
+            (s[0], s[1], s[2]) = (p[0], p[1], p[2]);
+            (values[j], first[j], second[j]) = (p[0], p[1], p[2]);
+        };
+        match weights.n {
+            0 => slots.iter().for_each(|&(j, c, _)| put(j, c, [0.0; 3])),
+            1 => {
+                let r0 = row(0);
+                slots.iter().for_each(|&(j, c, col)| put(j, c, [r0[col], 0.0, 0.0]));
+            }
+            2 => {
+                let (r0, r1) = (row(0), row(1));
+                for &(j, c, col) in slots {
+                    let (y0, y1) = (r0[col], r1[col]);
+                    put(j, c, [w[0][0] * y0 + w[0][1] * y1, w[1][0] * y0 + w[1][1] * y1, 0.0]);
+                }
+            }
+            _ => {
+                let (r0, r1, r2) = (row(0), row(1), row(2));
+                for &(j, c, col) in slots {
+                    let (y0, y1, y2) = (r0[col], r1[col], r2[col]);
+                    let dot = |r: &[f64; 3]| r[0] * y0 + r[1] * y1 + r[2] * y2;
+                    put(j, c, [dot(&w[0]), dot(&w[1]), dot(&w[2])]);
+                }
+            }
+        }
+    }
 }
 
 /// The value and the first two derivatives at a time t0 as linear combinations of the newest rows
@@ -178,6 +221,20 @@ mod tests {
         let [v, d1, _] = r.taylor(&r.weights(0.25, 2), 0);
         assert!((v - p(0.25)).abs() < 1e-12 && (d1 - (2.0 - 6.0 * 0.25)).abs() < 1e-10);
         assert_eq!(r.taylor(&r.weights(0.3, 0), 0), [p(0.3), 0.0, 0.0]);
+    }
+
+    #[test]
+    fn many_signals_at_once_as_one_by_one() {
+        let (p, q) = (|t: f64| (2.0 * t).cos(), |t: f64| t * t * t);
+        let r = ring(&[0.0, 0.1, 0.25, 0.3], &[&p, &q]);
+        for degree in 0..=2 {
+            let w = r.weights(0.31, degree);
+            let mut sent = vec![[9.0; 3]; 3];
+            let (mut v, mut d1, mut d2) = (vec![0.0; 2], vec![0.0; 2], vec![0.0; 2]);
+            r.taylor_into(&w, &[(0, 2, 1), (1, 0, 0)], &mut sent, [&mut v, &mut d1, &mut d2]);
+            assert_eq!((sent[2], sent[0], sent[1]), (r.taylor(&w, 1), r.taylor(&w, 0), [9.0; 3]));
+            assert_eq!([v[0], d1[0], d2[0]], r.taylor(&w, 1));
+        }
     }
 
     #[test]

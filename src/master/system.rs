@@ -63,8 +63,8 @@ pub struct CoSimulation {
     /// Index tables from the connections.
     pub(super) wiring: Wiring,
     /// Per instance: samples of its connected outputs at communication points (connection c is
-    /// column `wiring.column[c]` of ring `wiring.source[c]`), and their polynomial weights for the
-    /// current call.
+    /// column `wiring.column[c]` of ring `wiring.source[c]`), and their polynomial weights (for
+    /// `extrapolate`).
     rings: Vec<SampleRing>,
     weights: Vec<TaylorWeights>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
@@ -158,23 +158,18 @@ impl CoSimulation {
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
         let degree = match degree.min(self.accepts_degree[k]) {
             0 => 0,
-            d => self.wiring.sources[k].iter().map(|&s| self.rings[s].len().saturating_sub(1)).fold(d, usize::min),
+            d => self.wiring.input_runs[k]
+                .iter()
+                .map(|(s, _)| self.rings[*s].len().saturating_sub(1))
+                .fold(d, usize::min),
         };
-        for &s in &self.wiring.sources[k] {
-            self.weights[s] = self.rings[s].weights(t, degree);
-        }
-        let slots = &self.wiring.input_slots[k];
-        let m = slots.len();
+        let m = self.wiring.inputs[k].len();
         self.values.resize(m, 0.0);
         self.derivatives.resize(2 * m, 0.0);
         let (first, second) = self.derivatives.split_at_mut(m);
-        let outs = self.values.iter_mut().zip(first.iter_mut()).zip(second.iter_mut());
-        for (&(c, s, column), ((value, d1), d2)) in slots.iter().zip(outs) {
-            let [v, e1, e2] = self.rings[s].taylor(&self.weights[s], column);
-            // Element by element: a whole-array copy through the stack stalls store forwarding.
-            let sent = &mut self.sent[c];
-            (sent[0], sent[1], sent[2]) = (v, e1, e2);
-            (*value, *d1, *d2) = (v, e1, e2);
+        for (s, slots) in &self.wiring.input_runs[k] {
+            let (ring, out) = (&self.rings[*s], [&mut self.values[..], &mut first[..], &mut second[..]]);
+            ring.taylor_into(&ring.weights(t, degree), slots, &mut self.sent, out);
         }
         self.instances[k].set_real(&self.wiring.input_vrs[k], &self.values)?;
         let count = m * degree;

@@ -3,6 +3,13 @@
 
 use crate::master::system::Connection;
 
+/// An input of an instance as (position among the instance's inputs, connection, column in the
+/// source's sample ring).
+pub type InputSlot = (usize, usize, usize);
+
+/// An instance's inputs that come from one source instance: the source and their slots.
+pub type InputRun = (usize, Vec<InputSlot>);
+
 /// Who feeds whom, by index.
 #[derive(Clone, Debug, Default)]
 pub struct Wiring {
@@ -14,10 +21,8 @@ pub struct Wiring {
     pub source: Vec<usize>,
     /// See `source`.
     pub column: Vec<usize>,
-    /// Per instance: its inputs as (connection, source instance, column).
-    pub input_slots: Vec<Vec<(usize, usize, usize)>>,
-    /// Per instance: the distinct instances its inputs come from.
-    pub sources: Vec<Vec<usize>>,
+    /// Per instance: its inputs grouped by source instance.
+    pub input_runs: Vec<Vec<InputRun>>,
     /// Per instance: value references of its connected inputs.
     pub input_vrs: Vec<Vec<u32>>,
     /// Per instance: the input value references twice in a row, with derivative orders 1 then 2.
@@ -42,14 +47,17 @@ impl Wiring {
                 column[c] = j;
             }
         }
-        let input_slots = inputs.iter().map(|cs| cs.iter().map(|&c| (c, source[c], column[c])).collect()).collect();
-        let sources = inputs
+        let input_runs = inputs
             .iter()
             .map(|cs| {
-                let mut s: Vec<usize> = cs.iter().map(|&c| source[c]).collect();
-                s.sort_unstable();
-                s.dedup();
-                s
+                let mut runs: Vec<InputRun> = Vec::new();
+                for (j, &c) in cs.iter().enumerate() {
+                    match runs.iter_mut().find(|(s, _)| *s == source[c]) {
+                        Some((_, slots)) => slots.push((j, c, column[c])),
+                        None => runs.push((source[c], vec![(j, c, column[c])])),
+                    }
+                }
+                runs
             })
             .collect();
         let input_vrs: Vec<Vec<u32>> =
@@ -57,17 +65,6 @@ impl Wiring {
         let derivative_vrs = input_vrs.iter().map(|v| v.repeat(2)).collect();
         let derivative_orders = input_vrs.iter().map(|v| [vec![1; v.len()], vec![2; v.len()]].concat()).collect();
         let output_vrs = outputs.iter().map(|cs| cs.iter().map(|&c| connections[c].from.vr).collect()).collect();
-        Wiring {
-            inputs,
-            outputs,
-            source,
-            column,
-            input_slots,
-            sources,
-            input_vrs,
-            derivative_vrs,
-            derivative_orders,
-            output_vrs,
-        }
+        Wiring { inputs, outputs, source, column, input_runs, input_vrs, derivative_vrs, derivative_orders, output_vrs }
     }
 }
