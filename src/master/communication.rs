@@ -4,7 +4,7 @@
 //! load and body acceleration depend on the rail under it, a bridge's accelerations on the wheel
 //! loads. Before observers look, the master sets each such FMU's inputs to its sources' values at the
 //! point and reads its outputs again, passing changes on in sweeps until no input changes, so that
-//! u = y(x, u) holds where results are recorded (Arnold, Clauß & Schierz 2013, §2). The histories
+//! u = y(x, u) holds where results are recorded (cf. Arnold, Clauß & Schierz 2013). The histories
 //! that the next step extrapolates from are left alone, and the next step sets every input again, so
 //! the trajectory does not depend on what is recorded. An algebraic loop (an output that depends on
 //! itself through the other FMUs) is swept n + 1 times, not solved: the implicit scheme solves it.
