@@ -15,30 +15,21 @@ use crate::import::ModelDescription;
 use crate::import::description::Dependencies;
 use crate::master::system::CoSimulation;
 
-/// Which outputs of one FMU depend directly on which of its inputs.
+/// Which outputs of one FMU depend directly on which of its inputs: per output value reference,
+/// its direct dependencies.
 #[derive(Clone, Debug)]
-pub enum Feedthrough {
-    /// Unknown: every output may depend on every input.
-    Unknown,
-    /// Per output value reference, its direct dependencies.
-    Declared(Vec<(u32, Dependencies)>),
-}
+pub struct Feedthrough(Vec<(u32, Dependencies)>);
 
 impl Feedthrough {
     /// As the modelDescription declares it.
     pub fn of(description: &ModelDescription) -> Self {
         let outputs = description.variables.iter().filter(|v| v.causality == "output");
-        Feedthrough::Declared(
-            outputs.map(|v| (v.value_reference, description.dependencies(v.value_reference).clone())).collect(),
-        )
+        Feedthrough(outputs.map(|v| (v.value_reference, description.dependencies(v.value_reference).clone())).collect())
     }
 
     /// Whether any output depends directly on the input `vr`.
     pub fn reaches_outputs(&self, vr: u32) -> bool {
-        match self {
-            Feedthrough::Unknown => true,
-            Feedthrough::Declared(outputs) => outputs.iter().any(|(_, d)| d.contains(vr)),
-        }
+        self.0.iter().any(|(_, d)| d.contains(vr))
     }
 }
 

@@ -63,10 +63,8 @@ pub struct CoSimulation {
     /// Index tables from the connections.
     pub(super) wiring: Wiring,
     /// Per instance: samples of its connected outputs at communication points (connection c is
-    /// column `wiring.column[c]` of ring `wiring.source[c]`), and their polynomial weights (for
-    /// `extrapolate`).
+    /// column `wiring.column[c]` of ring `wiring.source[c]`).
     rings: Vec<SampleRing>,
-    weights: Vec<TaylorWeights>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
     pub sent: Vec<[f64; 3]>,
     /// Power bonds for the energy monitor.
@@ -96,7 +94,6 @@ impl CoSimulation {
         let wiring = Wiring::new(n, &connections);
         let work = vec![InterfaceWork::default(); bonds.len()];
         let rings = wiring.outputs.iter().map(|cs| SampleRing::new(cs.len())).collect();
-        let weights = vec![TaylorWeights::default(); n];
         let sent = vec![[0.0; 3]; connections.len()];
         let (point, held, reaches) =
             (vec![0.0; connections.len()], vec![f64::NAN; connections.len()], vec![true; connections.len()]);
@@ -107,7 +104,6 @@ impl CoSimulation {
             connections,
             wiring,
             rings,
-            weights,
             sent,
             bonds,
             work,
@@ -195,14 +191,11 @@ impl CoSimulation {
     }
 
     /// Every connection's source extrapolated from t to t + h with the polynomial of `degree`.
-    pub fn extrapolate(&mut self, t: f64, h: f64, degree: usize, out: &mut Vec<f64>) {
-        for (ring, w) in self.rings.iter().zip(&mut self.weights) {
-            *w = ring.weights(t, degree);
-        }
+    pub fn extrapolate(&self, t: f64, h: f64, degree: usize, out: &mut Vec<f64>) {
+        let weights: Vec<TaylorWeights> = self.rings.iter().map(|r| r.weights(t, degree)).collect();
         out.clear();
-        out.extend(self.connections.iter().zip(&self.wiring.column).map(|(conn, &column)| {
-            let s = conn.from.instance;
-            let [v, d1, d2] = self.rings[s].taylor(&self.weights[s], column);
+        out.extend(self.wiring.source.iter().zip(&self.wiring.column).map(|(&s, &column)| {
+            let [v, d1, d2] = self.rings[s].taylor(&weights[s], column);
             v + d1 * h + 0.5 * d2 * h * h
         }));
     }
@@ -219,7 +212,8 @@ impl CoSimulation {
 
     /// Reads instance k's connected outputs into the communication-point values (not the histories).
     pub(super) fn read_point_outputs(&mut self, k: usize) -> Result<()> {
-        self.get_connected_outputs(k)?;
+        self.values.resize(self.wiring.output_vrs[k].len(), 0.0);
+        self.instances[k].get_real(&self.wiring.output_vrs[k], &mut self.values)?;
         for (&c, &v) in self.wiring.outputs[k].iter().zip(&self.values) {
             self.point[c] = v;
         }
@@ -231,11 +225,6 @@ impl CoSimulation {
         self.values.clear();
         self.values.extend(self.wiring.inputs[k].iter().map(|&c| self.point[c]));
         self.instances[k].set_real(&self.wiring.input_vrs[k], &self.values)
-    }
-
-    fn get_connected_outputs(&mut self, k: usize) -> Result<()> {
-        self.values.resize(self.wiring.output_vrs[k].len(), 0.0);
-        self.instances[k].get_real(&self.wiring.output_vrs[k], &mut self.values)
     }
 
     /// Drops samples after t on every connection (before a repeated step).

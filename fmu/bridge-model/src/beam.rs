@@ -33,7 +33,7 @@ pub struct Rail {
     pub a: f64,
 }
 
-/// Scratch space of [`ModalBeam::rails_and_acceleration_into`]: mode shapes per contact, generalised
+/// Scratch space of [`ModalBeam::rails_and_acceleration`]: mode shapes per contact, generalised
 /// forces and modal accelerations.
 #[derive(Clone, Debug, Default)]
 pub struct RailScratch {
@@ -204,27 +204,10 @@ impl ModalBeam {
         w
     }
 
-    /// Acceleration ∂²w/∂t² at a fixed point x, under the contacts' current forces.
-    pub fn acceleration(&self, x: f64, contacts: &[ContactLoad]) -> f64 {
-        self.rails_and_acceleration(contacts, x).1
-    }
-
-    /// The rail under each contact (all zero off the span), with the contacts' current forces.
-    pub fn rails(&self, contacts: &[ContactLoad]) -> Vec<Rail> {
-        self.rails_and_acceleration(contacts, 0.0).0
-    }
-
-    /// The rails under the contacts and the acceleration at the fixed point x, from one evaluation of
-    /// the modal accelerations and of each contact's mode shapes.
-    pub fn rails_and_acceleration(&self, contacts: &[ContactLoad], x: f64) -> (Vec<Rail>, f64) {
-        let mut rails = Vec::new();
-        let at_x = self.rails_and_acceleration_into(contacts, x, &mut RailScratch::default(), &mut rails);
-        (rails, at_x)
-    }
-
-    /// [`ModalBeam::rails_and_acceleration`] into `rails`, with scratch space kept by the caller (no
-    /// allocation once the buffers are large enough).
-    pub fn rails_and_acceleration_into(
+    /// The rails under the contacts (all zero off the span) into `rails`, and the acceleration at the
+    /// fixed point x, from one evaluation of the modal accelerations and of each contact's mode
+    /// shapes; with scratch space kept by the caller (no allocation once it is large enough).
+    pub fn rails_and_acceleration(
         &self,
         contacts: &[ContactLoad],
         x: f64,

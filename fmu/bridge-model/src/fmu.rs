@@ -88,7 +88,7 @@ impl BridgeFmu {
             let mut o = std::mem::take(&mut self.outputs);
             self.loads_into(&mut o.loads);
             let b = &self.beam;
-            let midspan_a = b.rails_and_acceleration_into(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
+            let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
             o.values.clear();
             o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
             o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);

@@ -90,7 +90,7 @@ impl VehicleFmu {
                 o.rail.extend(unit.spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])));
                 let n = unit.built.dofs();
                 let (x, xd) = unit.z.split_at(n);
-                unit.built.accelerations_into(x, xd, &o.rail, &mut o.acceleration);
+                unit.built.accelerations(x, xd, &o.rail, &mut o.acceleration);
                 for (local, &c) in unit.spec.contacts.iter().enumerate() {
                     let force = unit.built.contact_force(local, x, xd, &o.rail, self.rail[c][2]);
                     let (u, a) = match &unit.built.contacts[local].body {

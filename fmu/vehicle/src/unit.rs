@@ -121,15 +121,9 @@ impl LinearUnit {
         (at(&link.upper, x) - lo, at(&link.upper, xd) - lo_rate)
     }
 
-    /// Accelerations ẍ = M⁻¹ (−Σ links' forces on the dofs), for the state and rail (r, ṙ) per contact.
-    pub fn accelerations(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)]) -> Vec<f64> {
-        let mut a = Vec::new();
-        self.accelerations_into(x, xd, rail, &mut a);
-        a
-    }
-
-    /// [`LinearUnit::accelerations`] into `out` (resized, not reallocated once large enough).
-    pub fn accelerations_into(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)], out: &mut Vec<f64>) {
+    /// Accelerations ẍ = M⁻¹ (−Σ links' forces on the dofs), for the state and rail (r, ṙ) per
+    /// contact, into `out` (resized, not reallocated once large enough).
+    pub fn accelerations(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)], out: &mut Vec<f64>) {
         out.clear();
         out.resize(self.dofs(), 0.0);
         for link in &self.links {
