@@ -6,7 +6,7 @@
 use std::ffi::CString;
 use std::time::Instant;
 
-use vbi::import::{Callbacks, Fmi2Library};
+use vbi_cosim::import::{Callbacks, Fmi2Library};
 
 const SCENARIO: &str = include_str!("../scenarios/virm6-coach-25m.toml");
 

@@ -2,14 +2,18 @@
 //! FMUs' work), the 25 m case at H = 1 ms end to end, the VIRM-6 coach model over the beam at 125 km/h,
 //! and the same coupling written with fmpy (`fmpy_peer.py`) in the same run, as a ratio.
 //!
+//! Each timed run is checked first: its outputs are finite (the VIRM-6 coach model is run with
+//! Gauss–Seidel of degree 0, which is stable on it at 1 ms; degree 1 is not, see the README).
+//!
 //! Run: `cargo bench --bench master_step` (the fmpy peer needs `.venv` from `scripts/test`).
 
 use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use vbi::master::coupling::GaussSeidel;
-use vbi::master::run::{ScenarioFmus, simulate};
+use vbi::coupled::ScenarioFmus;
+use vbi_cosim::scheme::{GaussSeidel, Jacobi};
+use vbi_cosim::{System, simulate};
 use vbi_scenario::Scenario;
 
 const VIRM6: &str = include_str!("../scenarios/virm6-coach-25m.toml");
@@ -19,12 +23,21 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Panics unless every connected output of the system is finite now.
+fn assert_finite(sim: &mut System) {
+    for c in 0..sim.connections().len() {
+        assert!(sim.latest(c).is_finite(), "{} is {} at the end of the run", sim.connections()[c].from.name, sim.latest(c));
+    }
+}
+
 /// Seconds of one run of the coupled system, Gauss–Seidel (vehicle first), degree `degree`.
 fn run(fmus: &ScenarioFmus, h: f64, end: f64, degree: usize) -> (f64, usize) {
     let mut sim = fmus.system(false).unwrap();
     let start = Instant::now();
-    let report = simulate(&mut sim, &mut GaussSeidel { degree, first: 0 }, h, end, &mut [], |_| {}).unwrap();
-    (start.elapsed().as_secs_f64(), report.steps)
+    let report = simulate(&mut sim, &mut GaussSeidel::two(degree, 0), h, end, &mut [], |_, _| {}).unwrap();
+    let elapsed = start.elapsed().as_secs_f64();
+    assert_finite(&mut sim);
+    (elapsed, report.steps)
 }
 
 /// Seconds spent in the FMU calls alone for `steps` steps of the same exchange pattern (Gauss–Seidel,
@@ -32,7 +45,7 @@ fn run(fmus: &ScenarioFmus, h: f64, end: f64, degree: usize) -> (f64, usize) {
 /// for derivatives, and none of the master's logic).
 fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f64 {
     let mut sim = fmus.system(false).unwrap();
-    sim.initialize(0.0).unwrap();
+    sim.initialize(0.0, None).unwrap();
     let n = fmus.contacts;
     let vr = |k: usize, name: String| {
         if k == 0 { &fmus.vehicle } else { &fmus.bridge }.description.variable(&name).unwrap().value_reference
@@ -47,35 +60,35 @@ fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f6
     // Derivatives as first differences of the last two samples, so that the FMUs do the same work
     // as under the master's degree-1 polynomials.
     let (mut last_b, mut last_v) = (to_b.clone(), to_v.clone());
-    sim.instances[0].get_real(&v_out, &mut last_b).unwrap();
+    sim.simulator_mut(0).get_real(&v_out, &mut last_b).unwrap();
     let (mut rates_b, mut rates_v) = (to_b.clone(), to_v.clone());
     let orders_b: Vec<i32> = vec![1; b_in.len()];
     let orders_v: Vec<i32> = vec![1; v_in.len()];
     let start = Instant::now();
     for k in 0..steps {
         let t = k as f64 * h;
-        sim.instances[1].get_real(&b_out, &mut to_v).unwrap();
-        sim.instances[0].set_real(&v_in, &to_v).unwrap();
+        sim.simulator_mut(1).get_real(&b_out, &mut to_v).unwrap();
+        sim.simulator_mut(0).set_real(&v_in, &to_v).unwrap();
         if degree > 0 && k > 0 {
             for ((r, now), last) in rates_v.iter_mut().zip(&to_v).zip(&last_v) {
                 *r = (now - last) / h;
             }
-            sim.instances[0].set_input_derivatives(&v_in, &orders_v, &rates_v).unwrap();
+            sim.simulator_mut(0).set_input_derivatives(&v_in, &orders_v, &rates_v).unwrap();
         }
         last_v.copy_from_slice(&to_v);
-        sim.instances[0].do_step(t, h).unwrap();
-        sim.instances[0].get_real(&v_out, &mut to_b).unwrap();
+        sim.simulator_mut(0).do_step(t, h).unwrap();
+        sim.simulator_mut(0).get_real(&v_out, &mut to_b).unwrap();
         // The bridge steps second: held at the vehicle's new output (degree 0), or from the value at
         // t towards it (degree 1).
-        sim.instances[1].set_real(&b_in, if degree == 0 { &to_b } else { &last_b }).unwrap();
+        sim.simulator_mut(1).set_real(&b_in, if degree == 0 { &to_b } else { &last_b }).unwrap();
         if degree > 0 {
             for ((r, now), last) in rates_b.iter_mut().zip(&to_b).zip(&last_b) {
                 *r = (now - last) / h;
             }
-            sim.instances[1].set_input_derivatives(&b_in, &orders_b, &rates_b).unwrap();
+            sim.simulator_mut(1).set_input_derivatives(&b_in, &orders_b, &rates_b).unwrap();
         }
         last_b.copy_from_slice(&to_b);
-        sim.instances[1].do_step(t, h).unwrap();
+        sim.simulator_mut(1).do_step(t, h).unwrap();
     }
     start.elapsed().as_secs_f64()
 }
@@ -83,10 +96,10 @@ fn fmu_work_only(fmus: &ScenarioFmus, h: f64, steps: usize, degree: usize) -> f6
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenario = Scenario::parse(VIRM6, "virm6").unwrap();
-    let fmus = ScenarioFmus::new(&scenario, VIRM6).unwrap();
+    let fmus = ScenarioFmus::new(&scenario).unwrap();
     let (h, end) = (1e-3, scenario.end_time());
     println!("VIRM-6 coach model over the 25 m beam at 125 km/h: 12 contacts, {} steps of 1 ms", (end / h) as usize);
-    for degree in [0usize, 1] {
+    for degree in [0usize] {
         // Interleaved pairs, so that the machine's changes of speed hit both alike; the overhead is
         // the median of the pairwise differences.
         let steps = (end / h * (1.0 + 1e-12)).floor() as usize;
@@ -107,9 +120,8 @@ fn main() {
             median(differences) / steps as f64 * 1e9
         );
     }
-    let e1 = std::fs::read_to_string(root.join("scenarios/thesis-e1-single-25m.toml")).unwrap();
-    let s1 = Scenario::parse(&e1, "e1").unwrap();
-    let f1 = ScenarioFmus::new(&s1, &e1).unwrap();
+    let s1 = Scenario::load(&root.join("scenarios/thesis-e1-single-25m.toml")).unwrap();
+    let f1 = ScenarioFmus::new(&s1).unwrap();
     let t: Vec<f64> = (0..7).map(|_| run(&f1, 1e-3, s1.end_time(), 1).0).collect();
     println!("25 m case (App. E.1.3), H = 1 ms, gauss-seidel degree 1, end to end: {:.2} ms", median(t) * 1e3);
 
@@ -137,17 +149,20 @@ fn main() {
         }
         _ => println!("fmpy peer not run: make .venv with `scripts/test` (or set VBI_PYTHON)"),
     }
-    // fmpy's own co-simulation of the same system: simulate_ssp on the .ssp vbi writes (Jacobi,
-    // inputs held), against vbi's Jacobi of degree 0.
-    let ssp = dir.path().join("virm6.ssp");
+    // fmpy's own co-simulation: simulate_ssp on the .ssp vbi writes (Jacobi, inputs held), against
+    // vbi's Jacobi of degree 0, on the 25 m case (Jacobi of degree 0 diverges on the VIRM-6 at 1 ms).
+    let ssp = dir.path().join("e1.ssp");
+    let (fmus, end) = (f1, s1.end_time());
     fmus.write_ssp(&ssp, end).unwrap();
     // The fastest of several runs on each side: the least disturbed by the machine's other work.
     let ours = (0..9)
         .map(|_| {
             let mut sim = fmus.system(false).unwrap();
             let start = Instant::now();
-            simulate(&mut sim, &mut vbi::master::coupling::Jacobi { degree: 0 }, h, end, &mut [], |_| {}).unwrap();
-            start.elapsed().as_secs_f64()
+            simulate(&mut sim, &mut Jacobi { degree: 0 }, h, end, &mut [], |_, _| {}).unwrap();
+            let elapsed = start.elapsed().as_secs_f64();
+            assert_finite(&mut sim);
+            elapsed
         })
         .fold(f64::INFINITY, f64::min);
     let mut theirs = f64::INFINITY;
@@ -163,7 +178,7 @@ fn main() {
     }
     if theirs.is_finite() {
         println!(
-            "fmpy simulate_ssp (Jacobi), fastest of 3: {:.0} ms; vbi jacobi degree 0, fastest of 9: {:.1} ms: {:.0}x faster",
+            "25 m case: fmpy simulate_ssp (Jacobi), fastest of 3: {:.0} ms; vbi jacobi degree 0, fastest of 9: {:.1} ms: {:.0}x faster",
             theirs * 1e3,
             ours * 1e3,
             theirs / ours

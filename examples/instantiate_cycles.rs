@@ -6,7 +6,7 @@
 use std::ffi::CString;
 use std::path::Path;
 
-use vbi::import::{Callbacks, Fmi2Library};
+use vbi_cosim::import::{Callbacks, Fmi2Library};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -5,17 +5,18 @@
 
 use std::path::Path;
 
-use vbi::import::{Fmu, Instance};
-use vbi::master::coupling::Jacobi;
-use vbi::master::observer::{Column, Recorder};
-use vbi::master::run::simulate;
-use vbi::master::system::CoSimulation;
+use vbi_cosim::observer::{Column, Observer, Recorder};
+use vbi_cosim::scheme::Jacobi;
+use vbi_cosim::{Fmu, Instance, System, simulate};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     assert_eq!(args.len(), 4, "usage: run_fmu FMU STEP END");
-    let fmu = Fmu::open(Path::new(&args[1])).unwrap_or_else(|e| panic!("{e:#}"));
+    let fmu = Fmu::open(Path::new(&args[1])).unwrap_or_else(|e| panic!("{e}"));
     let (h, end): (f64, f64) = (args[2].parse().expect("STEP"), args[3].parse().expect("END"));
+    let mut builder = System::builder();
+    builder.add(Instance::new(&fmu, "alone", false).unwrap_or_else(|e| panic!("{e}")));
+    let mut sim = builder.build().unwrap_or_else(|e| panic!("{e}"));
     let outputs: Vec<Column> = fmu
         .description
         .variables
@@ -23,9 +24,8 @@ fn main() {
         .filter(|v| v.causality == "output" && v.is_real)
         .map(|v| Column { instance: 0, vr: v.value_reference, name: v.name.clone() })
         .collect();
-    let instance = Instance::new(&fmu, "alone", false).unwrap_or_else(|e| panic!("{e:#}"));
-    let mut sim = CoSimulation::new(vec![instance], vec!["fmu".into()], vec![0], vec![], vec![]);
-    let mut recorder = Recorder::new(outputs, 1, 1, Some(Box::new(std::io::stdout()))).unwrap();
-    simulate(&mut sim, &mut Jacobi { degree: 0 }, h, end, &mut [&mut recorder], |_| {})
-        .unwrap_or_else(|e| panic!("{e:#}"));
+    let mut recorder = Recorder::to_csv(outputs, 1, Box::new(std::io::stdout())).unwrap();
+    simulate(&mut sim, &mut Jacobi { degree: 0 }, h, end, &mut [&mut recorder], |_, _| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    recorder.finish().unwrap_or_else(|e| panic!("{e}"));
 }

@@ -1,10 +1,8 @@
 //! vbi: vehicle–bridge interaction by FMI co-simulation. This crate holds the command line and what
 //! it shares: results tables and the presentation of the reference solution.
 
-pub mod import;
-pub mod master;
+pub mod coupled;
 pub mod package;
 pub mod reference_table;
-pub mod ssp;
 pub mod summary;
 pub mod table;

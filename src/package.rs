@@ -15,15 +15,7 @@ use anyhow::{Context, Result, bail};
 pub const FMUS: [(&str, &str, &str); 2] =
     [("Vehicle", "vehicle", "vbi-vehicle-fmu"), ("Bridge", "bridge", "vbi-bridge-fmu")];
 
-/// `binaries/<platform>` folder name of FMI 2.0 for this machine.
-pub fn platform() -> &'static str {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") | ("linux", "aarch64") => "linux64",
-        ("macos", _) => "darwin64",
-        ("windows", _) => "win64",
-        _ => "linux64",
-    }
-}
+pub use vbi_cosim::import::platform;
 
 fn library_file(stem: &str) -> String {
     format!("{}{stem}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
@@ -58,12 +50,49 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
         .collect()
 }
 
-/// When this binary sits in the source tree's target folder, (re)builds the FMU libraries beside it.
+/// The newest modification time of the FMU libraries' sources (what their build depends on).
+fn newest_source(workspace: &Path) -> Option<std::time::SystemTime> {
+    fn walk(dir: &Path, newest: &mut Option<std::time::SystemTime>) {
+        let Ok(entries) = std::fs::read_dir(dir) else { return };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "target" && n != "tests") {
+                    walk(&path, newest);
+                }
+            } else if path.extension().is_some_and(|e| e == "rs" || e == "toml") {
+                let modified = entry.metadata().and_then(|m| m.modified()).ok();
+                *newest = (*newest).max(modified);
+            }
+        }
+    }
+    let mut newest = ["Cargo.lock", "Cargo.toml"]
+        .iter()
+        .filter_map(|f| std::fs::metadata(workspace.join(f)).and_then(|m| m.modified()).ok())
+        .max();
+    for dir in ["fmu", "scenario"] {
+        walk(&workspace.join(dir), &mut newest);
+    }
+    newest
+}
+
+/// When this binary sits in the source tree's target folder, (re)builds the FMU libraries beside it,
+/// unless both are newer than every source they are built from (then cargo is not even started).
 fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
     let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
     let target = exe_dir.parent().map(Path::to_path_buf);
     if !workspace.join("Cargo.toml").is_file() || target.as_deref().and_then(Path::parent) != Some(workspace) {
         return Ok(());
+    }
+    let built = FMUS
+        .iter()
+        .map(|(_, stem, _)| std::fs::metadata(exe_dir.join(library_file(stem))).and_then(|m| m.modified()).ok())
+        .min()
+        .flatten();
+    if let (Some(built), Some(source)) = (built, newest_source(workspace)) {
+        if built > source {
+            return Ok(());
+        }
     }
     let profile = exe_dir.file_name().and_then(|p| p.to_str()).unwrap_or("debug");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
@@ -127,4 +156,75 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
     }
     zip.finish()?;
     Ok(path)
+}
+
+/// An FMU prepared for a configuration and kept in the cache: unpacked, ready to load, beside its
+/// archive.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The unpacked folder (modelDescription.xml, binaries/, resources/, documentation/).
+    pub dir: PathBuf,
+    /// The .fmu archive of the same content.
+    pub archive: PathBuf,
+}
+
+/// The cache of prepared FMUs: `$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus`, else
+/// `~/.cache/vbi/fmus`, else a folder in the temporary directory.
+pub fn cache_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("VBI_CACHE_DIR") {
+        return PathBuf::from(d);
+    }
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .unwrap_or_else(std::env::temp_dir);
+    base.join("vbi").join("fmus")
+}
+
+/// The key of a prepared FMU: SHA-256 of vbi's version, the identifier, the library's path, size and
+/// modification time, and the configuration text.
+fn cache_key(identifier: &str, library: &Path, config: &str) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    let meta = std::fs::metadata(library).with_context(|| format!("cannot read {}", library.display()))?;
+    let modified = meta.modified().ok().and_then(|m| m.duration_since(std::time::UNIX_EPOCH).ok()).unwrap_or_default();
+    let mut h = Sha256::new();
+    for part in [env!("CARGO_PKG_VERSION"), identifier, &library.display().to_string(), config] {
+        h.update((part.len() as u64).to_le_bytes());
+        h.update(part.as_bytes());
+    }
+    h.update(meta.len().to_le_bytes());
+    h.update(modified.as_nanos().to_le_bytes());
+    Ok(h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect())
+}
+
+/// The FMU `identifier` built from `library` for `config`, from the cache, or packaged and unpacked
+/// into it now. A new entry is made in a private folder and renamed into place, so that concurrent
+/// runs never see half an entry.
+pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepared> {
+    let root = cache_dir();
+    let name = format!("{identifier}-{}", cache_key(identifier, library, config)?);
+    let entry = root.join(&name);
+    let ready = Prepared { dir: entry.join("unpacked"), archive: entry.join(format!("{identifier}.fmu")) };
+    if ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() {
+        return Ok(ready);
+    }
+    std::fs::create_dir_all(&root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
+    let scratch = tempfile::Builder::new()
+        .prefix(&format!(".{name}-"))
+        .tempdir_in(&root)
+        .with_context(|| format!("cannot write in the FMU cache {}", root.display()))?;
+    let archive = package(identifier, library, config, scratch.path())?;
+    let unpacked = scratch.path().join("unpacked");
+    zip::ZipArchive::new(std::fs::File::open(&archive)?)?
+        .extract(&unpacked)
+        .with_context(|| format!("cannot unpack {}", archive.display()))?;
+    let scratch = scratch.keep();
+    if std::fs::rename(&scratch, &entry).is_err() {
+        // Another run put the same entry in place first; ours is not needed.
+        let _ = std::fs::remove_dir_all(&scratch);
+        if !ready.archive.is_file() {
+            bail!("cannot put {} into the FMU cache {}", identifier, root.display());
+        }
+    }
+    Ok(ready)
 }

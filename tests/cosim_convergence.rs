@@ -5,21 +5,28 @@
 //!
 //! The vehicle acceleration is an output with direct feedthrough from the rail under the wheel; it is
 //! third order with degree 2 only because the master makes the interface consistent at each
-//! communication point (`CoSimulation::communicate`). Read after a step on extrapolated rail inputs it
+//! communication point (`System::make_consistent`). Read after a step on extrapolated rail inputs it
 //! would carry their extrapolation error, in which mode 10 (478 Hz, ω₁₀ H = 0.75 … 24) is not yet
 //! asymptotic: slope 2.48 (measured before that change).
 
-use vbi::master::acceleration::IqnIls;
-use vbi::master::convergence::{ErrorRow, Study, observed_order};
-use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
-use vbi::master::observer::Observer;
-use vbi::master::run::{ScenarioFmus, simulate};
-use vbi::master::system::CoSimulation;
+use vbi::coupled::{ScenarioFmus, system_factory};
+use vbi_cosim::acceleration::IqnIls;
+use vbi_cosim::observer::Observer;
+use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
+use vbi_cosim::{System, simulate};
+use vbi_scenario::Scenario;
+use vbi_verification::cosim_convergence::{ErrorRow, Study, observed_order};
 
 const STEPS: [f64; 6] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
 
-fn scenario() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml")).unwrap()
+fn scenario() -> Scenario {
+    Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml")))
+        .unwrap()
+}
+
+fn study() -> Study {
+    let s = scenario();
+    Study::new(&s, 8e-3, system_factory(&s).unwrap()).unwrap()
 }
 
 fn study_rows(study: &Study, make: &dyn Fn() -> Box<dyn CouplingScheme>) -> Vec<ErrorRow> {
@@ -28,13 +35,13 @@ fn study_rows(study: &Study, make: &dyn Fn() -> Box<dyn CouplingScheme>) -> Vec<
 
 #[test]
 fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
-    let mut study = Study::new(&scenario(), 8e-3).unwrap();
+    let mut study = study();
     study.until = 25.0 / 27.78;
     for degree in 0..=2usize {
         let schemes: [(&str, SchemeFactory); 4] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
-            ("gauss-seidel vehicle first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
-            ("gauss-seidel bridge first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+            ("gauss-seidel vehicle first", Box::new(move || Box::new(GaussSeidel::two(degree, 0)))),
+            ("gauss-seidel bridge first", Box::new(move || Box::new(GaussSeidel::two(degree, 1)))),
             (
                 "implicit iqn-ils",
                 Box::new(move || Box::new(Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50))),
@@ -62,12 +69,12 @@ fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
 /// the interface energy balance (vehicle-side and bridge-side work agree to 1e-9 of the work).
 #[test]
 fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
-    let mut study = Study::new(&scenario(), 8e-3).unwrap();
+    let mut study = study();
     study.until = 25.0 / 27.78;
     for degree in [1usize, 2] {
         let implicit =
             study.errors(&mut Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50), 1e-3).unwrap();
-        let explicit = study.errors(&mut GaussSeidel { degree, first: 0 }, 1e-3).unwrap();
+        let explicit = study.errors(&mut GaussSeidel::two(degree, 0), 1e-3).unwrap();
         let r = &implicit.report;
         println!(
             "implicit degree {degree}: {:.2} iterations per step, max {}, midspan error {:.3e} (gauss-seidel {:.3e})",
@@ -78,11 +85,11 @@ fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
         );
         assert!(r.mean_iterations() <= 4.0 && r.max_residual <= 1e-12, "{r:?}");
         assert!(implicit.midspan_error < explicit.midspan_error);
-        let other_order = study.errors(&mut GaussSeidel { degree, first: 1 }, 1e-3).unwrap();
+        let other_order = study.errors(&mut GaussSeidel::two(degree, 1), 1e-3).unwrap();
         assert!(implicit.midspan_error < other_order.midspan_error, "bridge first {:e}", other_order.midspan_error);
-        let (residual, scale) = r.energy_residual();
+        let (residual, scale) = (implicit.energy_residual, implicit.energy_scale);
         assert!(residual <= 1e-9 * scale, "energy residual {residual:e} of {scale:e}");
-        let (gs_residual, _) = explicit.report.energy_residual();
+        let gs_residual = explicit.energy_residual;
         assert!(gs_residual > 100.0 * residual, "explicit {gs_residual:e} vs implicit {residual:e}");
     }
 }
@@ -91,8 +98,8 @@ fn implicit_iqn_ils_converges_and_closes_the_energy_balance() {
 /// that says so and what to change.
 #[test]
 fn an_iteration_limit_stops_the_run_with_a_clear_message() {
-    use vbi::master::acceleration::Constant;
-    let study = Study::new(&scenario(), 8e-3).unwrap();
+    use vbi_cosim::acceleration::Constant;
+    let study = study();
     let mut scheme = Implicit::new(1, Box::new(Constant { relaxation: 0.1 }), 1e-14, 2);
     let e = format!("{:#}", study.errors(&mut scheme, 1e-3).unwrap_err());
     assert!(e.contains("did not converge") && e.contains("max_iterations"), "{e}");
@@ -104,15 +111,15 @@ struct CouplingConditions {
 }
 
 impl Observer for CouplingConditions {
-    fn observe(&mut self, step: usize, _t: f64, sim: &mut CoSimulation) -> anyhow::Result<()> {
+    fn observe(&mut self, step: usize, _t: f64, sim: &mut System) -> vbi_cosim::Result<()> {
         if step == 0 {
             return Ok(());
         }
-        for c in 0..sim.connections.len() {
-            let (from, to) = (sim.connections[c].from.clone(), sim.connections[c].to.clone());
+        for c in 0..sim.connections().len() {
+            let (from, to) = (sim.connections()[c].from.clone(), sim.connections()[c].to.clone());
             let (mut source, mut input) = ([0.0], [0.0]);
-            sim.instances[from.instance].get_real(&[from.vr], &mut source)?;
-            sim.instances[to.instance].get_real(&[to.vr], &mut input)?;
+            sim.simulator_mut(from.instance).get_real(&[from.vr], &mut source)?;
+            sim.simulator_mut(to.instance).get_real(&[to.vr], &mut input)?;
             self.worst = self.worst.max((source[0] - input[0]).abs());
         }
         Ok(())
@@ -123,17 +130,16 @@ impl Observer for CouplingConditions {
 /// (the coupling conditions), so that outputs with feedthrough are read consistent.
 #[test]
 fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
-    let scenario = vbi_scenario::Scenario::parse(&scenario(), "25 m").unwrap();
-    let fmus = ScenarioFmus::new(&scenario, &self::scenario()).unwrap();
+    let fmus = ScenarioFmus::new(&scenario()).unwrap();
     let schemes: [Box<dyn CouplingScheme>; 3] = [
         Box::new(Jacobi { degree: 2 }),
-        Box::new(GaussSeidel { degree: 2, first: 0 }),
-        Box::new(GaussSeidel { degree: 1, first: 1 }),
+        Box::new(GaussSeidel::two(2, 0)),
+        Box::new(GaussSeidel::two(1, 1)),
     ];
     for mut scheme in schemes {
         let mut sim = fmus.system(false).unwrap();
         let mut check = CouplingConditions { worst: 0.0 };
-        simulate(&mut sim, scheme.as_mut(), 1e-3, 0.3, &mut [&mut check], |_| {}).unwrap();
+        simulate(&mut sim, scheme.as_mut(), 1e-3, 0.3, &mut [&mut check], |_, _| {}).unwrap();
         assert_eq!(check.worst, 0.0, "{}", scheme.name());
     }
 }
@@ -142,20 +148,19 @@ fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
 /// step or every 5th gives the same numbers, bit for bit, where both record.
 #[test]
 fn what_is_recorded_does_not_change_the_results() {
-    use vbi::master::observer::Recorder;
-    let text = scenario();
-    let fmus = ScenarioFmus::new(&vbi_scenario::Scenario::parse(&text, "25 m").unwrap(), &text).unwrap();
-    let columns = fmus.default_columns().unwrap();
+    use vbi_cosim::observer::Recorder;
+    let fmus = ScenarioFmus::new(&scenario()).unwrap();
     for first in [None, Some(0)] {
         let rows = |every: usize| {
-            let mut recorder = Recorder::new(columns.clone(), every, 2, None).unwrap();
+            let mut sim = fmus.system(false).unwrap();
+            let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
+            let mut recorder = Recorder::in_memory(columns, every);
             let mut scheme: Box<dyn CouplingScheme> = match first {
                 None => Box::new(Jacobi { degree: 2 }),
-                Some(f) => Box::new(GaussSeidel { degree: 2, first: f }),
+                Some(f) => Box::new(GaussSeidel::two(2, f)),
             };
-            let mut sim = fmus.system(false).unwrap();
-            simulate(&mut sim, scheme.as_mut(), 1e-3, 0.5, &mut [&mut recorder], |_| {}).unwrap();
-            std::mem::take(&mut recorder.rows)
+            simulate(&mut sim, scheme.as_mut(), 1e-3, 0.5, &mut [&mut recorder], |_, _| {}).unwrap();
+            recorder.rows().map(|r| r.to_vec()).collect::<Vec<_>>()
         };
         let (all, fifth) = (rows(1), rows(5));
         assert_eq!(fifth.len(), 101);

@@ -6,8 +6,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use vbi::import::{Fmu, Instance};
-use vbi::master::run::ScenarioFmus;
+use vbi::coupled::ScenarioFmus;
+use vbi_cosim::{Fmu, Instance, Simulator};
 use vbi_scenario::Scenario;
 
 fn scenario_text() -> String {
@@ -45,7 +45,8 @@ fn model_description(fmu: &Path) -> String {
     s
 }
 
-fn error_of<T>(r: anyhow::Result<T>) -> String {
+fn error_of<T, E: Into<anyhow::Error>>(r: Result<T, E>) -> String {
+    let r = r.map_err(Into::into);
     match r {
         Ok(_) => panic!("accepted"),
         Err(e) => format!("{e:#}"),
@@ -136,15 +137,16 @@ fn a_binary_without_a_needed_symbol_is_refused_naming_it() {
 #[test]
 fn a_connection_to_a_variable_that_does_not_exist_is_refused() {
     let text = scenario_text();
-    let fmus = ScenarioFmus::new(&Scenario::parse(&text, "s").unwrap(), &text).unwrap();
-    let e = error_of(fmus.columns(&[(1, "midspan.w".into())]));
-    assert!(e.contains("no variable `midspan.w`"), "{e}");
+    let fmus = ScenarioFmus::new(&Scenario::parse(&text, "s").unwrap()).unwrap();
+    let sim = fmus.system(false).unwrap();
+    let e = error_of(ScenarioFmus::columns(&sim, &["bridge.midspan.w".into()]));
+    assert!(e.contains("has no variable `midspan.w`"), "{e}");
     let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
         .args(["run", "scenarios/thesis-e1-single-25m.toml", "--quiet", "--variables", "bridge.nothing"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
-    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no variable `nothing`"));
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("has no variable `nothing`"));
 }
 
 #[test]
@@ -160,9 +162,9 @@ fn the_master_refuses_calls_out_of_order() {
 /// rows recorded until then are on disk.
 #[test]
 fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_record() {
-    use vbi::master::coupling::GaussSeidel;
-    use vbi::master::observer::Recorder;
-    use vbi::master::run::simulate;
+    use vbi_cosim::observer::{Observer, Recorder};
+    use vbi_cosim::scheme::GaussSeidel;
+    use vbi_cosim::simulate;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let status = Command::new(env!("CARGO"))
         .args(["build", "--quiet", "-p", "vbi-faulty-fmu"])
@@ -181,13 +183,16 @@ fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_record() {
     let bridge = vbi::package::package("Bridge", &faulty_lib, &text, &faulty_dir).unwrap();
     let fmus = ScenarioFmus::from_files(&vehicle, &bridge, 1).unwrap();
     let csv = dir.path().join("partial.csv");
-    let sink: Box<dyn Write> = Box::new(std::fs::File::create(&csv).unwrap());
-    let mut recorder = Recorder::new(fmus.default_columns().unwrap(), 1, 2, Some(sink)).unwrap();
+    let sink: Box<dyn Write + Send> = Box::new(std::fs::File::create(&csv).unwrap());
     let mut sim = fmus.system(false).unwrap();
-    let e =
-        error_of(simulate(&mut sim, &mut GaussSeidel { degree: 1, first: 0 }, 1e-3, 1.8, &mut [&mut recorder], |_| {}));
+    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
+    let mut recorder = Recorder::to_csv(columns, 1, sink).unwrap();
+    let outcome = simulate(&mut sim, &mut GaussSeidel::two(1, 0), 1e-3, 1.8, &mut [&mut recorder], |_, _| {});
+    let kind = outcome.as_ref().err().map(|e| e.root().to_string());
+    let e = error_of(outcome);
     assert!(e.contains("fmi2DoStep returned fmi2Error") && e.contains("injected fault at t = 0.5"), "{e}");
-    drop(recorder);
+    assert!(kind.is_some_and(|k| k.starts_with("bridge: fmi2DoStep")), "the error names the FMU");
+    recorder.finish().unwrap();
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert_eq!(rows, 1 + 501, "header and the rows for t = 0 … 0.5 s");
 }

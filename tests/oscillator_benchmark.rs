@@ -7,13 +7,11 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix4, Vector4};
-use vbi::import::{Fmu, Instance};
-use vbi::master::acceleration::IqnIls;
-use vbi::master::convergence::{ErrorRow, observed_order};
-use vbi::master::coupling::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
-use vbi::master::observer::{Column, Recorder};
-use vbi::master::run::simulate;
-use vbi::master::system::{CoSimulation, Connection, Port, PowerBond};
+use vbi_cosim::acceleration::IqnIls;
+use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, Recorder};
+use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
+use vbi_cosim::{Fmu, Instance, System, simulate};
+use vbi_verification::cosim_convergence::{ErrorRow, observed_order};
 
 const P: &str =
     "m1 = 1.0\nk1 = 10.0\nc1 = 0.0\nm2 = 1.0\nk2 = 1000.0\nc2 = 0.0\nkc = 100.0\ndc = 0.0\nx1 = 0.1\nx2 = 0.0\n";
@@ -34,27 +32,15 @@ fn fmus(dir: &Path) -> [Fmu; 2] {
     })
 }
 
-fn system(fmus: &[Fmu; 2]) -> CoSimulation {
-    let port = |k: usize, name: &str| Port {
-        instance: k,
-        vr: fmus[k].description.variable(name).unwrap().value_reference,
-        name: format!("{k}.{name}"),
-    };
-    let connect = |from: Port, to: Port| Connection { from, to };
-    let connections = vec![
-        connect(port(1, "F"), port(0, "F")),
-        connect(port(0, "x1"), port(1, "x1")),
-        connect(port(0, "v1"), port(1, "v1")),
-    ];
-    let instances =
-        vec![Instance::new(&fmus[0], "mass", false).unwrap(), Instance::new(&fmus[1], "coupled", false).unwrap()];
-    CoSimulation::new(
-        instances,
-        vec!["mass".into(), "coupled".into()],
-        vec![2, 2],
-        connections,
-        vec![PowerBond { force: 0, velocity: 2 }],
-    )
+fn system(fmus: &[Fmu; 2]) -> (System, EnergyMonitor) {
+    let mut builder = System::builder();
+    builder.add(Instance::new(&fmus[0], "mass", false).unwrap());
+    builder.add(Instance::new(&fmus[1], "coupled", false).unwrap());
+    builder.connect("coupled.F", "mass.F").connect("mass.x1", "coupled.x1").connect("mass.v1", "coupled.v1");
+    let sim = builder.build().unwrap();
+    // The coupling force F on the mass works on its velocity v1 (the sign does not change the residual).
+    let energy = EnergyMonitor::new(&sim, vec![PowerBond { force: 0, velocity: 2, sign: -1.0 }]).unwrap();
+    (sim, energy)
 }
 
 /// The monolithic system's exact solution: x1 at t.
@@ -83,12 +69,12 @@ fn exact_x1(t: f64) -> f64 {
 
 fn errors(fmus: &[Fmu; 2], scheme: &mut dyn CouplingScheme, h: f64) -> ErrorRow {
     let every = (0.04 / h).round() as usize;
-    let x1 = Column { instance: 0, vr: fmus[0].description.variable("x1").unwrap().value_reference, name: "x1".into() };
-    let mut recorder = Recorder::new(vec![x1], every, 2, None).unwrap();
-    let mut sim = system(fmus);
-    let report = simulate(&mut sim, scheme, h, END, &mut [&mut recorder], |_| {}).unwrap();
-    let error = recorder.rows.iter().map(|r| (r[1] - exact_x1(r[0])).abs()).fold(0.0, f64::max);
-    ErrorRow { step: h, midspan_error: error, acceleration_error: error, report }
+    let (mut sim, mut energy) = system(fmus);
+    let mut recorder = Recorder::in_memory(vec![Column::of(&sim, "mass.x1").unwrap()], every);
+    let report = simulate(&mut sim, scheme, h, END, &mut [&mut recorder, &mut energy], |_, _| {}).unwrap();
+    let error = recorder.rows().map(|r| (r[1] - exact_x1(r[0])).abs()).fold(0.0, f64::max);
+    let (energy_residual, energy_scale) = energy.residual();
+    ErrorRow { step: h, midspan_error: error, acceleration_error: error, report, energy_residual, energy_scale }
 }
 
 const STEPS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
@@ -100,8 +86,8 @@ fn explicit_schemes_reach_the_order_of_their_polynomials() {
     for degree in 0..=2usize {
         let makers: [(&str, SchemeFactory); 3] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
-            ("gauss-seidel, mass first", Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
-            ("gauss-seidel, coupled first", Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+            ("gauss-seidel, mass first", Box::new(move || Box::new(GaussSeidel::two(degree, 0)))),
+            ("gauss-seidel, coupled first", Box::new(move || Box::new(GaussSeidel::two(degree, 1)))),
         ];
         for (name, make) in &makers {
             let rows: Vec<ErrorRow> = STEPS.iter().map(|&h| errors(&fmus, make().as_mut(), h)).collect();
@@ -121,8 +107,8 @@ fn implicit_coupling_closes_the_interface_energy_balance() {
     let fmus = fmus(dir.path());
     let implicit = errors(&fmus, &mut Implicit::new(2, Box::new(IqnIls::new(0.5, 4)), 1e-12, 50), 1e-3);
     let explicit = errors(&fmus, &mut Jacobi { degree: 2 }, 1e-3);
-    let (residual, scale) = implicit.report.energy_residual();
-    let (explicit_residual, _) = explicit.report.energy_residual();
+    let (residual, scale) = (implicit.energy_residual, implicit.energy_scale);
+    let explicit_residual = explicit.energy_residual;
     println!(
         "implicit: {:.2} iterations, energy residual {residual:.3e} of {scale:.3e}; jacobi {explicit_residual:.3e}",
         implicit.report.mean_iterations()

@@ -208,6 +208,12 @@ pub struct Run {
     pub tolerance: f64,
     /// `max_iterations` of the implicit scheme per macro step.
     pub max_iterations: usize,
+    /// `reuse`: IQN-ILS keeps the columns of this many past steps (default 8).
+    pub reuse: usize,
+    /// `order`: Gauss–Seidel stepping order by component name (systems from SSP; a scenario names
+    /// its first FMU with `first`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub order: Option<Vec<String>>,
     /// `gravity`, m/s² (default 9.81).
     pub gravity: f64,
 }
@@ -224,6 +230,8 @@ impl Default for Run {
             relaxation: 0.5,
             tolerance: 1e-10,
             max_iterations: 50,
+            reuse: 8,
+            order: None,
             gravity: 9.81,
         }
     }

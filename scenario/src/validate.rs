@@ -110,7 +110,16 @@ impl Scenario {
     }
 
     fn validate_run(&self) -> Check {
-        let r = &self.run;
+        self.run.validate()?;
+        positive("reference.rtol", self.reference.rtol)?;
+        positive("reference.atol", self.reference.atol)
+    }
+}
+
+impl crate::file::Run {
+    /// Checks the `[run]` keys; the error is (dotted key, reason).
+    pub fn validate(&self) -> Check {
+        let r = self;
         positive("run.step", r.step)?;
         if let Some(end) = r.end {
             positive("run.end", end)?;
@@ -129,11 +138,16 @@ impl Scenario {
         if r.max_iterations == 0 {
             return fail("run.max_iterations", "must be at least 1, got 0");
         }
-        non_negative("run.gravity", r.gravity)?;
-        positive("reference.rtol", self.reference.rtol)?;
-        positive("reference.atol", self.reference.atol)
+        if let Some(order) = &r.order {
+            if let Some((k, name)) = order.iter().enumerate().find(|(k, n)| order[..*k].contains(n)) {
+                return fail(format!("run.order[{}]", k + 1), format!("names `{name}` twice"));
+            }
+        }
+        non_negative("run.gravity", r.gravity)
     }
+}
 
+impl Scenario {
     /// The end time: `run.end`, or when the last contact has left the bridge.
     pub fn end_time(&self) -> f64 {
         self.run.end.unwrap_or_else(|| {

@@ -4,9 +4,10 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use vbi::master::observer::Recorder;
-use vbi::master::run::{ScenarioFmus, scheme_of, simulate};
+use vbi::coupled::{ScenarioFmus, fmu_config, scheme_of};
 use vbi::package::{fmu_libraries, package};
+use vbi_cosim::observer::{Observer, Recorder};
+use vbi_cosim::simulate;
 use vbi::summary::reference_summary;
 use vbi_reference::peak;
 use vbi_scenario::Scenario;
@@ -34,23 +35,35 @@ pub fn run(out_dir: &Path) -> Result<()> {
     print!("{}", reference_summary(&solution));
     println!("solved in {:.2} ms", elapsed.as_secs_f64() * 1e3);
     println!("wrote {} and {}", csv.display(), out_dir.join("scenario.toml").display());
+    let config = fmu_config(&scenario)?;
     for (identifier, library) in fmu_libraries()? {
-        let path = package(&identifier, &library, DEMO_SCENARIO, out_dir)?;
+        let path = package(&identifier, &library, &config, out_dir)?;
         println!("wrote {} (FMI 2.0 Co-Simulation; try it in fmpy)", path.display());
     }
 
     // The main job: the co-simulation of the two FMUs, against the reference.
-    let fmus = ScenarioFmus::new(&scenario, DEMO_SCENARIO)?;
+    let fmus = ScenarioFmus::new(&scenario)?;
     let cosim_csv = out_dir.join("cosim.csv");
-    let sink: Box<dyn std::io::Write> = Box::new(std::io::BufWriter::new(
-        std::fs::File::create(&cosim_csv).with_context(|| format!("cannot create {}", cosim_csv.display()))?,
-    ));
-    let mut recorder = Recorder::new(fmus.default_columns()?, 1, 2, Some(sink))?;
     let mut sim = fmus.system(false)?;
-    let mut scheme = scheme_of(&scenario);
-    let report =
-        simulate(&mut sim, scheme.as_mut(), scenario.run.step, scenario.end_time(), &mut [&mut recorder], |_| {})?;
-    recorder.flush()?;
+    let mut energy = fmus.energy_monitor(&sim)?;
+    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names())?;
+    let mut memory = Recorder::in_memory(columns.clone(), 1);
+    let sink = Box::new(
+        std::fs::File::create(&cosim_csv).with_context(|| format!("cannot create {}", cosim_csv.display()))?,
+    );
+    let mut recorder = Recorder::to_csv(columns, 1, sink)?;
+    let mut scheme = scheme_of(&scenario.run, sim.names())?;
+    let report = simulate(
+        &mut sim,
+        scheme.as_mut(),
+        scenario.run.step,
+        scenario.end_time(),
+        &mut [&mut recorder, &mut memory, &mut energy],
+        |_, _| {},
+    );
+    recorder.finish()?;
+    let report = report?;
+    let recorder = memory;
     let cosim = recorder.column("bridge.midspan.u").unwrap_or_default();
     let accel = recorder.column("vehicle.body[1].a").unwrap_or_default();
     let worst = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
@@ -68,7 +81,7 @@ co-simulation through the FMUs ({}, {} steps of {} s) in {:.1} ms:",
         worst(&cosim, &solution.midspan_u),
         worst(&accel, &solution.bodies[0].a)
     );
-    let (residual, scale) = report.energy_residual();
+    let (residual, scale) = energy.residual();
     println!("  interface energy residual {residual:.3e} J (of {scale:.3e} J)");
     println!("wrote {}", cosim_csv.display());
     Ok(())

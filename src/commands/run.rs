@@ -1,16 +1,20 @@
-//! `vbi run SCENARIO [--out FILE.csv]`: the co-simulation through the FMUs.
+//! `vbi run SCENARIO [--out FILE.csv]`: the co-simulation through the FMUs, of a scenario or of the
+//! system in an SSP archive.
 
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use vbi::master::observer::Recorder;
-use vbi::master::run::{ScenarioFmus, scheme_of, simulate};
-use vbi_scenario::Scenario;
+use vbi::coupled::{ScenarioFmus, scheme_of};
+use vbi_cosim::observer::{EnergyMonitor, Observer, Recorder};
+use vbi_cosim::simulate::held_inputs;
+use vbi_cosim::ssp::SspSystem;
+use vbi_cosim::{RunReport, System, simulate};
+use vbi_scenario::{Run, Scenario};
 
 /// Options of the subcommand.
 pub struct RunArgs<'a> {
-    /// The scenario file.
+    /// The scenario file, or a .ssp.
     pub scenario: &'a Path,
     /// CSV destination (standard output if none).
     pub out: Option<&'a Path>,
@@ -24,132 +28,230 @@ pub struct RunArgs<'a> {
     pub log: bool,
     /// Also write the system as SSP here.
     pub ssp: Option<&'a Path>,
-    /// Macro step override, s.
-    pub step: Option<f64>,
-    /// End time override, s.
-    pub end: Option<f64>,
+    /// A TOML file whose `[run]` table sets how to run (for a .ssp; a scenario has its own).
+    pub settings: Option<&'a Path>,
+    /// `[run]` keys given on the command line, as TOML values; they override the file's.
+    pub overrides: toml::Table,
+}
+
+/// The same file, by canonical path (a file that does not exist yet is none of the inputs).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Refuses outputs that would overwrite an input or each other.
+fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
+    let inputs: Vec<&Path> = [Some(args.scenario), args.settings].into_iter().flatten().collect();
+    let outputs: Vec<(&str, &Path)> =
+        [("--out", args.out), ("--ssp", args.ssp)].into_iter().filter_map(|(n, p)| p.map(|p| (n, p))).collect();
+    for (name, out) in &outputs {
+        if let Some(input) = inputs.iter().find(|i| same_file(i, out)) {
+            bail!("{name} {} is an input of this run ({}); choose another file", out.display(), input.display());
+        }
+    }
+    if let [(_, a), (_, b)] = outputs[..] {
+        if a == b || same_file(a, b) {
+            bail!("--out and --ssp name the same file {}", a.display());
+        }
+    }
+    Ok(())
+}
+
+/// `run` with the command line's keys laid over it, checked.
+fn overridden(run: &Run, overrides: &toml::Table) -> Result<Run> {
+    let mut table = toml::Table::try_from(run).context("cannot read the [run] settings")?;
+    for (k, v) in overrides {
+        table.insert(k.clone(), v.clone());
+    }
+    let run: Run = table.try_into().context("run settings")?;
+    run.validate().map_err(|(key, reason)| anyhow::anyhow!("{key}: {reason}"))?;
+    Ok(run)
 }
 
 /// The CSV destination: the file, or standard output.
-fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write>> {
+fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
     Ok(match out {
-        Some(p) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+        Some(p) => Box::new(std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?),
+        None => Box::new(std::io::stdout()),
     })
 }
 
-/// `vbi run SYSTEM.ssp`: the system of an SSP archive, Gauss–Seidel of degree 1 (the first component
-/// first), every output connector recorded.
-fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
-    use vbi::master::coupling::GaussSeidel;
-    use vbi::master::run::SspSystem;
-    let system = SspSystem::open(args.scenario)?;
-    let h = args.step.unwrap_or(1e-3);
-    let end =
-        args.end.or(system.structure.stop_time).context("the .ssp has no DefaultExperiment stopTime: give --end")?;
-    let sink = csv_sink(args.out)?;
-    let mut recorder = Recorder::new(system.output_columns()?, args.every, system.fmus.len(), Some(sink))?;
-    let mut sim = system.system()?;
-    let result = simulate(&mut sim, &mut GaussSeidel { degree: 1, first: 0 }, h, end, &mut [&mut recorder], |_| {});
-    recorder.flush()?;
-    let report = result.context("the co-simulation stopped; what was recorded so far is written")?;
-    if !args.quiet {
-        eprintln!("{}: {} steps of {h} s in {:.1} ms", report.scheme, report.steps, report.elapsed.as_secs_f64() * 1e3);
+/// Steps the system with a progress bar, then finishes the recorder whatever happened, so that what
+/// was recorded is on disk.
+fn run_system(
+    sim: &mut System,
+    run: &Run,
+    end: f64,
+    recorder: &mut Recorder,
+    energy: Option<&mut EnergyMonitor>,
+    quiet: bool,
+) -> Result<RunReport> {
+    let mut scheme = scheme_of(run, sim.names())?;
+    if !quiet {
+        for note in held_inputs(sim, scheme.as_ref()) {
+            eprintln!("note: {note}");
+        }
     }
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} steps {elapsed}").expect("template"),
+    );
+    let started = std::time::Instant::now();
+    let mut observers: Vec<&mut dyn Observer> = vec![recorder];
+    if let Some(e) = energy {
+        observers.push(e);
+    }
+    let result = simulate(sim, scheme.as_mut(), run.step, end, &mut observers, |done, all| {
+        if started.elapsed().as_secs_f64() > 1.0 {
+            bar.set_length(all as u64);
+            bar.set_position(done as u64);
+        }
+    });
+    bar.finish_and_clear();
+    let finished = recorder.finish();
+    let report = result.context("the co-simulation stopped; what was recorded until then is written")?;
+    finished?;
+    Ok(report)
+}
+
+/// The summary printed after a run.
+fn summary(report: &RunReport, h: f64, recorder: &Recorder, energy: Option<&EnergyMonitor>) -> String {
+    let mut s = format!(
+        "{}: {} steps of {} s to t = {:.4} s in {:.1} ms\n",
+        report.scheme,
+        report.steps,
+        h,
+        report.steps as f64 * h,
+        report.elapsed.as_secs_f64() * 1e3
+    );
+    for (name, peak) in recorder.peaks() {
+        if name.ends_with(".u") || name.ends_with(".a") {
+            s += &format!("  peak |{name}| {:.6e} at t = {:.4} s\n", peak.value, peak.time);
+        }
+    }
+    if report.mean_iterations() > 1.0 {
+        s += &format!(
+            "  iterations per step: mean {:.2}, max {}; largest final residual {:.2e}\n",
+            report.mean_iterations(),
+            report.max_iterations,
+            report.max_residual
+        );
+    }
+    if let Some(e) = energy {
+        let (residual, scale) = e.residual();
+        s += &format!(
+            "  interface energy: vehicle-side − bridge-side work {residual:.3e} J (largest side {scale:.3e} J)\n"
+        );
+    }
+    s
+}
+
+fn print_summary(args: &RunArgs<'_>, text: String) {
+    if args.quiet {
+        return;
+    }
+    match args.out {
+        Some(p) => println!("{text}wrote {}", p.display()),
+        None => eprint!("{text}"),
+    }
+}
+
+/// `vbi run SYSTEM.ssp`: the system of an SSP archive, any number of components, run as `[run]` of
+/// `--settings` and the command line say (by default Gauss–Seidel of degree 1 in the order of the
+/// components), every output connector recorded.
+fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
+    let system = SspSystem::open(args.scenario)?;
+    let file_run = match args.settings {
+        Some(path) => {
+            #[derive(serde::Deserialize)]
+            #[serde(deny_unknown_fields)]
+            struct Settings {
+                #[serde(default)]
+                run: Run,
+            }
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            toml::from_str::<Settings>(&text).with_context(|| format!("{}", path.display()))?.run
+        }
+        None => Run::default(),
+    };
+    let run = overridden(&file_run, &args.overrides)?;
+    let end = (args.overrides.get("end").and(run.end))
+        .or(file_run.end)
+        .or(system.structure.stop_time)
+        .context("the .ssp has no DefaultExperiment stopTime: give --end")?;
+    let mut sim = system.system(args.log)?;
+    let names = if args.variables.is_empty() { system.output_names() } else { args.variables.clone() };
+    let columns = ScenarioFmus::columns(&sim, &names)?;
+    let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
+    let report = run_system(&mut sim, &run, end, &mut recorder, None, args.quiet)?;
+    print_summary(args, summary(&report, run.step, &recorder, None));
     Ok(())
 }
 
 /// The subcommand.
 pub fn run(args: RunArgs<'_>) -> Result<()> {
+    check_outputs(&args)?;
     if args.scenario.extension().is_some_and(|e| e == "ssp") {
         return run_ssp(&args);
     }
-    let text =
-        std::fs::read_to_string(args.scenario).with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    let mut scenario = Scenario::parse(&text, &args.scenario.display().to_string())?;
-    if let Some(h) = args.step {
-        scenario.run.step = h;
+    if args.settings.is_some() {
+        bail!("--settings is for a .ssp; a scenario has its own [run] table");
     }
-    if let Some(end) = args.end {
-        scenario.run.end = Some(end);
-    }
-    let fmus = ScenarioFmus::new(&scenario, &text)?;
+    let mut scenario = Scenario::load(args.scenario)?;
+    scenario.run = overridden(&scenario.run, &args.overrides)
+        .with_context(|| format!("{}: the command line's run settings", args.scenario.display()))?;
+    let fmus = ScenarioFmus::new(&scenario)?;
+    let end = scenario.end_time();
     if let Some(path) = args.ssp {
-        fmus.write_ssp(path, scenario.end_time())?;
+        fmus.write_ssp(path, end)?;
         if !args.quiet {
             eprintln!("wrote {}", path.display());
         }
     }
-    let columns = if args.variables.is_empty() {
-        fmus.default_columns()?
-    } else {
-        let mut names = Vec::new();
-        for v in &args.variables {
-            match v.split_once('.') {
-                Some(("vehicle", rest)) => names.push((0, rest.to_string())),
-                Some(("bridge", rest)) => names.push((1, rest.to_string())),
-                _ => bail!("--variables: `{v}` is not `vehicle.<variable>` or `bridge.<variable>`"),
-            }
-        }
-        fmus.columns(&names)?
-    };
-    let sink = csv_sink(args.out)?;
-    let mut recorder = Recorder::new(columns, args.every, 2, Some(sink))?;
     let mut sim = fmus.system(args.log)?;
-    let mut scheme = scheme_of(&scenario);
-    let (h, end) = (scenario.run.step, scenario.end_time());
-    let bar = if args.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(1000) };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {percent}% {elapsed}").expect("template"),
-    );
-    let started = std::time::Instant::now();
-    let result = simulate(&mut sim, scheme.as_mut(), h, end, &mut [&mut recorder], |f| {
-        if started.elapsed().as_secs_f64() > 1.0 {
-            bar.set_position((f * 1000.0) as u64);
-        }
-    });
-    bar.finish_and_clear();
-    recorder.flush()?;
-    let report = result.with_context(|| "the co-simulation stopped; what was recorded so far is written")?;
-    if !args.quiet {
-        let mut s = String::new();
-        s += &format!(
-            "{}: {} steps of {} s to t = {:.4} s in {:.1} ms\n",
-            report.scheme,
-            report.steps,
-            h,
-            report.steps as f64 * h,
-            report.elapsed.as_secs_f64() * 1e3
-        );
-        for name in recorder.header().iter().skip(1) {
-            if name.ends_with(".u") || name.ends_with(".a") {
-                let c = recorder.column(name).unwrap_or_default();
-                let (k, v) = c
-                    .iter()
-                    .enumerate()
-                    .fold((0, 0.0f64), |(i, m), (j, v)| if v.abs() > m { (j, v.abs()) } else { (i, m) });
-                let t = recorder.rows.get(k).map_or(0.0, |r| r[0]);
-                s += &format!("  peak |{name}| {v:.6e} at t = {t:.4} s\n");
-            }
-        }
-        if report.mean_iterations() > 1.0 {
-            s += &format!(
-                "  iterations per step: mean {:.2}, max {}; largest final residual {:.2e}\n",
-                report.mean_iterations(),
-                report.max_iterations,
-                report.max_residual
-            );
-        }
-        let (residual, scale) = report.energy_residual();
-        s += &format!(
-            "  interface energy: vehicle-side − bridge-side work {residual:.3e} J (largest side {scale:.3e} J)\n"
-        );
-        match args.out {
-            Some(p) => println!("{s}wrote {}", p.display()),
-            None => eprint!("{s}"),
-        }
-    }
+    let names = if args.variables.is_empty() { fmus.default_column_names() } else { args.variables.clone() };
+    let columns = ScenarioFmus::columns(&sim, &names).context("--variables")?;
+    let mut energy = fmus.energy_monitor(&sim)?;
+    let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
+    let report = run_system(&mut sim, &scenario.run, end, &mut recorder, Some(&mut energy), args.quiet)?;
+    print_summary(&args, summary(&report, scenario.run.step, &recorder, Some(&energy)));
     Ok(())
+}
+
+/// The `[run]` keys of the command line as a TOML table (only those given).
+#[allow(clippy::too_many_arguments)]
+pub fn overrides(
+    step: Option<f64>,
+    end: Option<f64>,
+    coupling: Option<String>,
+    extrapolation: Option<u8>,
+    first: Option<String>,
+    order: Vec<String>,
+    acceleration: Option<String>,
+    tolerance: Option<f64>,
+    max_iterations: Option<usize>,
+    reuse: Option<usize>,
+) -> toml::Table {
+    let mut t = toml::Table::new();
+    let mut put = |k: &str, v: Option<toml::Value>| {
+        if let Some(v) = v {
+            t.insert(k.into(), v);
+        }
+    };
+    put("step", step.map(toml::Value::Float));
+    put("end", end.map(toml::Value::Float));
+    put("coupling", coupling.map(toml::Value::String));
+    put("extrapolation", extrapolation.map(|v| toml::Value::Integer(v.into())));
+    put("first", first.map(toml::Value::String));
+    put("acceleration", acceleration.map(toml::Value::String));
+    put("tolerance", tolerance.map(toml::Value::Float));
+    put("max_iterations", max_iterations.map(|v| toml::Value::Integer(v as i64)));
+    put("reuse", reuse.map(|v| toml::Value::Integer(v as i64)));
+    if !order.is_empty() {
+        put("order", Some(toml::Value::Array(order.into_iter().map(toml::Value::String).collect())));
+    }
+    t
 }

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+
 use vbi_reference::fryba::speed_parameter;
 use vbi_scenario::Scenario;
 use vbi_verification::amplification::dynamic_amplification;
@@ -13,12 +14,11 @@ use vbi_verification::scenario_reference::reference_problem;
 /// The co-simulation's convergence to the reference: every scheme, degree and macro step, with the
 /// iterations and the interface energy residual.
 pub fn cosim_report(path: &Path) -> Result<()> {
-    use vbi::master::acceleration::IqnIls;
-    use vbi::master::convergence::{Study, observed_order};
-    use vbi::master::coupling::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let scenario = Scenario::parse(&text, &path.display().to_string())?;
-    let mut study = Study::new(&text, 8e-3)?;
+    use vbi_cosim::acceleration::IqnIls;
+    use vbi_cosim::scheme::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
+    use vbi_verification::cosim_convergence::{Study, observed_order};
+    let scenario = Scenario::load(path)?;
+    let mut study = Study::new(&scenario, 8e-3, vbi::coupled::system_factory(&scenario)?)?;
     if let Some(v) = scenario.train.vehicle.first() {
         study.until = (v.offset + scenario.bridge.length.unwrap_or(0.0)) / scenario.train.speed_ms();
     }
@@ -31,8 +31,8 @@ pub fn cosim_report(path: &Path) -> Result<()> {
     for degree in 0..=2usize {
         let makers: Vec<(String, SchemeFactory)> = vec![
             ("jacobi".into(), Box::new(move || Box::new(Jacobi { degree }))),
-            ("gauss-seidel, vehicle first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 0 }))),
-            ("gauss-seidel, bridge first".into(), Box::new(move || Box::new(GaussSeidel { degree, first: 1 }))),
+            ("gauss-seidel, vehicle first".into(), Box::new(move || Box::new(GaussSeidel::two(degree, 0)))),
+            ("gauss-seidel, bridge first".into(), Box::new(move || Box::new(GaussSeidel::two(degree, 1)))),
             (
                 "implicit, iqn-ils, tolerance 1e-12".into(),
                 Box::new(move || Box::new(Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50))),
@@ -42,7 +42,7 @@ pub fn cosim_report(path: &Path) -> Result<()> {
             let mut rows = Vec::new();
             for &h in &steps {
                 let row = study.errors(make().as_mut(), h)?;
-                let (residual, _) = row.report.energy_residual();
+                let residual = row.energy_residual;
                 println!(
                     "{:<38} {:>8.2} {:>11.3e} {:>11.3e} {:>6.2} {:>11.3e}",
                     format!("{name}, degree {degree}"),

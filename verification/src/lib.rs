@@ -2,6 +2,7 @@
 //! with the thesis author's published results (Komen 2016).
 
 pub mod amplification;
+pub mod cosim_convergence;
 pub mod komen2016;
 pub mod matlab_comparison;
 pub mod matlab_scripts;

@@ -4,6 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+
 /// Updates the guess from the fixed-point map's output.
 pub trait Accelerator {
     /// A name for reports.

@@ -1,8 +1,9 @@
 //! modelDescription.xml of an FMI 2.0 FMU, as far as a Co-Simulation master needs it. Unknown
 //! elements and attributes are ignored; a missing required one is an error that names it.
 
-use anyhow::{Context, Result, bail};
 use serde::Deserialize;
+
+use crate::{Error, Result};
 
 #[derive(Debug, Deserialize)]
 struct RawDescription {
@@ -80,6 +81,8 @@ struct RawVariable {
 struct RawReal {
     #[serde(rename = "@start", default)]
     start: Option<String>,
+    #[serde(rename = "@nominal", default)]
+    nominal: Option<String>,
 }
 
 /// One scalar variable.
@@ -97,6 +100,8 @@ pub struct ScalarVariable {
     pub is_real: bool,
     /// Start value, for Reals that have one.
     pub start: Option<f64>,
+    /// Nominal value, for Reals that declare one (a scale for convergence measures).
+    pub nominal: Option<f64>,
 }
 
 /// The Co-Simulation capabilities a master uses.
@@ -150,53 +155,55 @@ pub struct ModelDescription {
     pub output_dependencies: Vec<(u32, Dependencies)>,
 }
 
-fn flag(value: &Option<String>, name: &str) -> Result<bool> {
+fn flag(value: &Option<String>, name: &str, origin: &str) -> Result<bool> {
     match value.as_deref() {
         None | Some("false") | Some("0") => Ok(false),
         Some("true") | Some("1") => Ok(true),
-        Some(other) => bail!("attribute {name}: `{other}` is not a boolean"),
+        Some(other) => Err(bad(origin, format!("attribute {name}: `{other}` is not a boolean"))),
     }
+}
+
+fn bad(origin: &str, problem: impl Into<String>) -> Error {
+    Error::ModelDescription { origin: origin.to_string(), problem: problem.into() }
+}
+
+fn number<T: std::str::FromStr>(text: &str, origin: &str, what: impl FnOnce() -> String) -> Result<T> {
+    text.parse().map_err(|_| bad(origin, what()))
 }
 
 impl ModelDescription {
     /// Parses the XML text; `origin` names it in errors.
     pub fn parse(xml: &str, origin: &str) -> Result<Self> {
         let raw: RawDescription = serde_xml_rs::from_str(xml)
-            .map_err(|e| anyhow::anyhow!("{origin}: not a valid modelDescription.xml: {e}"))?;
-        let required = |v: Option<String>, what: &str| v.with_context(|| format!("{origin}: missing required {what}"));
+            .map_err(|e| bad(origin, format!("not a valid modelDescription.xml: {e}")))?;
+        let required = |v: Option<String>, what: &str| v.ok_or_else(|| bad(origin, format!("missing required {what}")));
         let version = required(raw.fmi_version, "attribute fmiModelDescription/@fmiVersion")?;
         if version != "2.0" {
-            bail!("{origin}: fmiVersion is `{version}`; this master imports FMI 2.0 only");
+            return Err(bad(origin, format!("fmiVersion is `{version}`; this master imports FMI 2.0 only")));
         }
-        let cs = raw
-            .co_simulation
-            .with_context(|| format!("{origin}: no <CoSimulation> element: not a Co-Simulation FMU"))?;
+        let cs = raw.co_simulation.ok_or_else(|| bad(origin, "no <CoSimulation> element: not a Co-Simulation FMU"))?;
         let max_order = match cs.max_output_derivative_order.as_deref() {
             None => 0,
-            Some(v) => {
-                v.parse().with_context(|| format!("{origin}: maxOutputDerivativeOrder `{v}` is not a number"))?
-            }
+            Some(v) => number(v, origin, || format!("maxOutputDerivativeOrder `{v}` is not a number"))?,
         };
         let capabilities = Capabilities {
-            variable_step: flag(&cs.variable_step, "canHandleVariableCommunicationStepSize")?,
-            interpolate_inputs: flag(&cs.interpolate_inputs, "canInterpolateInputs")?,
+            variable_step: flag(&cs.variable_step, "canHandleVariableCommunicationStepSize", origin)?,
+            interpolate_inputs: flag(&cs.interpolate_inputs, "canInterpolateInputs", origin)?,
             max_output_derivative_order: max_order,
-            get_set_state: flag(&cs.get_set_state, "canGetAndSetFMUstate")?,
-            serialize_state: flag(&cs.serialize_state, "canSerializeFMUstate")?,
+            get_set_state: flag(&cs.get_set_state, "canGetAndSetFMUstate", origin)?,
+            serialize_state: flag(&cs.serialize_state, "canSerializeFMUstate", origin)?,
         };
         let mut variables = Vec::new();
         for (k, v) in raw.model_variables.map(|m| m.variables).unwrap_or_default().into_iter().enumerate() {
             let at = format!("ScalarVariable {}", k + 1);
             let name = required(v.name, &format!("attribute @name of {at}"))?;
             let vr = required(v.value_reference, &format!("attribute @valueReference of `{name}`"))?;
-            let value_reference =
-                vr.parse().with_context(|| format!("{origin}: valueReference `{vr}` of `{name}` is not a number"))?;
-            let start = match v.real.as_ref().and_then(|r| r.start.as_deref()) {
-                None => None,
-                Some(s) => {
-                    Some(s.parse().with_context(|| format!("{origin}: start `{s}` of `{name}` is not a number"))?)
-                }
+            let value_reference = number(&vr, origin, || format!("valueReference `{vr}` of `{name}` is not a number"))?;
+            let real = |text: Option<&str>, what: &str| -> Result<Option<f64>> {
+                text.map(|s| number(s, origin, || format!("{what} `{s}` of `{name}` is not a number"))).transpose()
             };
+            let start = real(v.real.as_ref().and_then(|r| r.start.as_deref()), "start")?;
+            let nominal = real(v.real.as_ref().and_then(|r| r.nominal.as_deref()), "nominal")?;
             variables.push(ScalarVariable {
                 name,
                 value_reference,
@@ -204,6 +211,7 @@ impl ModelDescription {
                 variability: v.variability.unwrap_or_else(|| "continuous".into()),
                 is_real: v.real.is_some(),
                 start,
+                nominal,
             });
         }
         let unknowns = raw.model_structure.and_then(|s| s.outputs).map(|o| o.unknowns).unwrap_or_default();
@@ -211,14 +219,13 @@ impl ModelDescription {
         for (k, u) in unknowns.into_iter().enumerate() {
             let at = format!("ModelStructure/Outputs/Unknown {}", k + 1);
             let variable = |text: &str, what: &str| -> Result<u32> {
-                let i: usize =
-                    text.parse().with_context(|| format!("{origin}: {what} `{text}` of {at} is not a number"))?;
+                let i: usize = number(text, origin, || format!("{what} `{text}` of {at} is not a number"))?;
                 match i.checked_sub(1).and_then(|i| variables.get(i)) {
                     Some(v) => Ok(v.value_reference),
-                    None => bail!(
-                        "{origin}: {what} {i} of {at} is not the index of a ScalarVariable (1…{})",
-                        variables.len()
-                    ),
+                    None => Err(bad(
+                        origin,
+                        format!("{what} {i} of {at} is not the index of a ScalarVariable (1…{})", variables.len()),
+                    )),
                 }
             };
             let index = required(u.index, &format!("attribute @index of {at}"))?;
@@ -251,7 +258,7 @@ impl ModelDescription {
         self.variables
             .iter()
             .find(|v| v.name == name)
-            .with_context(|| format!("{}: no variable `{name}`", self.model_name))
+            .ok_or_else(|| Error::Invalid(format!("{}: no variable `{name}`", self.model_name)))
     }
 }
 

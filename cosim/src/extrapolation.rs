@@ -146,7 +146,7 @@ impl SampleRing {
     pub fn taylor_into(
         &self,
         weights: &TaylorWeights,
-        slots: &[crate::master::wiring::InputSlot],
+        slots: &[crate::wiring::InputSlot],
         sent: &mut [[f64; 3]],
         out: [&mut [f64]; 3],
     ) {

@@ -5,8 +5,16 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
 use serde::Deserialize;
+
+use crate::import::Fmu;
+use crate::simulator::Simulator;
+use crate::system::{System, SystemBuilder};
+use crate::{Error, Instance, Result};
+
+fn bad(origin: &str, problem: impl Into<String>) -> Error {
+    Error::Ssp { origin: origin.to_string(), problem: problem.into() }
+}
 
 /// A component: an FMU in the archive.
 #[derive(Clone, Debug, PartialEq)]
@@ -105,12 +113,11 @@ impl SystemStructure {
         x
     }
 
-    /// Parses SystemStructure.ssd text.
-    pub fn from_ssd(xml: &str) -> Result<Self> {
+    /// Parses SystemStructure.ssd text; `origin` names it in errors.
+    pub fn from_ssd(xml: &str, origin: &str) -> Result<Self> {
         let raw: raw::Root =
-            serde_xml_rs::from_str(xml).map_err(|e| anyhow::anyhow!("not a valid SystemStructure.ssd: {e}"))?;
-        let required =
-            |v: Option<String>, what: &str| v.with_context(|| format!("SystemStructure.ssd: missing {what}"));
+            serde_xml_rs::from_str(xml).map_err(|e| bad(origin, format!("not a valid SystemStructure.ssd: {e}")))?;
+        let required = |v: Option<String>, what: &str| v.ok_or_else(|| bad(origin, format!("missing {what}")));
         let mut components = Vec::new();
         for c in raw.system.elements.components {
             let name = required(c.name, "a Component's @name")?;
@@ -130,10 +137,13 @@ impl SystemStructure {
                         let value = p
                             .real
                             .and_then(|r| r.value)
-                            .with_context(|| format!("SystemStructure.ssd: parameter `{name}` has no Real value"))?;
+                            .ok_or_else(|| bad(origin, format!("parameter `{name}` has no Real value")))?;
                         parameters.push((name, value));
                     }
                 }
+            }
+            if components.iter().any(|k: &Component| k.name == name) {
+                return Err(bad(origin, format!("two components are called `{name}`")));
             }
             components.push(Component { name, source, connectors, parameters });
         }
@@ -142,11 +152,11 @@ impl SystemStructure {
             let from = (required(c.start_element, "@startElement")?, required(c.start_connector, "@startConnector")?);
             let to = (required(c.end_element, "@endElement")?, required(c.end_connector, "@endConnector")?);
             for (element, connector) in [&from, &to] {
-                let known = components.iter().find(|k| &k.name == element).with_context(|| {
-                    format!("SystemStructure.ssd: a connection names the unknown element `{element}`")
+                let known = components.iter().find(|k| &k.name == element).ok_or_else(|| {
+                    bad(origin, format!("a connection names the unknown element `{element}`"))
                 })?;
                 if !known.connectors.iter().any(|(n, _)| n == connector) {
-                    bail!("SystemStructure.ssd: element `{element}` has no connector `{connector}`");
+                    return Err(bad(origin, format!("element `{element}` has no connector `{connector}`")));
                 }
             }
             connections.push(SspConnection { from, to });
@@ -161,36 +171,104 @@ impl SystemStructure {
 
     /// Writes the .ssp: SystemStructure.ssd and each component's FMU at its source path.
     pub fn write_ssp(&self, out: &Path, fmus: &[(&str, &Path)]) -> Result<()> {
-        let file = std::fs::File::create(out).with_context(|| format!("cannot create {}", out.display()))?;
+        let at = out.display().to_string();
+        let file = std::fs::File::create(out).map_err(Error::io(format!("cannot create {at}")))?;
         let mut zip = zip::ZipWriter::new(file);
         let options = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Stored)
             .last_modified_time(zip::DateTime::default());
-        zip.start_file("SystemStructure.ssd", options)?;
-        zip.write_all(self.to_ssd().as_bytes())?;
+        let writing = || Error::archive(format!("cannot write {at}"));
+        zip.start_file("SystemStructure.ssd", options).map_err(writing())?;
+        zip.write_all(self.to_ssd().as_bytes()).map_err(Error::io(format!("cannot write {at}")))?;
         for c in &self.components {
             let (_, path) = fmus
                 .iter()
                 .find(|(n, _)| *n == c.name)
-                .with_context(|| format!("no FMU given for component `{}`", c.name))?;
-            zip.start_file(c.source.as_str(), options)?;
-            zip.write_all(&std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?)?;
+                .ok_or_else(|| bad(&at, format!("no FMU given for component `{}`", c.name)))?;
+            let data = std::fs::read(path).map_err(Error::io(format!("cannot read {}", path.display())))?;
+            zip.start_file(c.source.as_str(), options).map_err(writing())?;
+            zip.write_all(&data).map_err(Error::io(format!("cannot write {at}")))?;
         }
-        zip.finish()?;
+        zip.finish().map_err(writing())?;
         Ok(())
     }
 
     /// Reads the SystemStructure.ssd of a .ssp.
     pub fn read_ssp(path: &Path) -> Result<Self> {
-        let mut archive = zip::ZipArchive::new(
-            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?,
-        )?;
+        let at = path.display().to_string();
+        let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {at}")))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(Error::archive(format!("{at} is not a zip archive")))?;
         let mut xml = String::new();
         archive
             .by_name("SystemStructure.ssd")
-            .with_context(|| format!("{}: no SystemStructure.ssd", path.display()))?
-            .read_to_string(&mut xml)?;
-        SystemStructure::from_ssd(&xml).with_context(|| format!("{}", path.display()))
+            .map_err(|_| bad(&at, "no SystemStructure.ssd"))?
+            .read_to_string(&mut xml)
+            .map_err(Error::io(format!("cannot read {at}")))?;
+        SystemStructure::from_ssd(&xml, &at)
+    }
+}
+
+/// A system read from an SSP archive: its FMUs unpacked and opened, in the order of the components.
+pub struct SspSystem {
+    /// The opened FMUs.
+    pub fmus: Vec<Fmu>,
+    /// The structure.
+    pub structure: SystemStructure,
+    _folder: tempfile::TempDir,
+}
+
+impl SspSystem {
+    /// Opens the .ssp: reads SystemStructure.ssd and opens each component's FMU.
+    pub fn open(path: &Path) -> Result<Self> {
+        let structure = SystemStructure::read_ssp(path)?;
+        let at = path.display().to_string();
+        if structure.components.is_empty() {
+            return Err(bad(&at, "the system has no components"));
+        }
+        let folder = tempfile::Builder::new().prefix("vbi-ssp-").tempdir().map_err(Error::io("cannot make a temporary folder"))?;
+        let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {at}")))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(Error::archive(format!("{at} is not a zip archive")))?;
+        archive.extract(folder.path()).map_err(Error::archive(format!("cannot unpack {at}")))?;
+        let mut fmus = Vec::new();
+        for c in &structure.components {
+            let source = folder.path().join(&c.source);
+            if !source.starts_with(folder.path()) || c.source.contains("..") {
+                return Err(bad(&at, format!("component `{}`: source `{}` is outside the archive", c.name, c.source)));
+            }
+            fmus.push(Fmu::open(&source)?);
+        }
+        Ok(SspSystem { fmus, structure, _folder: folder })
+    }
+
+    /// Fresh instances, the parameter bindings applied after instantiation, joined by the
+    /// connections; `echo` prints every FMU log message.
+    pub fn system(&self, echo: bool) -> Result<System> {
+        let mut builder = SystemBuilder::new();
+        for (k, c) in self.structure.components.iter().enumerate() {
+            let mut i = Instance::new(&self.fmus[k], &c.name, echo)?;
+            for (name, value) in &c.parameters {
+                let vr = self.fmus[k].description.variable(name)?.value_reference;
+                i.set_real(&[vr], &[*value])?;
+            }
+            builder.add(i);
+        }
+        for c in &self.structure.connections {
+            builder.connect(&format!("{}.{}", c.from.0, c.from.1), &format!("{}.{}", c.to.0, c.to.1));
+        }
+        builder.build()
+    }
+
+    /// Every output connector, as `<component>.<connector>`.
+    pub fn output_names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        for c in &self.structure.components {
+            for (name, kind) in &c.connectors {
+                if kind == "output" {
+                    names.push(format!("{}.{name}", c.name));
+                }
+            }
+        }
+        names
     }
 }
 
@@ -339,12 +417,12 @@ mod tests {
     #[test]
     fn ssd_round_trips() {
         let s = system();
-        assert_eq!(SystemStructure::from_ssd(&s.to_ssd()).unwrap(), s);
+        assert_eq!(SystemStructure::from_ssd(&s.to_ssd(), "test").unwrap(), s);
     }
 
     #[test]
     fn a_connection_to_an_unknown_connector_is_refused() {
         let bad = system().to_ssd().replace("endConnector=\"contact[1].x\"", "endConnector=\"contact[9].x\"");
-        assert!(SystemStructure::from_ssd(&bad).unwrap_err().to_string().contains("no connector `contact[9].x`"));
+        assert!(SystemStructure::from_ssd(&bad, "test").unwrap_err().to_string().contains("no connector `contact[9].x`"));
     }
 }

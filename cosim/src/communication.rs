@@ -9,11 +9,9 @@
 //! the trajectory does not depend on what is recorded. An algebraic loop (an output that depends on
 //! itself through the other FMUs) is swept n + 1 times, not solved: the implicit scheme solves it.
 
-use anyhow::Result;
-
-use crate::import::ModelDescription;
-use crate::import::description::Dependencies;
-use crate::master::system::CoSimulation;
+use crate::Result;
+use crate::import::{Dependencies, ModelDescription};
+use crate::system::System;
 
 /// Which outputs of one FMU depend directly on which of its inputs: per output value reference,
 /// its direct dependencies.
@@ -33,16 +31,16 @@ impl Feedthrough {
     }
 }
 
-impl CoSimulation {
+impl System {
     /// Makes the inputs consistent at communication point t (the newest samples are at t) for the
     /// observers: `settled(k)` says instance k already holds its sources' values at t (the second FMU
     /// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
     pub fn make_consistent(&mut self, settled: impl Fn(usize) -> bool) -> Result<usize> {
-        for c in 0..self.connections.len() {
+        for c in 0..self.connections().len() {
             self.point[c] = self.latest(c);
-            self.held[c] = if settled(self.connections[c].to.instance) { self.point[c] } else { f64::NAN };
+            self.held[c] = if settled(self.connections()[c].to.instance) { self.point[c] } else { f64::NAN };
         }
-        let n = self.instances.len();
+        let n = self.len();
         for sweep in 0..=n {
             let mut changed = false;
             for k in 0..n {

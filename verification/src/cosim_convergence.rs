@@ -1,14 +1,18 @@
 //! Convergence of the co-simulation to the reference: errors at several macro steps and the observed
-//! order of each coupling scheme (used by `vbi verify cosim` and the tests).
+//! order of each coupling scheme (used by `vbi verify cosim` and the tests). The co-simulated system
+//! comes from a factory, so that this crate needs only the co-simulation library, not the application.
 
 use anyhow::{Context, Result};
+use vbi_cosim::observer::{Column, EnergyMonitor, Observer, Recorder};
+use vbi_cosim::scheme::CouplingScheme;
+use vbi_cosim::{RunReport, System, simulate};
 use vbi_reference::{SolveOptions, Tolerances, solve};
 use vbi_scenario::Scenario;
-use vbi_verification::scenario_reference::reference_problem;
 
-use crate::master::coupling::CouplingScheme;
-use crate::master::observer::Recorder;
-use crate::master::run::{RunReport, ScenarioFmus, simulate};
+use crate::scenario_reference::reference_problem;
+
+/// Makes a fresh system of a scenario with the energy monitor of its contacts.
+pub type SystemFactory = Box<dyn Fn() -> Result<(System, EnergyMonitor)>>;
 
 /// Errors of one scheme at one macro step.
 #[derive(Clone, Debug)]
@@ -19,8 +23,12 @@ pub struct ErrorRow {
     pub midspan_error: f64,
     /// max |vehicle acceleration − reference|, m/s².
     pub acceleration_error: f64,
-    /// The run's report (iterations, energy).
+    /// The run's report (iterations).
     pub report: RunReport,
+    /// |vehicle-side − bridge-side interface work|, J.
+    pub energy_residual: f64,
+    /// The largest |work| of one side, J (the residual's scale).
+    pub energy_scale: f64,
 }
 
 /// The observed order: the least-squares slope of log(error) against log(step).
@@ -37,7 +45,7 @@ pub fn observed_order(rows: &[ErrorRow], error: impl Fn(&ErrorRow) -> f64) -> f6
 /// the reference once, at a tight tolerance, then each scheme at each step. Errors are taken at the
 /// times of the coarsest step, for the midspan deflection and the first vehicle's acceleration.
 pub struct Study {
-    fmus: ScenarioFmus,
+    make: SystemFactory,
     reference_midspan: Vec<f64>,
     reference_acceleration: Vec<f64>,
     compare_every: f64,
@@ -47,15 +55,15 @@ pub struct Study {
 }
 
 impl Study {
-    /// Prepares the FMUs and the reference for `text`, comparing every `compare_every` seconds.
-    pub fn new(text: &str, compare_every: f64) -> Result<Self> {
-        let scenario = Scenario::parse(text, "convergence study")?;
-        let (crossing, _) = reference_problem(&scenario)?;
+    /// Prepares the reference for `scenario`, comparing every `compare_every` seconds with the
+    /// systems `make` gives.
+    pub fn new(scenario: &Scenario, compare_every: f64, make: SystemFactory) -> Result<Self> {
+        let (crossing, _) = reference_problem(scenario)?;
         let end = scenario.end_time();
         let options = SolveOptions { step: compare_every, end, tolerances: Tolerances { rtol: 1e-13, atol: 1e-18 } };
         let reference = solve(&crossing, &options).context("the reference solution")?;
         Ok(Study {
-            fmus: ScenarioFmus::new(&scenario, text)?,
+            make,
             reference_midspan: reference.midspan_u,
             reference_acceleration: reference.bodies[0].a.clone(),
             compare_every,
@@ -67,15 +75,15 @@ impl Study {
     /// Runs `scheme` at macro step h and measures its errors.
     pub fn errors(&self, scheme: &mut dyn CouplingScheme, h: f64) -> Result<ErrorRow> {
         let every = (self.compare_every / h).round() as usize;
-        let columns = self.fmus.columns(&[(1, "midspan.u".into()), (0, "body[1].a".into())])?;
-        let mut recorder = Recorder::new(columns, every, 2, None)?;
-        let mut sim = self.fmus.system(false)?;
-        let report = simulate(&mut sim, scheme, h, self.end, &mut [&mut recorder], |_| {})?;
+        let (mut sim, mut energy) = (self.make)()?;
+        let columns = ["bridge.midspan.u", "vehicle.body[1].a"].map(|n| Column::of(&sim, n)).into_iter().collect::<Result<Vec<_>, _>>()?;
+        let mut recorder = Recorder::in_memory(columns, every);
+        let report = simulate(&mut sim, scheme, h, self.end, &mut [&mut recorder, &mut energy], |_, _| {})?;
+        recorder.finish()?;
         let until = self.until;
         let error = |column: usize, reference: &[f64]| {
             recorder
-                .rows
-                .iter()
+                .rows()
                 .zip(reference)
                 .filter(|(r, _)| r[0] <= until * (1.0 + 1e-12))
                 .map(|(r, e)| (r[column] - e).abs())
@@ -86,6 +94,8 @@ impl Study {
             midspan_error: error(1, &self.reference_midspan),
             acceleration_error: error(2, &self.reference_acceleration),
             report,
+            energy_residual: energy.residual().0,
+            energy_scale: energy.residual().1,
         })
     }
 }

@@ -3,7 +3,7 @@
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use crate::{Error, Result};
 
 /// fmi2Component.
 pub type Component = *mut c_void;
@@ -57,7 +57,7 @@ macro_rules! fmi2_functions {
                 Ok(Functions {
                     $($field: unsafe {
                         *lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($symbol.as_bytes())
-                            .with_context(|| format!("{}: missing FMI function {}", path.display(), $symbol))?
+                            .map_err(|_| Error::MissingSymbol { library: path.to_path_buf(), symbol: $symbol })?
                     },)*
                 })
             }
@@ -115,7 +115,8 @@ impl Fmi2Library {
         // SAFETY: loading runs the library's initialisers; an FMU's are its own business. The symbols
         // are then taken with the signatures of the FMI 2.0 standard.
         unsafe {
-            let library = libloading::Library::new(path).with_context(|| format!("cannot load {}", path.display()))?;
+            let library = libloading::Library::new(path)
+                .map_err(|e| Error::Load { library: path.to_path_buf(), reason: e.to_string() })?;
             let functions = Functions::resolve(&library, path)?;
             Ok(Fmi2Library { functions, _library: library })
         }

@@ -1,0 +1,36 @@
+//! vbi-cosim: a co-simulation master for FMI 2.0 Co-Simulation FMUs, as a library.
+//!
+//! - [`Simulator`]: what the master needs of a model; an imported FMU [`Instance`] implements it, and
+//!   so does the in-process [`LinearSimulator`] test double.
+//! - [`System`]: N simulators joined by connections from outputs to inputs, built in code
+//!   ([`SystemBuilder`]) or from an SSP archive ([`ssp`]).
+//! - [`scheme`]: coupling schemes (Jacobi, Gauss–Seidel in a given order, implicit with rollback) as
+//!   interchangeable strategies, with input extrapolation and the [`acceleration`]s of the implicit
+//!   iteration (constant, Aitken, IQN-ILS).
+//! - [`observer`]: what looks at the system after each step (the CSV recorder, the interface energy
+//!   monitor); [`simulate`] runs the loop.
+//! - [`Error`]: typed errors.
+//!
+//! It knows nothing of vehicles or bridges.
+
+pub mod acceleration;
+pub mod communication;
+pub mod double;
+pub mod error;
+pub mod extrapolation;
+pub mod import;
+pub mod lifecycle;
+pub mod observer;
+pub mod scheme;
+pub mod simulate;
+pub mod simulator;
+pub mod ssp;
+pub mod system;
+pub mod wiring;
+
+pub use double::LinearSimulator;
+pub use error::{Error, Result, Status};
+pub use import::{Fmu, Instance, ModelDescription};
+pub use simulate::{RunReport, simulate};
+pub use simulator::{Simulator, StateId};
+pub use system::{Connection, Port, System, SystemBuilder};

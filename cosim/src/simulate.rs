@@ -1,0 +1,99 @@
+//! The run loop: initialize, prepare the scheme, step to the end, and let the observers look.
+
+use std::time::{Duration, Instant};
+
+use crate::observer::Observer;
+use crate::scheme::CouplingScheme;
+use crate::system::System;
+use crate::{Error, Result};
+
+/// What a run did.
+#[derive(Clone, Debug, Default)]
+pub struct RunReport {
+    /// Scheme name.
+    pub scheme: String,
+    /// Macro steps.
+    pub steps: usize,
+    /// Iterations, summed.
+    pub iterations: usize,
+    /// Largest iterations in one step.
+    pub max_iterations: usize,
+    /// Largest final residual.
+    pub max_residual: f64,
+    /// Wall time.
+    pub elapsed: Duration,
+}
+
+impl RunReport {
+    /// Mean iterations per step.
+    pub fn mean_iterations(&self) -> f64 {
+        self.iterations as f64 / self.steps.max(1) as f64
+    }
+}
+
+/// The number of macro steps of size h in [0, end] (t_k = k h; a last step that would end past `end`
+/// by more than rounding is not taken).
+pub fn step_count(h: f64, end: f64) -> Result<usize> {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(Error::Invalid(format!("the macro step must be a positive number of seconds, not {h}")));
+    }
+    if !(end.is_finite() && end >= 0.0) {
+        return Err(Error::Invalid(format!("the end time must be a non-negative number of seconds, not {end}")));
+    }
+    Ok((end / h * (1.0 + 1e-12)).floor() as usize)
+}
+
+/// The simulators whose inputs `scheme` cannot hand over as polynomials of its degree (they cannot
+/// interpolate inputs): their inputs are held constant over each step. A note per simulator.
+pub fn held_inputs(sim: &System, scheme: &dyn CouplingScheme) -> Vec<String> {
+    (0..sim.len())
+        .filter(|&k| sim.accepts_degree(k) < scheme.degree())
+        .map(|k| {
+            format!(
+                "{} cannot interpolate inputs (canInterpolateInputs = false): its inputs are held constant over each step",
+                sim.names()[k]
+            )
+        })
+        .collect()
+}
+
+/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h), calling the
+/// observers after initialization and after each step; `progress` is told the steps done and the
+/// steps in all. Observers are not finished here: the caller finishes them, also after an error.
+pub fn simulate(
+    sim: &mut System,
+    scheme: &mut dyn CouplingScheme,
+    h: f64,
+    end: f64,
+    observers: &mut [&mut dyn Observer],
+    mut progress: impl FnMut(usize, usize),
+) -> Result<RunReport> {
+    let started = Instant::now();
+    let steps = step_count(h, end)?;
+    sim.initialize(0.0, Some(steps as f64 * h))?;
+    scheme.prepare(sim)?;
+    for o in observers.iter_mut() {
+        o.observe(0, 0.0, sim)?;
+    }
+    let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
+    for k in 0..steps {
+        let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
+        let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };
+        let s = scheme.step(sim, t, t_next).map_err(at)?;
+        report.iterations += s.iterations;
+        report.max_iterations = report.max_iterations.max(s.iterations);
+        report.max_residual = report.max_residual.max(s.residual);
+        if observers.iter().any(|o| o.looks_at(k + 1) && o.needs_consistent_interface()) {
+            sim.make_consistent(|i| scheme.settled(i)).map_err(at)?;
+        }
+        for o in observers.iter_mut() {
+            o.observe(k + 1, t_next, sim).map_err(at)?;
+        }
+        if k % 256 == 0 {
+            progress(k, steps);
+        }
+    }
+    progress(steps, steps);
+    report.elapsed = started.elapsed();
+    Ok(report)
+}

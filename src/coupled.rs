@@ -1,0 +1,202 @@
+//! A scenario as a coupled system: its two FMUs prepared (from the cache) and opened, their
+//! instances joined by the wheel–rail connections, the energy monitor's power bonds, the recorded
+//! columns, the coupling scheme `[run]` names, and the system as SSP for other tools.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
+use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond};
+use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
+use vbi_cosim::{Fmu, Instance, System};
+use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario};
+
+use crate::package::{fmu_libraries, prepared};
+
+/// The simulators' names, in the order of the system: the vehicle is 0, the bridge 1.
+pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
+
+/// The configuration handed to both FMUs: the parsed scenario written out again, so that what the
+/// FMUs read is what the master runs (with any `--step`/`--end` already applied).
+pub fn fmu_config(scenario: &Scenario) -> Result<String> {
+    toml::to_string(scenario).context("cannot write the scenario for the FMUs")
+}
+
+/// The two FMUs of a scenario, opened.
+pub struct ScenarioFmus {
+    /// Vehicle.fmu.
+    pub vehicle: Fmu,
+    /// Bridge.fmu.
+    pub bridge: Fmu,
+    /// Wheel–rail contacts.
+    pub contacts: usize,
+    /// The .fmu files (vehicle, bridge).
+    pub files: [PathBuf; 2],
+}
+
+impl ScenarioFmus {
+    /// The FMUs for the scenario, prepared in the FMU cache (packaged only the first time a
+    /// configuration is seen) and opened from their unpacked folders.
+    pub fn new(scenario: &Scenario) -> Result<Self> {
+        let config = fmu_config(scenario)?;
+        let mut opened = Vec::new();
+        for (identifier, library) in fmu_libraries()? {
+            let p = prepared(&identifier, &library, &config)?;
+            opened.push((Fmu::open_unpacked(&p.dir)?, p.archive));
+        }
+        let (bridge, bridge_file) = opened.pop().context("Bridge.fmu")?;
+        let (vehicle, vehicle_file) = opened.pop().context("Vehicle.fmu")?;
+        Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), files: [vehicle_file, bridge_file] })
+    }
+
+    /// Opens given FMU files (for tests and for FMUs made elsewhere) for a scenario's contacts.
+    pub fn from_files(vehicle: &Path, bridge: &Path, contacts: usize) -> Result<Self> {
+        Ok(ScenarioFmus {
+            vehicle: Fmu::open(vehicle)?,
+            bridge: Fmu::open(bridge)?,
+            contacts,
+            files: [vehicle.to_path_buf(), bridge.to_path_buf()],
+        })
+    }
+
+    /// The connections as (from, to): vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v,
+    /// a} → vehicle.
+    pub fn connection_names(&self) -> Vec<(String, String)> {
+        let mut names = Vec::new();
+        for i in 1..=self.contacts {
+            for (from, to, variable) in [(0, 1, "x"), (0, 1, "force"), (1, 0, "u"), (1, 0, "v"), (1, 0, "a")] {
+                names.push((format!("{}.contact[{i}].{variable}", NAMES[from]), format!("{}.contact[{i}].{variable}", NAMES[to])));
+            }
+        }
+        names
+    }
+
+    /// Fresh instances joined by the connections; `echo` prints every FMU log message.
+    pub fn system(&self, echo: bool) -> Result<System> {
+        let mut builder = System::builder();
+        builder.add(Instance::new(&self.vehicle, NAMES[0], echo)?);
+        builder.add(Instance::new(&self.bridge, NAMES[1], echo)?);
+        for (from, to) in self.connection_names() {
+            builder.connect(&from, &to);
+        }
+        Ok(builder.build()?)
+    }
+
+    /// The energy monitor of the wheel–rail contacts: per contact the wheel load (downward positive)
+    /// working on the rail velocity (upward positive), so the power into the bridge is −F v.
+    pub fn energy_monitor(&self, sim: &System) -> Result<EnergyMonitor> {
+        let connection = |to: String| sim.connection_into(&to).with_context(|| format!("no connection into {to}"));
+        let bonds = (1..=self.contacts)
+            .map(|i| {
+                Ok(PowerBond {
+                    force: connection(format!("bridge.contact[{i}].force"))?,
+                    velocity: connection(format!("vehicle.contact[{i}].v"))?,
+                    sign: -1.0,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(EnergyMonitor::new(sim, bonds)?)
+    }
+
+    /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
+    /// acceleration, and per contact the body displacement and acceleration and the wheel load.
+    pub fn default_column_names(&self) -> Vec<String> {
+        let mut names = vec!["bridge.midspan.u".to_string(), "bridge.quarter.u".into(), "bridge.midspan.a".into()];
+        for i in 1..=self.contacts {
+            names.push(format!("vehicle.body[{i}].u"));
+            names.push(format!("vehicle.body[{i}].a"));
+            names.push(format!("vehicle.contact[{i}].force"));
+        }
+        names
+    }
+
+    /// Columns of `sim` from `<instance>.<variable>` names.
+    pub fn columns(sim: &System, names: &[String]) -> Result<Vec<Column>> {
+        names.iter().map(|n| Column::of(sim, n).with_context(|| format!("recording `{n}`"))).collect()
+    }
+
+    /// The system as SSP: both FMUs, a connector per connected variable and per recorded output, and
+    /// the connections of [`ScenarioFmus::system`].
+    pub fn system_structure(&self, stop_time: f64) -> SystemStructure {
+        let sources = ["resources/Vehicle.fmu", "resources/Bridge.fmu"];
+        let mut connectors: [Vec<(String, String)>; 2] = [vec![], vec![]];
+        let mut connections = Vec::new();
+        let split = |n: &str| {
+            let (instance, variable) = n.split_once('.').unwrap_or(("", n));
+            (NAMES.iter().position(|k| *k == instance).unwrap_or(0), variable.to_string())
+        };
+        for (from, to) in self.connection_names() {
+            let ((a, va), (b, vb)) = (split(&from), split(&to));
+            connectors[a].push((va.clone(), "output".into()));
+            connectors[b].push((vb.clone(), "input".into()));
+            connections.push(SspConnection { from: (NAMES[a].into(), va), to: (NAMES[b].into(), vb) });
+        }
+        for column in self.default_column_names() {
+            let (k, name) = split(&column);
+            if !connectors[k].iter().any(|(n, _)| *n == name) {
+                connectors[k].push((name, "output".into()));
+            }
+        }
+        let components = (0..2)
+            .map(|k| Component {
+                name: NAMES[k].into(),
+                source: sources[k].into(),
+                connectors: connectors[k].clone(),
+                parameters: vec![],
+            })
+            .collect();
+        SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time) }
+    }
+
+    /// Writes the system as a .ssp with both FMUs inside.
+    pub fn write_ssp(&self, out: &Path, stop_time: f64) -> Result<()> {
+        let fmus = [(NAMES[0], self.files[0].as_path()), (NAMES[1], self.files[1].as_path())];
+        Ok(self.system_structure(stop_time).write_ssp(out, &fmus)?)
+    }
+}
+
+/// The coupling scheme `[run]` names, for simulators in `names` (Gauss–Seidel: `order` by name, or
+/// for a vehicle–bridge pair `first`; otherwise the order of the system).
+pub fn scheme_of(run: &Run, names: &[String]) -> Result<Box<dyn CouplingScheme>> {
+    let degree = run.extrapolation as usize;
+    Ok(match run.coupling {
+        Coupling::Jacobi => Box::new(Jacobi { degree }),
+        Coupling::GaussSeidel => {
+            let order = match &run.order {
+                Some(order) => order
+                    .iter()
+                    .map(|n| {
+                        names.iter().position(|k| k == n).with_context(|| {
+                            format!("run.order: no component `{n}` (the system has {})", names.join(", "))
+                        })
+                    })
+                    .collect::<Result<Vec<_>>>()?,
+                None if names == NAMES => {
+                    if run.first == FirstFmu::Vehicle { vec![0, 1] } else { vec![1, 0] }
+                }
+                None => (0..names.len()).collect(),
+            };
+            Box::new(GaussSeidel::new(degree, order))
+        }
+        Coupling::Implicit => {
+            let accelerator: Box<dyn Accelerator> = match run.acceleration {
+                Acceleration::Constant => Box::new(Constant { relaxation: run.relaxation }),
+                Acceleration::Aitken => Box::new(Aitken::new(run.relaxation)),
+                Acceleration::IqnIls => Box::new(IqnIls::new(run.relaxation, run.reuse)),
+            };
+            Box::new(Implicit::new(degree, accelerator, run.tolerance, run.max_iterations))
+        }
+    })
+}
+
+/// A factory of fresh systems of the scenario, each with its energy monitor (for studies that run
+/// many schemes and steps on the same FMUs).
+pub fn system_factory(scenario: &Scenario) -> Result<vbi_verification::cosim_convergence::SystemFactory> {
+    let fmus = ScenarioFmus::new(scenario)?;
+    Ok(Box::new(move || {
+        let sim = fmus.system(false)?;
+        let energy = fmus.energy_monitor(&sim)?;
+        Ok((sim, energy))
+    }))
+}
