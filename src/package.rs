@@ -84,11 +84,12 @@ fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
     if !workspace.join("Cargo.toml").is_file() || target.as_deref().and_then(Path::parent) != Some(workspace) {
         return Ok(());
     }
-    let built = FMUS
-        .iter()
-        .map(|(_, stem, _)| std::fs::metadata(exe_dir.join(library_file(stem))).and_then(|m| m.modified()).ok())
-        .min()
-        .flatten();
+    // A stamp written after each successful build: cargo leaves libraries that were up to date
+    // untouched, so their own times may be older than an unrelated source's.
+    let stamp = exe_dir.join(".vbi-fmu-build-stamp");
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let built = FMUS.iter().map(|(_, stem, _)| modified(&exe_dir.join(library_file(stem)))).min().flatten();
+    let built = built.map(|b| modified(&stamp).map_or(b, |s| s.max(b)));
     if let (Some(built), Some(source)) = (built, newest_source(workspace)) {
         if built > source {
             return Ok(());
@@ -110,6 +111,7 @@ fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
     if !status.success() {
         bail!("building the FMU libraries failed ({status})");
     }
+    let _ = std::fs::write(&stamp, b"");
     Ok(())
 }
 
