@@ -16,6 +16,7 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+#[allow(clippy::large_enum_variant)]
 enum Command {
     /// Run the built-in default scenario (the thesis's 25 m beam with one sprung mass) and write its
     /// results.
@@ -47,36 +48,9 @@ enum Command {
         /// Also write the system as an SSP 1.0 archive (both FMUs, connections) for other tools.
         #[arg(long)]
         ssp: Option<PathBuf>,
-        /// Macro step, s (overrides [run].step; 1 ms for a .ssp).
-        #[arg(long)]
-        step: Option<f64>,
-        /// End time, s (overrides [run].end; a .ssp's stopTime by default).
-        #[arg(long, allow_hyphen_values = true)]
-        end: Option<f64>,
-        /// Coupling scheme: jacobi | gauss-seidel | implicit (overrides [run].coupling).
-        #[arg(long)]
-        coupling: Option<String>,
-        /// Degree of input extrapolation: 0 | 1 | 2.
-        #[arg(long)]
-        extrapolation: Option<u8>,
-        /// Gauss–Seidel: the FMU that steps first, vehicle | bridge.
-        #[arg(long)]
-        first: Option<String>,
-        /// Gauss–Seidel: the stepping order by component name, e.g. `a,b,c` (systems from SSP).
-        #[arg(long, value_delimiter = ',')]
-        order: Vec<String>,
-        /// Implicit: acceleration, constant | aitken | iqn-ils.
-        #[arg(long)]
-        acceleration: Option<String>,
-        /// Implicit: convergence tolerance.
-        #[arg(long)]
-        tolerance: Option<f64>,
-        /// Implicit: iteration limit per macro step.
-        #[arg(long)]
-        max_iterations: Option<usize>,
-        /// Implicit, IQN-ILS: past steps whose columns are reused.
-        #[arg(long)]
-        reuse: Option<usize>,
+        /// How to run: the `[run]` keys from the command line.
+        #[command(flatten)]
+        options: commands::run::RunOptions,
         /// A TOML file whose [run] table says how to run a .ssp (same keys as a scenario's).
         #[arg(long)]
         settings: Option<PathBuf>,
@@ -141,47 +115,19 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Run {
-            scenario,
-            out,
-            every,
-            variables,
-            quiet,
-            log,
-            ssp,
-            step,
-            end,
-            coupling,
-            extrapolation,
-            first,
-            order,
-            acceleration,
-            tolerance,
-            max_iterations,
-            reuse,
-            settings,
-        } => commands::run::run(commands::run::RunArgs {
-            scenario: &scenario,
-            out: out.as_deref(),
-            every,
-            variables,
-            quiet,
-            log,
-            ssp: ssp.as_deref(),
-            settings: settings.as_deref(),
-            overrides: commands::run::overrides(
-                step,
-                end,
-                coupling,
-                extrapolation,
-                first,
-                order,
-                acceleration,
-                tolerance,
-                max_iterations,
-                reuse,
-            ),
-        }),
+        Command::Run { scenario, out, every, variables, quiet, log, ssp, options, settings } => {
+            commands::run::run(commands::run::RunArgs {
+                scenario: &scenario,
+                out: out.as_deref(),
+                every,
+                variables,
+                quiet,
+                log,
+                ssp: ssp.as_deref(),
+                settings: settings.as_deref(),
+                overrides: options.overrides(),
+            })
+        }
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
         Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
         Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),

@@ -117,3 +117,28 @@ fn implicit_coupling_closes_the_interface_energy_balance() {
     assert!(explicit_residual > 1e3 * residual.max(1e-300));
     assert!(implicit.midspan_error < explicit.midspan_error);
 }
+
+/// The library's example couples the two FMUs in twenty lines, and its x₁ agrees with the monolithic
+/// solution to the error of Gauss–Seidel of degree 1 at 1 ms.
+#[test]
+fn the_library_example_couples_two_fmus() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = library();
+    let paths: Vec<PathBuf> = ["mass", "coupled"]
+        .map(|role| {
+            let config = format!("role = \"{role}\"\n[parameters]\n{P}");
+            vbi::package::package("Oscillator", &lib, &config, &dir.path().join(role)).unwrap()
+        })
+        .into();
+    common::cargo_build(&["-p", "vbi-cosim", "--example", "couple_two_fmus"]);
+    let exe = common::example_of_workspace("couple_two_fmus");
+    let out = std::process::Command::new(exe).args(&paths).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("time,mass.x1,coupled.x2"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 201);
+    let worst = rows.iter().map(|r| (r[1] - exact_x1(r[0])).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-3 * 0.1, "worst |x1 − exact| {worst:e}");
+}

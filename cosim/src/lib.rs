@@ -11,7 +11,10 @@
 //!   monitor); [`simulate`] runs the loop.
 //! - [`Error`]: typed errors.
 //!
-//! It knows nothing of vehicles or bridges.
+//! It knows nothing of vehicles or bridges. `examples/couple_two_fmus.rs` couples two FMUs in twenty
+//! lines.
+
+#![warn(missing_docs)]
 
 pub mod acceleration;
 pub mod communication;

@@ -7,7 +7,7 @@ use common::*;
 use nalgebra::DVector;
 use vbi_cosim::acceleration::{Aitken, Constant, IqnIls};
 use vbi_cosim::observer::{Column, Recorder};
-use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi, SchemeFactory};
 use vbi_cosim::{System, simulate};
 
 /// The displacement of each oscillator after a run.
@@ -93,7 +93,7 @@ const STEPS: [f64; 4] = [0.02, 0.01, 0.005, 0.0025];
 #[test]
 fn explicit_schemes_converge_with_the_order_of_their_polynomials() {
     for degree in 0..=2usize {
-        let makers: [(&str, Box<dyn Fn() -> Box<dyn CouplingScheme>>); 3] = [
+        let makers: [(&str, SchemeFactory); 3] = [
             ("jacobi", Box::new(move || Box::new(Jacobi { degree }))),
             ("gauss-seidel a first", Box::new(move || Box::new(GaussSeidel::two(degree, 0)))),
             ("gauss-seidel b first", Box::new(move || Box::new(GaussSeidel::two(degree, 1)))),

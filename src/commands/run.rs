@@ -221,37 +221,64 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     Ok(())
 }
 
-/// The `[run]` keys of the command line as a TOML table (only those given).
-#[allow(clippy::too_many_arguments)]
-pub fn overrides(
+/// The `[run]` keys that may be given on the command line; each overrides the file's.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Macro step, s (overrides [run].step; 1 ms for a .ssp).
+    #[arg(long)]
     step: Option<f64>,
+    /// End time, s (overrides [run].end; a .ssp's stopTime by default).
+    #[arg(long, allow_hyphen_values = true)]
     end: Option<f64>,
+    /// Coupling scheme: jacobi | gauss-seidel | implicit (overrides [run].coupling).
+    #[arg(long)]
     coupling: Option<String>,
+    /// Degree of input extrapolation: 0 | 1 | 2.
+    #[arg(long)]
     extrapolation: Option<u8>,
+    /// Gauss–Seidel: the FMU that steps first, vehicle | bridge.
+    #[arg(long)]
     first: Option<String>,
+    /// Gauss–Seidel: the stepping order by component name, e.g. `a,b,c` (systems from SSP).
+    #[arg(long, value_delimiter = ',')]
     order: Vec<String>,
+    /// Implicit: acceleration, constant | aitken | iqn-ils.
+    #[arg(long)]
     acceleration: Option<String>,
+    /// Implicit: convergence tolerance.
+    #[arg(long)]
     tolerance: Option<f64>,
+    /// Implicit: iteration limit per macro step.
+    #[arg(long)]
     max_iterations: Option<usize>,
+    /// Implicit, IQN-ILS: past steps whose columns are reused.
+    #[arg(long)]
     reuse: Option<usize>,
-) -> toml::Table {
-    let mut t = toml::Table::new();
-    let mut put = |k: &str, v: Option<toml::Value>| {
-        if let Some(v) = v {
-            t.insert(k.into(), v);
+}
+
+impl RunOptions {
+    /// The options given, as a TOML table of `[run]` keys.
+    pub fn overrides(&self) -> toml::Table {
+        let mut t = toml::Table::new();
+        let mut put = |k: &str, v: Option<toml::Value>| {
+            if let Some(v) = v {
+                t.insert(k.into(), v);
+            }
+        };
+        let text = |s: &Option<String>| s.clone().map(toml::Value::String);
+        let whole = |n: Option<usize>| n.map(|v| toml::Value::Integer(v as i64));
+        put("step", self.step.map(toml::Value::Float));
+        put("end", self.end.map(toml::Value::Float));
+        put("coupling", text(&self.coupling));
+        put("extrapolation", self.extrapolation.map(|v| toml::Value::Integer(v.into())));
+        put("first", text(&self.first));
+        put("acceleration", text(&self.acceleration));
+        put("tolerance", self.tolerance.map(toml::Value::Float));
+        put("max_iterations", whole(self.max_iterations));
+        put("reuse", whole(self.reuse));
+        if !self.order.is_empty() {
+            put("order", Some(toml::Value::Array(self.order.iter().cloned().map(toml::Value::String).collect())));
         }
-    };
-    put("step", step.map(toml::Value::Float));
-    put("end", end.map(toml::Value::Float));
-    put("coupling", coupling.map(toml::Value::String));
-    put("extrapolation", extrapolation.map(|v| toml::Value::Integer(v.into())));
-    put("first", first.map(toml::Value::String));
-    put("acceleration", acceleration.map(toml::Value::String));
-    put("tolerance", tolerance.map(toml::Value::Float));
-    put("max_iterations", max_iterations.map(|v| toml::Value::Integer(v as i64)));
-    put("reuse", reuse.map(|v| toml::Value::Integer(v as i64)));
-    if !order.is_empty() {
-        put("order", Some(toml::Value::Array(order.into_iter().map(toml::Value::String).collect())));
+        t
     }
-    t
 }

@@ -26,6 +26,11 @@ pub fn library(stem: &str) -> PathBuf {
 /// An example of this package, built.
 pub fn example(name: &str) -> PathBuf {
     cargo_build(&["--example", name]);
+    example_of_workspace(name)
+}
+
+/// An example of any workspace package, built before with `cargo_build(&["-p", P, "--example", name])`.
+pub fn example_of_workspace(name: &str) -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
     exe.parent().and_then(|p| p.parent()).expect("target/<profile>").join("examples").join(name)
 }

@@ -94,7 +94,7 @@ impl CouplingScheme for Implicit {
 
     /// Checks that every simulator can roll back, and makes a saved state for each.
     fn prepare(&mut self, sim: &mut System) -> Result<()> {
-        if !(self.tolerance > 0.0) || self.max_iterations == 0 {
+        if self.tolerance.is_nan() || self.tolerance <= 0.0 || self.max_iterations == 0 {
             return Err(Error::Invalid(format!(
                 "implicit coupling needs a positive tolerance and at least one iteration (have {} and {})",
                 self.tolerance, self.max_iterations
