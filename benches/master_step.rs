@@ -171,7 +171,7 @@ fn main() {
         let out = Command::new(&python).arg(script).args([ssp.to_str().unwrap(), &end.to_string(), "0.001"]).output();
         match out {
             Ok(o) if o.status.success() => {
-                theirs = theirs.min(String::from_utf8_lossy(&o.stdout).trim().parse().unwrap())
+                theirs = theirs.min(String::from_utf8_lossy(&o.stdout).split_whitespace().next().unwrap().parse().unwrap())
             }
             _ => break,
         }

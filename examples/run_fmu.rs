@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use vbi_cosim::observer::{Column, Observer, Recorder};
+use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::scheme::Jacobi;
 use vbi_cosim::{Fmu, Instance, System, simulate};
 

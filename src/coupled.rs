@@ -7,12 +7,16 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
 use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond};
-use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, Jacobi};
+use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, InterfaceJacobian, Jacobi};
 use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
 use vbi_cosim::{Fmu, Instance, System};
 use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario};
 
 use crate::package::{fmu_libraries, prepared};
+
+/// The interface energy residual, relative to the largest work exchanged, past which a run is taken
+/// to diverge: stable runs of the shipped scenarios stay below 1e-3 (the 25 m case: 2e-4).
+pub const ENERGY_LIMIT: f64 = 0.5;
 
 /// The simulators' names, in the order of the system: the vehicle is 0, the bridge 1.
 pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
@@ -84,7 +88,8 @@ impl ScenarioFmus {
     }
 
     /// The energy monitor of the wheel–rail contacts: per contact the wheel load (downward positive)
-    /// working on the rail velocity (upward positive), so the power into the bridge is −F v.
+    /// working on the rail velocity (upward positive), so the power into the bridge is −F v. It stops
+    /// a run whose interface residual exceeds the work exchanged ([`ENERGY_LIMIT`]).
     pub fn energy_monitor(&self, sim: &System) -> Result<EnergyMonitor> {
         let connection = |to: String| sim.connection_into(&to).with_context(|| format!("no connection into {to}"));
         let bonds = (1..=self.contacts)
@@ -96,7 +101,7 @@ impl ScenarioFmus {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(EnergyMonitor::new(sim, bonds)?)
+        Ok(EnergyMonitor::new(sim, bonds)?.with_limit(ENERGY_LIMIT))
     }
 
     /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
@@ -160,8 +165,11 @@ impl ScenarioFmus {
 /// for a vehicle–bridge pair `first`; otherwise the order of the system).
 pub fn scheme_of(run: &Run, names: &[String]) -> Result<Box<dyn CouplingScheme>> {
     let degree = run.extrapolation as usize;
+    let explicit = |s: Box<dyn CouplingScheme>| -> Box<dyn CouplingScheme> {
+        if run.interface_jacobian { Box::new(InterfaceJacobian::new(s)) } else { s }
+    };
     Ok(match run.coupling {
-        Coupling::Jacobi => Box::new(Jacobi { degree }),
+        Coupling::Jacobi => explicit(Box::new(Jacobi { degree })),
         Coupling::GaussSeidel => {
             let order = match &run.order {
                 Some(order) => order
@@ -177,7 +185,7 @@ pub fn scheme_of(run: &Run, names: &[String]) -> Result<Box<dyn CouplingScheme>>
                 }
                 None => (0..names.len()).collect(),
             };
-            Box::new(GaussSeidel::new(degree, order))
+            explicit(Box::new(GaussSeidel::new(degree, order)))
         }
         Coupling::Implicit => {
             let accelerator: Box<dyn Accelerator> = match run.acceleration {

@@ -70,7 +70,9 @@ fn newest_source(workspace: &Path) -> Option<std::time::SystemTime> {
         .iter()
         .filter_map(|f| std::fs::metadata(workspace.join(f)).and_then(|m| m.modified()).ok())
         .max();
-    for dir in ["fmu", "scenario"] {
+    // The FMU crates and the workspace crates they depend on (cargo metadata would say; these are
+    // fixed by the workspace's Cargo.toml files).
+    for dir in ["fmu", "scenario", "reference"] {
         walk(&workspace.join(dir), &mut newest);
     }
     newest
@@ -183,14 +185,17 @@ pub fn cache_dir() -> PathBuf {
     base.join("vbi").join("fmus")
 }
 
-/// The key of a prepared FMU: SHA-256 of vbi's version, the identifier, the library's path, size and
-/// modification time, and the configuration text.
+/// Changes whenever what `package` writes changes, so that older cache entries are not used.
+const PACKAGE_FORMAT: &str = "vbi-fmu-package-2";
+
+/// The key of a prepared FMU: SHA-256 of vbi's version, the packaging format, the identifier, the
+/// library's path, size and modification time, and the configuration text (96 bits of it kept).
 fn cache_key(identifier: &str, library: &Path, config: &str) -> Result<String> {
     use sha2::{Digest, Sha256};
     let meta = std::fs::metadata(library).with_context(|| format!("cannot read {}", library.display()))?;
     let modified = meta.modified().ok().and_then(|m| m.duration_since(std::time::UNIX_EPOCH).ok()).unwrap_or_default();
     let mut h = Sha256::new();
-    for part in [env!("CARGO_PKG_VERSION"), identifier, &library.display().to_string(), config] {
+    for part in [env!("CARGO_PKG_VERSION"), PACKAGE_FORMAT, identifier, &library.display().to_string(), config] {
         h.update((part.len() as u64).to_le_bytes());
         h.update(part.as_bytes());
     }
@@ -207,8 +212,17 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
     let name = format!("{identifier}-{}", cache_key(identifier, library, config)?);
     let entry = root.join(&name);
     let ready = Prepared { dir: entry.join("unpacked"), archive: entry.join(format!("{identifier}.fmu")) };
-    if ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() {
+    let binary = ready
+        .dir
+        .join("binaries")
+        .join(platform())
+        .join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
+    if ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() && binary.is_file() {
         return Ok(ready);
+    }
+    if entry.exists() {
+        // Half gone (a cleaner removed part of it): made again below.
+        let _ = std::fs::remove_dir_all(&entry);
     }
     std::fs::create_dir_all(&root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
     let scratch = tempfile::Builder::new()

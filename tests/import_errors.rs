@@ -162,7 +162,7 @@ fn the_master_refuses_calls_out_of_order() {
 /// rows recorded until then are on disk.
 #[test]
 fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_record() {
-    use vbi_cosim::observer::{Observer, Recorder};
+    use vbi_cosim::observer::Recorder;
     use vbi_cosim::scheme::GaussSeidel;
     use vbi_cosim::simulate;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -88,14 +88,15 @@ fn worst_error(rows: &[[f64; 3]]) -> f64 {
     rows.iter().map(|r| (r[1] - exact(r[0]).0).abs().max((r[2] - exact(r[0]).1).abs())).fold(0.0, f64::max)
 }
 
-/// fmpy's simulate_ssp: Jacobi with held inputs, every connector starting at 0 (here every connected
+/// fmpy's simulate_ssp: Jacobi with held inputs and the interface left as the steps leave it (no
+/// closing at communication points), every connector starting at 0 (here every connected
 /// output is 0 at t = 0 too: no displacement, and the velocities act only through the absent damper),
 /// and its row at t holds the values after the step from t. So its row k is our row k + 1.
 #[test]
 fn a_three_fmu_ssp_runs_in_vbi_and_in_fmpy_with_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
     let ssp = write_ssp(dir.path());
-    let ours = vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0"]).unwrap();
+    let ours = vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap();
     assert_eq!(ours.len(), 2001);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let python = std::env::var("VBI_PYTHON").unwrap_or_else(|_| root.join(".venv/bin/python").display().to_string());
@@ -125,10 +126,10 @@ fn a_three_fmu_ssp_runs_in_vbi_and_in_fmpy_with_the_same_results() {
 fn any_scheme_runs_a_three_fmu_ssp_and_a_bad_order_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let ssp = write_ssp(dir.path());
-    let jacobi = worst_error(&vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0"]).unwrap());
+    let jacobi = worst_error(&vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap());
     let gs = worst_error(&vbi_run(&ssp, H, &["--coupling", "gauss-seidel", "--extrapolation", "1", "--order", "mass,spring,mass2"]).unwrap());
     let implicit = worst_error(&vbi_run(&ssp, H, &["--coupling", "implicit", "--extrapolation", "2", "--tolerance", "1e-12"]).unwrap());
-    let half = worst_error(&vbi_run(&ssp, H / 2.0, &["--coupling", "jacobi", "--extrapolation", "0"]).unwrap());
+    let half = worst_error(&vbi_run(&ssp, H / 2.0, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap());
     println!("worst |x − exact|: jacobi 0 {jacobi:.3e} (half the step {half:.3e}), gauss-seidel 1 {gs:.3e}, implicit 2 {implicit:.3e}");
     assert!((1.8..2.2).contains(&(jacobi / half)), "jacobi of degree 0 is first order: {jacobi:e} → {half:e}");
     assert!(gs < jacobi / 50.0 && implicit < gs / 50.0, "jacobi {jacobi:e}, gauss-seidel {gs:e}, implicit {implicit:e}");

@@ -3,7 +3,7 @@
 //!
 //! Usage: couple_two_fmus MASS.fmu COUPLED.fmu
 
-use vbi_cosim::observer::{Column, Observer, Recorder};
+use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::{Fmu, Instance, System, scheme::GaussSeidel, simulate};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

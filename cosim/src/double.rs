@@ -84,6 +84,7 @@ impl LinearSimulator {
                 max_output_derivative_order: 0,
                 get_set_state: true,
                 serialize_state: false,
+                directional_derivative: true,
             },
             variables,
             output_dependencies,
@@ -104,7 +105,8 @@ impl LinearSimulator {
         })
     }
 
-    /// Makes its `step`-th fmi2DoStep (1 is the first) return `status`.
+    /// Makes its `step`-th macro step (1 is the first; the count is part of the saved state, so a
+    /// repeated step counts once) return `status` from fmi2DoStep.
     pub fn failing_at(mut self, step: usize, status: Status) -> Self {
         self.fail = Some((step, status));
         self
@@ -271,5 +273,20 @@ impl Simulator for LinearSimulator {
 
     fn terminate(&mut self) -> Result<()> {
         self.call(Call::Terminate, |_| Ok(()))
+    }
+
+    /// D · seed: the outputs are C x + D u.
+    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+        self.call(Call::GetDirectionalDerivative, |s| {
+            let m = s.inputs();
+            for (o, &y) in out.iter_mut().zip(unknowns) {
+                let i = s.slot(y, false)?.checked_sub(m).ok_or_else(|| Error::Invalid(format!("{}: {y} is not an output", s.name)))?;
+                *o = 0.0;
+                for (&u, &v) in knowns.iter().zip(seed) {
+                    *o += s.d[(i, s.slot(u, true)?)] * v;
+                }
+            }
+            Ok(())
+        })
     }
 }

@@ -124,6 +124,38 @@ pub enum Error {
         /// The iteration.
         iteration: usize,
     },
+    /// An output the coupling carries is no longer a finite number: the coupled system diverged.
+    #[error("{output} is {value}: the coupled system diverged (try a smaller step, another scheme, or implicit coupling)")]
+    NonFinite {
+        /// `<instance>.<variable>` of the output.
+        output: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The interface created or destroyed more energy than the limit allows, relative to the work
+    /// exchanged: the coupling is unstable or far from converged.
+    #[error(
+        "the coupling created {residual:.3e} J at the interface, more than {limit} × the {scale:.3e} J exchanged: the coupled system is diverging (try a smaller step, another scheme, or implicit coupling)"
+    )]
+    EnergyDrift {
+        /// |work as one side saw it − as the other did|, J.
+        residual: f64,
+        /// The largest work exchanged so far, J.
+        scale: f64,
+        /// The limit, as a ratio.
+        limit: f64,
+    },
+    /// An explicit scheme on an algebraic loop that it makes unstable: an error passed from one step
+    /// to the next grows by `gain` ≥ 1 (see [`crate::observer::StabilityGuard`]).
+    #[error(
+        "an error in the interface's algebraic loop would grow by {gain:.3} per step (through {through}): this explicit scheme diverges; close the interface at each step (interface_jacobian = true) or couple implicitly"
+    )]
+    Unstable {
+        /// The growth per step.
+        gain: f64,
+        /// The loop's connections, as `<instance>.<variable>`.
+        through: String,
+    },
     /// A system or scheme that cannot be run as given (an unknown variable, an input connected
     /// twice, a Gauss–Seidel order that is not a permutation, …).
     #[error("{0}")]

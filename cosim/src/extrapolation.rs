@@ -49,6 +49,11 @@ impl SampleRing {
         }
     }
 
+    /// The time of the newest row (0 before any).
+    pub fn newest_time(&self) -> f64 {
+        if self.len == 0 { 0.0 } else { self.times[self.newest] }
+    }
+
     /// Rows held.
     pub fn len(&self) -> usize {
         self.len

@@ -22,6 +22,7 @@ pub mod double;
 pub mod error;
 pub mod extrapolation;
 pub mod import;
+pub mod interface;
 pub mod lifecycle;
 pub mod observer;
 pub mod scheme;

@@ -40,6 +40,8 @@ pub enum Call {
     SetFmuState,
     /// fmi2Terminate.
     Terminate,
+    /// fmi2GetDirectionalDerivative.
+    GetDirectionalDerivative,
 }
 
 impl std::fmt::Display for Call {
@@ -55,6 +57,7 @@ impl std::fmt::Display for Call {
             Call::GetFmuState => "fmi2GetFMUstate",
             Call::SetFmuState => "fmi2SetFMUstate",
             Call::Terminate => "fmi2Terminate",
+            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
         })
     }
 }
@@ -62,7 +65,7 @@ impl std::fmt::Display for Call {
 use Phase::*;
 
 /// The rules: a call, the phases that allow it, and the phase after it succeeds (None: unchanged).
-const RULES: [(Call, &[Phase], Option<Phase>); 10] = [
+const RULES: [(Call, &[Phase], Option<Phase>); 11] = [
     (Call::SetupExperiment, &[Instantiated], None),
     (Call::EnterInitializationMode, &[Instantiated], Some(Initialization)),
     (Call::ExitInitializationMode, &[Initialization], Some(Stepping)),
@@ -73,6 +76,7 @@ const RULES: [(Call, &[Phase], Option<Phase>); 10] = [
     (Call::GetFmuState, &[Instantiated, Initialization, Stepping, Terminated], None),
     (Call::SetFmuState, &[Instantiated, Initialization, Stepping, Terminated], None),
     (Call::Terminate, &[Stepping], Some(Terminated)),
+    (Call::GetDirectionalDerivative, &[Initialization, Stepping, Terminated], None),
 ];
 
 impl Phase {

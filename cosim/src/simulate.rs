@@ -59,7 +59,8 @@ pub fn held_inputs(sim: &System, scheme: &dyn CouplingScheme) -> Vec<String> {
 
 /// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h), calling the
 /// observers after initialization and after each step; `progress` is told the steps done and the
-/// steps in all. Observers are not finished here: the caller finishes them, also after an error.
+/// steps in all. A connected output that is no longer finite stops the run ([`Error::NonFinite`]).
+/// Observers are not finished here: the caller finishes them, also after an error.
 pub fn simulate(
     sim: &mut System,
     scheme: &mut dyn CouplingScheme,
@@ -83,6 +84,10 @@ pub fn simulate(
         report.iterations += s.iterations;
         report.max_iterations = report.max_iterations.max(s.iterations);
         report.max_residual = report.max_residual.max(s.residual);
+        if let Some(c) = (0..sim.connections().len()).find(|&c| !sim.latest(c).is_finite()) {
+            let output = sim.connections()[c].from.name.clone();
+            return Err(at(Error::NonFinite { output, value: sim.latest(c) }));
+        }
         if observers.iter().any(|o| o.looks_at(k + 1) && o.needs_consistent_interface()) {
             sim.make_consistent(|i| scheme.settled(i)).map_err(at)?;
         }

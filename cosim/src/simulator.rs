@@ -41,9 +41,48 @@ pub trait Simulator: Send {
     /// fmi2Terminate.
     fn terminate(&mut self) -> Result<()>;
 
+    /// fmi2GetDirectionalDerivative: `out` = (∂ unknowns / ∂ knowns) · `seed`, for outputs `unknowns`
+    /// and inputs `knowns` at the current state and inputs. Without an implementation of its own
+    /// (providesDirectionalDerivative = false) the master probes: it moves the inputs by a small
+    /// multiple of the seed, reads the outputs again and puts the inputs back (exact for outputs affine
+    /// in those inputs, up to rounding).
+    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+        probe_derivative(self, unknowns, knowns, seed, out)
+    }
+
     /// The highest input derivative order it accepts in fmi2SetRealInputDerivatives (0 when it cannot
     /// interpolate inputs; FMI 2.0 has no attribute for the order, so 2 when it can).
     fn max_input_derivative_order(&self) -> usize {
         if self.description().capabilities.interpolate_inputs { 2 } else { 0 }
     }
+}
+
+/// The directional derivative by a difference quotient of the simulator's own outputs (see
+/// [`Simulator::directional_derivative`]).
+pub fn probe_derivative<S: Simulator + ?Sized>(
+    sim: &mut S,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    out: &mut [f64],
+) -> Result<()> {
+    let mut held = vec![0.0; knowns.len()];
+    sim.get_real(knowns, &mut held)?;
+    let mut before = vec![0.0; unknowns.len()];
+    sim.get_real(unknowns, &mut before)?;
+    let size = held.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let largest = seed.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest == 0.0 {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        return Ok(());
+    }
+    let delta = 1e-6 * size / largest;
+    let moved: Vec<f64> = held.iter().zip(seed).map(|(u, s)| u + delta * s).collect();
+    sim.set_real(knowns, &moved)?;
+    sim.get_real(unknowns, out)?;
+    sim.set_real(knowns, &held)?;
+    for (o, b) in out.iter_mut().zip(&before) {
+        *o = (*o - b) / delta;
+    }
+    Ok(())
 }

@@ -232,15 +232,21 @@ impl System {
         self.wiring.inputs[k].iter().map(|&c| self.wiring.source[c])
     }
 
+    /// The time of the newest samples (the communication point the system is at).
+    pub fn start_time(&self) -> f64 {
+        self.rings.iter().find(|r| !r.is_empty()).map_or(0.0, |r| r.newest_time())
+    }
+
     /// Initialization at t0: all enter initialization mode (told the stop time), outputs are passed
-    /// to inputs in two sweeps so that feedthrough settles, all exit, and the outputs at t0 start the
-    /// histories.
+    /// to inputs in n sweeps over the n simulators so that a chain of feedthrough settles (a loop is
+    /// not solved: the interface-Jacobian scheme closes it after), all exit, and the outputs at t0
+    /// start the histories.
     pub fn initialize(&mut self, t0: f64, stop: Option<f64>) -> Result<()> {
         for s in &mut self.simulators {
             s.enter_initialization(t0, stop)?;
         }
         let n = self.simulators.len();
-        for k in (0..n).chain(0..n) {
+        for k in (0..n).cycle().take(n * n.max(2)) {
             self.read_outputs(k, t0)?;
             for j in 0..n {
                 self.set_inputs(j, t0, 0)?;

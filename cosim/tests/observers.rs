@@ -4,7 +4,7 @@
 mod common;
 
 use nalgebra::DMatrix;
-use vbi_cosim::observer::{Column, EnergyMonitor, Observer, PowerBond, Recorder};
+use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, Recorder};
 use vbi_cosim::scheme::Jacobi;
 use vbi_cosim::{LinearSimulator, System, simulate};
 

@@ -36,12 +36,13 @@ fn run(crossing: &Crossing, rtol: f64) -> Solution {
     solve(crossing, &SolveOptions { step: end / 400.0, end, tolerances: Tolerances { rtol, atol: 1e-20 } }).unwrap()
 }
 
-/// What a tolerance allows over a run: the local error per step is at most rtol (in the norm of the
-/// integrator), so the global error is at most about (accepted steps) × rtol; a factor 10 covers the
-/// RMS-to-max conversion over the components. The beam's acceleration is ω_n² q_n, and the energy-norm
+/// What a tolerance allows between two runs: the local error per step is at most rtol (in the norm of
+/// the integrator), so each run's global error is at most about (accepted steps) × rtol; a factor 10
+/// covers the RMS-to-max conversion over the components, and a factor 2 that the two runs compared
+/// take different steps, so both errors count (a case at 1.03× the single-run bound was found). The beam's acceleration is ω_n² q_n, and the energy-norm
 /// error test lets mode n's acceleration err by (ω_n/ω_1)² more than the deflection.
 fn allowed(s: &Solution, beam: &Beam, rtol: f64) -> (f64, f64) {
-    let displacement = 10.0 * s.statistics.accepted as f64 * rtol;
+    let displacement = 2.0 * 10.0 * s.statistics.accepted as f64 * rtol;
     let modes = (beam.modes * beam.modes) as f64;
     (displacement, displacement * modes * modes)
 }
@@ -73,7 +74,8 @@ proptest! {
         let scaled_a = |v: &[f64]| scaled(v, factor);
         prop_assert!(relative_difference(&scaled_a(&a.midspan_u), &b.midspan_u) < displacement);
         prop_assert!(relative_difference(&scaled_a(&a.quarter_u), &b.quarter_u) < displacement);
-        prop_assert!(relative_difference(&scaled_a(&a.midspan_a), &b.midspan_a) < acceleration);
+        let da = relative_difference(&scaled_a(&a.midspan_a), &b.midspan_a);
+        prop_assert!(da < acceleration, "midspan acceleration differs by {da:e}, allowed {acceleration:e} ({} steps)", a.statistics.accepted);
         for (ba, bb) in a.bodies.iter().zip(&b.bodies) {
             prop_assert!(relative_difference(&scaled_a(&ba.u), &bb.u) < displacement);
             prop_assert!(relative_difference(&scaled_a(&ba.a), &bb.a) < displacement);

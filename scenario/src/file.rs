@@ -208,6 +208,9 @@ pub struct Run {
     pub tolerance: f64,
     /// `max_iterations` of the implicit scheme per macro step.
     pub max_iterations: usize,
+    /// `interface_jacobian`: explicit schemes close the interface's algebraic loops at every
+    /// communication point with the interface Jacobian (default true).
+    pub interface_jacobian: bool,
     /// `reuse`: IQN-ILS keeps the columns of this many past steps (default 8).
     pub reuse: usize,
     /// `order`: Gauss–Seidel stepping order by component name (systems from SSP; a scenario names
@@ -230,6 +233,7 @@ impl Default for Run {
             relaxation: 0.5,
             tolerance: 1e-10,
             max_iterations: 50,
+            interface_jacobian: true,
             reuse: 8,
             order: None,
             gravity: 9.81,

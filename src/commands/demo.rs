@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use vbi::coupled::{ScenarioFmus, fmu_config, scheme_of};
 use vbi::package::{fmu_libraries, package};
-use vbi_cosim::observer::{Observer, Recorder};
+use vbi_cosim::observer::Recorder;
 use vbi_cosim::simulate;
 use vbi::summary::reference_summary;
 use vbi_reference::peak;
@@ -61,8 +61,9 @@ pub fn run(out_dir: &Path) -> Result<()> {
         &mut [&mut recorder, &mut memory, &mut energy],
         |_, _| {},
     );
-    recorder.finish()?;
+    let finished = recorder.finish();
     let report = report?;
+    finished?;
     let recorder = memory;
     let cosim = recorder.column("bridge.midspan.u").unwrap_or_default();
     let accel = recorder.column("vehicle.body[1].a").unwrap_or_default();

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{EnergyMonitor, Observer, Recorder};
+use vbi_cosim::observer::{EnergyMonitor, Observer, Recorder, StabilityGuard};
 use vbi_cosim::simulate::held_inputs;
 use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System, simulate};
@@ -34,12 +34,30 @@ pub struct RunArgs<'a> {
     pub overrides: toml::Table,
 }
 
-/// The same file, by canonical path (a file that does not exist yet is none of the inputs).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
+/// A path made absolute with its folder resolved (the file itself need not exist yet).
+fn resolved(p: &Path) -> Option<std::path::PathBuf> {
+    if let Ok(c) = p.canonicalize() {
+        return Some(c);
     }
+    let folder = match p.parent() {
+        Some(f) if !f.as_os_str().is_empty() => f.canonicalize().ok()?,
+        _ => std::env::current_dir().ok()?,
+    };
+    Some(folder.join(p.file_name()?))
+}
+
+/// The same file: the same resolved path, or (for files that exist) the same device and inode.
+fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            if x.dev() == y.dev() && x.ino() == y.ino() {
+                return true;
+            }
+        }
+    }
+    matches!((resolved(a), resolved(b)), (Some(x), Some(y)) if x == y)
 }
 
 /// Refuses outputs that would overwrite an input or each other.
@@ -56,6 +74,13 @@ fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
         if a == b || same_file(a, b) {
             bail!("--out and --ssp name the same file {}", a.display());
         }
+    }
+    if args.scenario.extension().is_some_and(|e| e == "ssp") && args.ssp.is_some() {
+        bail!("--ssp writes the system of a scenario; {} is a system already", args.scenario.display());
+    }
+    let key = |k: &str| args.overrides.contains_key(k);
+    if key("first") && key("order") {
+        bail!("--first and --order both say who steps first: give one");
     }
     Ok(())
 }
@@ -84,12 +109,12 @@ fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
 fn run_system(
     sim: &mut System,
     run: &Run,
+    mut scheme: Box<dyn vbi_cosim::scheme::CouplingScheme>,
     end: f64,
     recorder: &mut Recorder,
     energy: Option<&mut EnergyMonitor>,
     quiet: bool,
 ) -> Result<RunReport> {
-    let mut scheme = scheme_of(run, sim.names())?;
     if !quiet {
         for note in held_inputs(sim, scheme.as_ref()) {
             eprintln!("note: {note}");
@@ -101,6 +126,12 @@ fn run_system(
     );
     let started = std::time::Instant::now();
     let mut observers: Vec<&mut dyn Observer> = vec![recorder];
+    // An explicit scheme that leaves the interface's loops open is checked for their gain.
+    let sequential = run.coupling == vbi_scenario::Coupling::GaussSeidel && sim.len() == 2;
+    let mut guard = StabilityGuard::new(5, run.extrapolation as usize, sequential);
+    if run.coupling != vbi_scenario::Coupling::Implicit && !run.interface_jacobian {
+        observers.push(&mut guard);
+    }
     if let Some(e) = energy {
         observers.push(e);
     }
@@ -185,8 +216,9 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let mut sim = system.system(args.log)?;
     let names = if args.variables.is_empty() { system.output_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names)?;
+    let scheme = scheme_of(&run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &run, end, &mut recorder, None, args.quiet)?;
+    let report = run_system(&mut sim, &run, scheme, end, &mut recorder, None, args.quiet)?;
     print_summary(args, summary(&report, run.step, &recorder, None));
     Ok(())
 }
@@ -215,70 +247,67 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     let names = if args.variables.is_empty() { fmus.default_column_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names).context("--variables")?;
     let mut energy = fmus.energy_monitor(&sim)?;
+    let scheme = scheme_of(&scenario.run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &scenario.run, end, &mut recorder, Some(&mut energy), args.quiet)?;
+    let report = run_system(&mut sim, &scenario.run, scheme, end, &mut recorder, Some(&mut energy), args.quiet)?;
     print_summary(&args, summary(&report, scenario.run.step, &recorder, Some(&energy)));
     Ok(())
 }
 
-/// The `[run]` keys that may be given on the command line; each overrides the file's.
-#[derive(clap::Args, Clone, Debug, Default)]
+/// The `[run]` keys that may be given on the command line; each overrides the file's. Field names
+/// are the keys.
+#[derive(clap::Args, serde::Serialize, Clone, Debug, Default)]
 pub struct RunOptions {
     /// Macro step, s (overrides [run].step; 1 ms for a .ssp).
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     step: Option<f64>,
     /// End time, s (overrides [run].end; a .ssp's stopTime by default).
     #[arg(long, allow_hyphen_values = true)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     end: Option<f64>,
     /// Coupling scheme: jacobi | gauss-seidel | implicit (overrides [run].coupling).
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     coupling: Option<String>,
     /// Degree of input extrapolation: 0 | 1 | 2.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     extrapolation: Option<u8>,
     /// Gauss–Seidel: the FMU that steps first, vehicle | bridge.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     first: Option<String>,
     /// Gauss–Seidel: the stepping order by component name, e.g. `a,b,c` (systems from SSP).
     #[arg(long, value_delimiter = ',')]
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     order: Vec<String>,
     /// Implicit: acceleration, constant | aitken | iqn-ils.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     acceleration: Option<String>,
     /// Implicit: convergence tolerance.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     tolerance: Option<f64>,
     /// Implicit: iteration limit per macro step.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     max_iterations: Option<usize>,
     /// Implicit, IQN-ILS: past steps whose columns are reused.
     #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     reuse: Option<usize>,
+    /// Explicit schemes: close the interface's algebraic loops at each communication point with the
+    /// interface Jacobian (true | false).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    interface_jacobian: Option<bool>,
 }
 
 impl RunOptions {
     /// The options given, as a TOML table of `[run]` keys.
     pub fn overrides(&self) -> toml::Table {
-        let mut t = toml::Table::new();
-        let mut put = |k: &str, v: Option<toml::Value>| {
-            if let Some(v) = v {
-                t.insert(k.into(), v);
-            }
-        };
-        let text = |s: &Option<String>| s.clone().map(toml::Value::String);
-        let whole = |n: Option<usize>| n.map(|v| toml::Value::Integer(v as i64));
-        put("step", self.step.map(toml::Value::Float));
-        put("end", self.end.map(toml::Value::Float));
-        put("coupling", text(&self.coupling));
-        put("extrapolation", self.extrapolation.map(|v| toml::Value::Integer(v.into())));
-        put("first", text(&self.first));
-        put("acceleration", text(&self.acceleration));
-        put("tolerance", self.tolerance.map(toml::Value::Float));
-        put("max_iterations", whole(self.max_iterations));
-        put("reuse", whole(self.reuse));
-        if !self.order.is_empty() {
-            put("order", Some(toml::Value::Array(self.order.iter().cloned().map(toml::Value::String).collect())));
-        }
-        t
+        toml::Table::try_from(self).unwrap_or_default()
     }
 }

@@ -346,3 +346,45 @@ def test_the_ssp_of_vbi_run_runs_in_fmpy_and_agrees(tmp_path):
     peak_ours = np.max(np.abs(ours["bridgemidspanu"]))
     peak_theirs = np.max(np.abs(theirs["bridge.midspan.u"]))
     assert abs(peak_theirs / peak_ours - 1) < 0.01, (peak_theirs, peak_ours)
+
+
+def test_directional_derivatives_agree_with_finite_differences(fmus):
+    """fmi2GetDirectionalDerivative of both FMUs (providesDirectionalDerivative="true") against
+    central differences of fmi2GetReal: the bridge's accelerations in the wheel loads and all rail
+    outputs in the positions, the vehicle's wheel loads and body accelerations in the rail inputs.
+    The state is that of a loaded, moving bridge and a shaken train."""
+    for case in ("coach", "1dof"):
+        for name, knowns, unknowns in (
+            ("Bridge", ["contact[1].force", "contact[2].force", "contact[1].x"], ["contact[1].a", "contact[2].a", "contact[1].u", "contact[1].v", "midspan.a"]),
+            ("Vehicle", ["contact[1].u", "contact[1].v", "contact[1].a", "contact[2].a"], ["contact[1].force", "contact[2].force", "body[1].a"]),
+        ):
+            md = read_model_description(fmus[case][name])
+            assert md.coSimulation.providesDirectionalDerivative
+            vr = {v.name: v.valueReference for v in md.modelVariables}
+            s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmus[case][name]), modelIdentifier=name, instanceName="dd")
+            s.instantiate()
+            s.setupExperiment(startTime=0.0)
+            s.enterInitializationMode()
+            s.exitInitializationMode()
+            if name == "Bridge":
+                s.setReal([vr["contact[1].x"], vr["contact[2].x"], vr["contact[1].force"], vr["contact[2].force"]], [8.0, 15.0, 1.2e5, 0.9e5])
+            else:
+                s.setReal([vr["contact[1].u"], vr["contact[1].v"], vr["contact[1].a"]], [-0.004, 0.02, 0.3])
+            for k in range(200):
+                s.doStep(k * H, H)
+            known, unknown = [vr[n] for n in knowns], [vr[n] for n in unknowns]
+            base = s.getReal(known)
+            for j, kv in enumerate(known):
+                seed = [1.0 if i == j else 0.0 for i in range(len(known))]
+                dd = np.array(s.getDirectionalDerivative(unknown, known, seed))
+                step = 1e-4 * max(1.0, abs(base[j]))
+                s.setReal([kv], [base[j] + step])
+                high = np.array(s.getReal(unknown))
+                s.setReal([kv], [base[j] - step])
+                low = np.array(s.getReal(unknown))
+                s.setReal([kv], [base[j]])
+                fd = (high - low) / (2 * step)
+                scale = max(np.max(np.abs(fd)), 1e-12)
+                assert np.max(np.abs(dd - fd)) <= 1e-6 * scale, (case, name, knowns[j], dd, fd)
+            s.terminate()
+            s.freeInstance()

@@ -3,7 +3,7 @@
 //! comes from a factory, so that this crate needs only the co-simulation library, not the application.
 
 use anyhow::{Context, Result};
-use vbi_cosim::observer::{Column, EnergyMonitor, Observer, Recorder};
+use vbi_cosim::observer::{Column, EnergyMonitor, Recorder};
 use vbi_cosim::scheme::CouplingScheme;
 use vbi_cosim::{RunReport, System, simulate};
 use vbi_reference::{SolveOptions, Tolerances, solve};

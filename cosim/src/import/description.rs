@@ -55,6 +55,8 @@ struct RawCoSimulation {
     get_set_state: Option<String>,
     #[serde(rename = "@canSerializeFMUstate", default)]
     serialize_state: Option<String>,
+    #[serde(rename = "@providesDirectionalDerivative", default)]
+    directional_derivative: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -117,6 +119,8 @@ pub struct Capabilities {
     pub get_set_state: bool,
     /// canSerializeFMUstate.
     pub serialize_state: bool,
+    /// providesDirectionalDerivative.
+    pub directional_derivative: bool,
 }
 
 /// What an output depends on directly (ModelStructure/Outputs/Unknown, FMI 2.0 §2.2.8).
@@ -192,6 +196,7 @@ impl ModelDescription {
             max_output_derivative_order: max_order,
             get_set_state: flag(&cs.get_set_state, "canGetAndSetFMUstate", origin)?,
             serialize_state: flag(&cs.serialize_state, "canSerializeFMUstate", origin)?,
+            directional_derivative: flag(&cs.directional_derivative, "providesDirectionalDerivative", origin)?,
         };
         let mut variables = Vec::new();
         for (k, v) in raw.model_variables.map(|m| m.variables).unwrap_or_default().into_iter().enumerate() {

@@ -212,6 +212,25 @@ impl Simulator for Instance {
     fn terminate(&mut self) -> Result<()> {
         self.call(Call::Terminate, |l, c| unsafe { (l.functions.terminate)(c) })
     }
+
+    /// fmi2GetDirectionalDerivative if the FMU provides it, else a probe.
+    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+        if !self.description.capabilities.directional_derivative {
+            return crate::simulator::probe_derivative(self, unknowns, knowns, seed, out);
+        }
+        assert!(knowns.len() == seed.len() && unknowns.len() == out.len());
+        self.call(Call::GetDirectionalDerivative, |l, c| unsafe {
+            (l.functions.get_directional_derivative)(
+                c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        })
+    }
 }
 
 impl Drop for Instance {

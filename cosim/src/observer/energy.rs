@@ -31,13 +31,21 @@ pub struct InterfaceWork {
     pub worst_step: f64,
 }
 
-/// Adds up the interface work of power bonds, every step.
+/// Adds up the interface work of power bonds, every step, and stops the run when the interface
+/// residual passes a limit relative to the largest work exchanged so far (counted from a few steps
+/// after work is first exchanged, so that the first step's held inputs do not count).
 #[derive(Clone, Debug, Default)]
 pub struct EnergyMonitor {
     bonds: Vec<PowerBond>,
     work: Vec<InterfaceWork>,
     last: Option<f64>,
+    limit: Option<f64>,
+    peak_scale: f64,
+    steps: usize,
 }
+
+/// Steps before the energy limit is checked.
+const SETTLING_STEPS: usize = 20;
 
 impl EnergyMonitor {
     /// A monitor of `bonds` of `sim` (checked: each names a connection).
@@ -46,7 +54,14 @@ impl EnergyMonitor {
         if let Some(b) = bonds.iter().find(|b| b.force >= m || b.velocity >= m || !b.sign.is_finite()) {
             return Err(Error::Invalid(format!("power bond {b:?} does not name two of the {m} connections")));
         }
-        Ok(EnergyMonitor { work: vec![InterfaceWork::default(); bonds.len()], bonds, last: None })
+        Ok(EnergyMonitor { work: vec![InterfaceWork::default(); bonds.len()], bonds, ..EnergyMonitor::default() })
+    }
+
+    /// Stops the run with [`Error::EnergyDrift`] when the residual exceeds `limit` times the largest
+    /// work exchanged so far (a stable coupling stays orders of magnitude below 1).
+    pub fn with_limit(mut self, limit: f64) -> Self {
+        self.limit = Some(limit);
+        self
     }
 
     /// Work per bond so far.
@@ -81,6 +96,16 @@ impl Observer for EnergyMonitor {
             work.at_force_input += input_side;
             work.at_force_output += output_side;
             work.worst_step = work.worst_step.max((input_side - output_side).abs());
+        }
+        if let Some(limit) = self.limit {
+            let (residual, scale) = self.residual();
+            self.peak_scale = self.peak_scale.max(scale);
+            if self.peak_scale > 0.0 {
+                self.steps += 1;
+            }
+            if !residual.is_finite() || (self.steps > SETTLING_STEPS && residual > limit * self.peak_scale) {
+                return Err(Error::EnergyDrift { residual, scale: self.peak_scale, limit });
+            }
         }
         Ok(())
     }

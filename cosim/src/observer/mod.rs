@@ -4,9 +4,11 @@
 
 mod energy;
 mod recorder;
+mod stability;
 
 pub use energy::{EnergyMonitor, InterfaceWork, PowerBond};
 pub use recorder::{Column, Peak, Recorder};
+pub use stability::StabilityGuard;
 
 use crate::Result;
 use crate::system::System;

@@ -159,8 +159,11 @@ impl Recorder {
         self.batch.chunks_exact(self.columns.len() + 1).filter(|_| self.memory)
     }
 
-    /// The column called `name`, from memory.
+    /// The column called `name`, from memory (None for a recorder that streams its rows).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        if !self.memory {
+            return None;
+        }
         let k = self.header().iter().position(|h| h == name)?;
         Some(self.rows().map(|r| r[k]).collect())
     }
@@ -168,6 +171,12 @@ impl Recorder {
     /// Each column's peak so far, in column order.
     pub fn peaks(&self) -> impl Iterator<Item = (&str, Peak)> {
         self.columns.iter().map(|c| c.name.as_str()).zip(self.peaks.iter().copied())
+    }
+
+    /// Hands over the last rows and waits until the writer has written and flushed them (also
+    /// done on drop, where an error cannot be reported).
+    pub fn finish(&mut self) -> Result<()> {
+        <Self as Observer>::finish(self)
     }
 
     fn send_batch(&mut self) -> Result<()> {

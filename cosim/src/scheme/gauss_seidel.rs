@@ -19,19 +19,21 @@ pub struct GaussSeidel {
 impl GaussSeidel {
     /// Stepping in `order`.
     pub fn new(degree: usize, order: Vec<usize>) -> Self {
-        let label = order.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(" → ");
-        GaussSeidel { degree, order, settled: vec![], label }
+        GaussSeidel { degree, order, settled: vec![], label: String::new() }
     }
 
-    /// Two simulators, `first` first.
+    /// Two simulators, `first` (0 or 1) first.
     pub fn two(degree: usize, first: usize) -> Self {
+        assert!(first < 2, "GaussSeidel::two: first must be 0 or 1, not {first}");
         GaussSeidel::new(degree, vec![first, 1 - first])
     }
 }
 
 impl CouplingScheme for GaussSeidel {
     fn name(&self) -> String {
-        format!("gauss-seidel ({}), degree {}", self.label, self.degree)
+        let order = || self.order.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(" → ");
+        let label = if self.label.is_empty() { order() } else { self.label.clone() };
+        format!("gauss-seidel ({label}), degree {}", self.degree)
     }
 
     fn degree(&self) -> usize {
@@ -44,10 +46,11 @@ impl CouplingScheme for GaussSeidel {
         let mut sorted = self.order.clone();
         sorted.sort_unstable();
         if sorted != (0..n).collect::<Vec<_>>() {
+            let named: Vec<&str> = self.order.iter().map(|&k| sim.names().get(k).map_or("?", |s| s.as_str())).collect();
             return Err(Error::Invalid(format!(
-                "gauss-seidel order {:?} must name each of the {n} simulators once (indices 0…{})",
-                self.order,
-                n.saturating_sub(1)
+                "gauss-seidel order [{}] must name each of the {n} simulators once ({})",
+                named.join(", "),
+                sim.names().join(", ")
             )));
         }
         let position = |k: usize| self.order.iter().position(|&o| o == k).unwrap_or(n);

@@ -4,10 +4,12 @@
 
 mod gauss_seidel;
 mod implicit;
+mod interface_jacobian;
 mod jacobi;
 
 pub use gauss_seidel::GaussSeidel;
 pub use implicit::{ConvergenceMeasure, Implicit};
+pub use interface_jacobian::InterfaceJacobian;
 pub use jacobi::Jacobi;
 
 use crate::Result;

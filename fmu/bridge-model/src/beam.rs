@@ -69,8 +69,8 @@ pub struct StepCache {
 
 /// Whether two step sizes are the same up to rounding (1e-12 relative), so that cached exact steps
 /// are reused; the difference it ignores is far below the integrator's truncation error.
-pub fn same_step(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+pub fn same_step(a: f64, b: f64, time: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 8.0 * f64::EPSILON * (time.abs() + a.abs().max(b.abs()))
 }
 
 impl ModalBeam {
@@ -119,8 +119,9 @@ impl ModalBeam {
         (1..=self.modes()).map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h)).collect()
     }
 
-    /// Advances the beam by `h` under the contacts.
-    pub fn advance(&mut self, h: f64, contacts: &[ContactLoad], cache: &mut StepCache) {
+    /// Advances the beam by `h` under the contacts, from time `time` (for recognising a step size
+    /// that differs from the last only by the rounding of a master's t_{k+1} − t_k).
+    pub fn advance(&mut self, time: f64, h: f64, contacts: &[ContactLoad], cache: &mut StepCache) {
         let mut cuts = vec![0.0, h];
         for c in contacts {
             if c.speed != 0.0 {
@@ -136,7 +137,7 @@ impl ModalBeam {
         cuts.dedup();
         if cuts.len() == 2 {
             // A master computing h as t_{k+1} − t_k gets step sizes that differ in the last bits: reuse.
-            if !same_step(cache.h, h) || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
+            if !same_step(cache.h, h, time) || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
                 *cache = StepCache { h, parameters: self.parameters(), steps: self.mode_steps(h) };
             }
             let steps = std::mem::take(&mut cache.steps);
@@ -192,6 +193,27 @@ impl ModalBeam {
             f(n, s, c);
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
+    }
+
+    /// The modal accelerations that forces `seed[j]` (downward) at `x[j]` add: −Σ_j φ_n(x_j) seed_j / M_n
+    /// (eq. D.11; a force off the span adds nothing).
+    pub fn modal_force_derivative(&self, x: &[f64], seed: &[f64]) -> Vec<f64> {
+        let mut d = vec![0.0; self.modes()];
+        let inverse_mass = 1.0 / self.modal_mass();
+        for (&xj, &s) in x.iter().zip(seed).filter(|(x, _)| self.on_span(**x)) {
+            self.for_each_mode(xj, |n, sn, _| d[n] -= sn * s * inverse_mass);
+        }
+        d
+    }
+
+    /// Σ_n c_n φ_n(x) (0 off the span).
+    pub fn modal_sum(&self, x: f64, c: &[f64]) -> f64 {
+        if !self.on_span(x) {
+            return 0.0;
+        }
+        let mut sum = 0.0;
+        self.for_each_mode(x, |n, s, _| sum += c[n] * s);
+        sum
     }
 
     /// Deflection at x (0 off the span).

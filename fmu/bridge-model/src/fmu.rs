@@ -237,6 +237,32 @@ impl Model for BridgeFmu {
         }
     }
 
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// In the contact forces, in closed form: a force F_j (downward) on the span adds −φ_n(x_j) F_j / M_n
+    /// to each modal acceleration (eq. D.11, M_n = m L / 2), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
+    /// at the contacts and at midspan; the displacements and velocities do not depend on them.
+    fn directional_derivative(&mut self, unknowns: &[usize], knowns: &[usize], seed: &[f64], out: &mut [f64]) -> Option<Result<(), String>> {
+        let forces: Option<Vec<usize>> =
+            knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
+        let forces = forces?;
+        let modal_forces = self.beam.modal_force_derivative(&forces.iter().map(|&j| self.x[j]).collect::<Vec<_>>(), seed);
+        for (o, &u) in out.iter_mut().zip(unknowns) {
+            *o = match self.slot(u) {
+                Slot::A(i) => self.beam.modal_sum(self.x[i], &modal_forces),
+                Slot::MidspanA => self.beam.modal_sum(0.5 * self.beam.length, &modal_forces),
+                _ => 0.0,
+            };
+        }
+        Some(Ok(()))
+    }
+
+    /// The accelerations are linear in the contact forces (modal superposition, thesis eq. D.11);
+    /// the positions enter through the mode shapes, nonlinearly.
+    fn affine_in(&self, vr: usize) -> bool {
+        matches!(self.slot(vr), Slot::Force(_))
+    }
+
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
         self.outputs.valid = false;
         match (self.slot(vr), order) {
@@ -270,11 +296,11 @@ impl Model for BridgeFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         self.outputs.valid = false;
         let mut loads = std::mem::take(&mut self.outputs.loads);
         self.loads_into(&mut loads);
-        self.beam.advance(step, &loads, &mut self.cache);
+        self.beam.advance(time, step, &loads, &mut self.cache);
         if self.beam.q.iter().chain(&self.beam.qd).any(|v| !v.is_finite()) {
             return Err("the modal state is no longer finite".into());
         }

@@ -33,8 +33,9 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canRunAsynchronuously="false"/>"#,
-        M::IDENTIFIER
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canRunAsynchronuously="false"/>"#,
+        M::IDENTIFIER,
+        M::PROVIDES_DIRECTIONAL_DERIVATIVE
     );
     let used: Vec<&str> = UNITS.iter().map(|u| u.0).filter(|u| variables.iter().any(|v| v.unit == *u)).collect();
     let _ = writeln!(x, "  <UnitDefinitions>");

@@ -384,10 +384,34 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     })
 }
 
-/// fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false).
-pub fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
+/// fmi2GetDirectionalDerivative (see [`Instance::directional_derivative`]).
+///
+/// # Safety
+/// C arguments: arrays of the given lengths.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: Fmi2Component,
+    unknown: *const Fmi2ValueReference,
+    n_unknown: usize,
+    known: *const Fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> Fmi2Status {
     with_instance::<M>(c, Call::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |i| {
-        i.fail("fmi2GetDirectionalDerivative", "not provided by this FMU (providesDirectionalDerivative=false)")
+        // SAFETY: arrays of the given lengths.
+        let arrays = unsafe { (slice(unknown, n_unknown), slice(known, n_known), slice(dv_known, n_known)) };
+        let out = if n_unknown == 0 {
+            Some(&mut [][..])
+        } else if dv_unknown.is_null() {
+            None
+        } else {
+            // SAFETY: an array of n_unknown elements.
+            Some(unsafe { std::slice::from_raw_parts_mut(dv_unknown, n_unknown) })
+        };
+        match (arrays, out) {
+            ((Some(u), Some(k), Some(s)), Some(out)) => i.directional_derivative(u, k, s, out),
+            _ => i.fail("fmi2GetDirectionalDerivative", "an array argument is NULL"),
+        }
     })
 }
 

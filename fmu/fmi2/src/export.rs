@@ -183,16 +183,16 @@ macro_rules! export_fmi2 {
                 unsafe { e::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetDirectionalDerivative(
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
-                _unknown: *const Fmi2ValueReference,
-                _n_unknown: usize,
-                _known: *const Fmi2ValueReference,
-                _n_known: usize,
-                _dv_known: *const f64,
-                _dv_unknown: *mut f64,
+                unknown: *const Fmi2ValueReference,
+                n_unknown: usize,
+                known: *const Fmi2ValueReference,
+                n_known: usize,
+                dv_known: *const f64,
+                dv_unknown: *mut f64,
             ) -> Fmi2Status {
-                e::get_directional_derivative::<M>(c)
+                unsafe { e::get_directional_derivative::<M>(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(

@@ -221,6 +221,81 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetReal: parameters before initialization (tunable ones also between steps), inputs at any
     /// allowed point, nothing else; every value finite.
+    /// fmi2GetDirectionalDerivative: `out` = (∂ unknowns / ∂ knowns) · `seed`, from the model's own
+    /// outputs, unless the model gives it in closed form: for inputs in which the outputs are affine
+    /// (Model::affine_in) the difference at u + seed and u, exact up to rounding; for the others a
+    /// central difference along their part of the seed, with a step of 1e-6 · max(1, |u|) of theirs
+    /// (error of the order of the step squared).
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Fmi2Status {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return self.fail(F, "not provided by this FMU (providesDirectionalDerivative=false)");
+        }
+        let mut outputs = Vec::with_capacity(unknowns.len());
+        for &vr in unknowns {
+            match self.variable(vr) {
+                Ok(i) if self.variables[i].causality == Causality::Output => outputs.push(i),
+                Ok(i) => return self.fail(F, &format!("unknown `{}` is not an output", self.variables[i].name)),
+                Err(e) => return self.fail(F, &e),
+            }
+        }
+        let mut inputs = Vec::with_capacity(knowns.len());
+        for (&vr, s) in knowns.iter().zip(seed) {
+            match self.variable(vr) {
+                Ok(i) if self.variables[i].causality == Causality::Input && s.is_finite() => inputs.push(i),
+                Ok(i) if self.variables[i].causality == Causality::Input => {
+                    return self.fail(F, &format!("the seed of `{}` must be a finite number, got {s}", self.variables[i].name));
+                }
+                Ok(i) => return self.fail(F, &format!("known `{}` is not an input", self.variables[i].name)),
+                Err(e) => return self.fail(F, &e),
+            }
+        }
+        if let Some(answer) = self.model.directional_derivative(&outputs, &inputs, seed, out) {
+            return match answer {
+                Ok(()) if out.iter().all(|o| o.is_finite()) => Fmi2Status::Ok,
+                Ok(()) => self.fail(F, "the derivative is not finite"),
+                Err(e) => self.fail(F, &e),
+            };
+        }
+        let held: Vec<f64> = inputs.iter().map(|&i| self.model.get_real(i)).collect();
+        out.iter_mut().for_each(|o| *o = 0.0);
+        let mut high = vec![0.0; outputs.len()];
+        let mut low = vec![0.0; outputs.len()];
+        // The affine knowns and the others apart: J s = J_affine s_affine + J_other s_other.
+        for affine in [true, false] {
+            let part: Vec<usize> = (0..inputs.len())
+                .filter(|&k| self.model.affine_in(inputs[k]) == affine && seed[k] != 0.0)
+                .collect();
+            if part.is_empty() {
+                continue;
+            }
+            let size = part.iter().fold(1.0f64, |m, &k| m.max(held[k].abs()));
+            let largest = part.iter().fold(0.0f64, |m, &k| m.max(seed[k].abs()));
+            let delta = if affine { 1.0 } else { 1e-6 * size / largest };
+            let evaluate = |model: &mut M, factor: f64, values: &mut [f64]| {
+                for &k in &part {
+                    model.set_real(inputs[k], held[k] + factor * delta * seed[k]);
+                }
+                for (v, &i) in values.iter_mut().zip(&outputs) {
+                    *v = model.get_real(i);
+                }
+            };
+            evaluate(&mut self.model, if affine { 0.0 } else { -1.0 }, &mut low);
+            evaluate(&mut self.model, 1.0, &mut high);
+            for &k in &part {
+                self.model.set_real(inputs[k], held[k]);
+            }
+            let span = if affine { delta } else { 2.0 * delta };
+            for ((o, h), l) in out.iter_mut().zip(&high).zip(&low) {
+                *o += (h - l) / span;
+            }
+        }
+        if out.iter().any(|o| !o.is_finite()) {
+            return self.fail(F, "the derivative is not finite");
+        }
+        Fmi2Status::Ok
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
         for (vr, value) in vrs.iter().zip(values) {
             let i = match self.variable(*vr) {

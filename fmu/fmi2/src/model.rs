@@ -46,4 +46,18 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+
+    /// Whether the FMU answers fmi2GetDirectionalDerivative (providesDirectionalDerivative).
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+    /// The directional derivative (∂ outputs `unknowns` / ∂ inputs `knowns`) · `seed` in closed form,
+    /// where the model has one for these variables; None leaves it to the layer (see
+    /// [`Model::affine_in`]).
+    fn directional_derivative(&mut self, _unknowns: &[usize], _knowns: &[usize], _seed: &[f64], _out: &mut [f64]) -> Option<Result<(), String>> {
+        None
+    }
+    /// Whether every output is affine in input `vr` at a fixed state (then the layer's directional
+    /// derivative in it is exact: the difference of the outputs at u + seed and at u).
+    fn affine_in(&self, _vr: usize) -> bool {
+        false
+    }
 }

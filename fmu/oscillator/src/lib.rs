@@ -121,7 +121,7 @@ impl Model for Oscillator {
         let z = if role == Role::Mass { [p.x1, p.v1] } else { [p.x2, p.v2] };
         let mut inputs = [[0.0; 3]; 4];
         if role == Role::Coupled {
-            inputs[0][0] = p.x1;
+            (inputs[0][0], inputs[1][0]) = (p.x1, p.v1);
         }
         if role == Role::Spring {
             (inputs[0][0], inputs[1][0], inputs[2][0], inputs[3][0]) = (p.x1, p.v1, p.x2, p.v2);
@@ -138,7 +138,7 @@ impl Model for Oscillator {
             ],
             Role::Coupled => vec![
                 Variable::input("x1", self.p.x1, "m", "displacement of m1"),
-                Variable::input("v1", 0.0, "m/s", "velocity of m1"),
+                Variable::input("v1", self.p.v1, "m/s", "velocity of m1"),
                 Variable::output("F", "N", "coupling force on m1", vec![0, 1]),
                 Variable::output("x2", "m", "displacement of m2", vec![]),
             ],

@@ -283,6 +283,14 @@ impl Model for VehicleFmu {
         }
     }
 
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// The wheel loads and body motions are linear in the rail displacement, velocity and
+    /// acceleration (thesis App. C.3: linear suspensions, unsprung masses following the rail).
+    fn affine_in(&self, vr: usize) -> bool {
+        matches!(self.slots[vr], Slot::RailU(_) | Slot::RailV(_) | Slot::RailA(_))
+    }
+
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
         match self.slots[vr] {
             Slot::RailU(c) => self.rail_rates[c][order - 1] = value,
@@ -317,8 +325,10 @@ impl Model for VehicleFmu {
             if unit.built.dofs() == 0 {
                 continue;
             }
-            // Step sizes equal up to rounding (a master's t_{k+1} − t_k) reuse the exact step.
-            if unit.step.as_ref().is_none_or(|(step, _)| (step - h).abs() > 1e-12 * h.abs()) {
+            // Step sizes equal up to rounding (a master's t_{k+1} − t_k, whose rounding grows with t)
+            // reuse the exact step.
+            let rounding = 1e-12 * h.abs() + 8.0 * f64::EPSILON * (time.abs() + h.abs());
+            if unit.step.as_ref().is_none_or(|(step, _)| (step - h).abs() > rounding) {
                 let m: Matrices = unit.built.matrices();
                 unit.step = Some((h, UnitStep::new(&m, h)));
                 unit.inputs = vec![0.0; 6 * unit.spec.contacts.len()];

@@ -1,0 +1,52 @@
+//! The Bridge FMU's directional derivatives against the beam's closed form: a downward wheel load F_j
+//! at x_j changes the rail acceleration under contact i by −Σ_n sin(nπx_i/L) sin(nπx_j/L) / (m L / 2)
+//! per newton (modal superposition, thesis eq. D.11); the rail displacement and velocity not at all.
+//! And the interface Jacobian the master builds from both FMUs has the loop gain it should.
+
+use vbi::coupled::ScenarioFmus;
+use vbi_cosim::scheme::{GaussSeidel, InterfaceJacobian};
+use vbi_cosim::simulate;
+use vbi_scenario::Scenario;
+
+#[test]
+fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
+    let scenario = Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml"))).unwrap();
+    let fmus = ScenarioFmus::new(&scenario).unwrap();
+    let mut sim = fmus.system(false).unwrap();
+    // Run 1 s: the first coach is on the span.
+    let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
+    simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    let (length, mass) = (scenario.bridge.length.unwrap(), scenario.bridge.mass_per_length.unwrap());
+    let modes = scenario.bridge.modes;
+    let bridge = sim.index_of("bridge").unwrap();
+    let description = fmus.bridge.description.clone();
+    let vr = |name: &str| description.variable(name).unwrap().value_reference;
+    let mut x = vec![0.0; fmus.contacts];
+    for (i, xi) in x.iter_mut().enumerate() {
+        let mut v = [0.0];
+        sim.simulator_mut(bridge).get_real(&[vr(&format!("contact[{}].x", i + 1))], &mut v).unwrap();
+        *xi = v[0];
+    }
+    let on_span: Vec<usize> = (0..x.len()).filter(|&i| (0.0..=length).contains(&x[i])).collect();
+    assert!(on_span.len() >= 2, "positions {x:?}");
+    let shape = |n: usize, x: f64| (n as f64 * std::f64::consts::PI * x / length).sin();
+    for &j in &on_span {
+        let unknowns: Vec<u32> = on_span
+            .iter()
+            .flat_map(|&i| [vr(&format!("contact[{}].a", i + 1)), vr(&format!("contact[{}].u", i + 1))])
+            .collect();
+        let mut out = vec![0.0; unknowns.len()];
+        let known = vr(&format!("contact[{}].force", j + 1));
+        sim.simulator_mut(bridge).directional_derivative(&unknowns, &[known], &[1.0], &mut out).unwrap();
+        for (k, &i) in on_span.iter().enumerate() {
+            let exact: f64 = -(1..=modes).map(|n| shape(n, x[i]) * shape(n, x[j])).sum::<f64>() / (mass * length / 2.0);
+            assert!((out[2 * k] - exact).abs() <= 1e-12 * exact.abs().max(1e-9), "∂a{i}/∂F{j}: {} vs {exact}", out[2 * k]);
+            assert_eq!(out[2 * k + 1], 0.0, "∂u{i}/∂F{j}");
+        }
+    }
+    // The loop the master finds: each contact's wheel load and rail acceleration, 2 per contact.
+    let lp = sim.find_loop();
+    assert_eq!(lp.connections.len(), 2 * fmus.contacts);
+    let gain = sim.loop_gain(&lp).unwrap();
+    assert!(gain > 0.5, "the VIRM's unsprung masses make a strong loop: gain {gain}");
+}
