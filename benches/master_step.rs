@@ -26,7 +26,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// Panics unless every connected output of the system is finite now.
 fn assert_finite(sim: &mut System) {
     for c in 0..sim.connections().len() {
-        assert!(sim.latest(c).is_finite(), "{} is {} at the end of the run", sim.connections()[c].from.name, sim.latest(c));
+        assert!(
+            sim.latest(c).is_finite(),
+            "{} is {} at the end of the run",
+            sim.connections()[c].from.name,
+            sim.latest(c)
+        );
     }
 }
 
@@ -171,7 +176,8 @@ fn main() {
         let out = Command::new(&python).arg(script).args([ssp.to_str().unwrap(), &end.to_string(), "0.001"]).output();
         match out {
             Ok(o) if o.status.success() => {
-                theirs = theirs.min(String::from_utf8_lossy(&o.stdout).split_whitespace().next().unwrap().parse().unwrap())
+                theirs =
+                    theirs.min(String::from_utf8_lossy(&o.stdout).split_whitespace().next().unwrap().parse().unwrap())
             }
             _ => break,
         }

@@ -59,7 +59,12 @@ enum Record {
 }
 
 /// Seconds of one in-process run, recording as asked (to `csv`); and the recorder's peaks.
-fn in_process(fmus: &ScenarioFmus, scenario: &Scenario, record: Record, csv: &Path) -> (f64, usize, Vec<(String, f64)>) {
+fn in_process(
+    fmus: &ScenarioFmus,
+    scenario: &Scenario,
+    record: Record,
+    csv: &Path,
+) -> (f64, usize, Vec<(String, f64)>) {
     let mut sim = fmus.system(false).unwrap();
     let mut scheme = scheme_of(&scenario.run, sim.names()).unwrap();
     let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
@@ -111,11 +116,22 @@ fn main() {
     let fmus_virm = ScenarioFmus::new(&virm).unwrap();
     let (_, _, peaks) = in_process(&fmus_virm, &virm, Record::Nothing, &out);
     for (name, value) in &peaks {
-        let bound = if name.ends_with(".a") { 5.0 } else if name.ends_with(".u") { 0.05 } else { 1e7 };
+        let bound = if name.ends_with(".a") {
+            5.0
+        } else if name.ends_with(".u") {
+            0.05
+        } else {
+            1e7
+        };
         assert!(value.is_finite() && *value < bound, "VIRM-6: peak |{name}| = {value}");
     }
-    println!("checked: 25 m peak midspan {ours:.6e} m vs reference {reference:.6e} m; VIRM-6 outputs finite and bounded");
-    println!("preparing both FMUs of a new configuration (describe, package, unpack into the cache): {:.0} ms", first_prepare * 1e3);
+    println!(
+        "checked: 25 m peak midspan {ours:.6e} m vs reference {reference:.6e} m; VIRM-6 outputs finite and bounded"
+    );
+    println!(
+        "preparing both FMUs of a new configuration (describe, package, unpack into the cache): {:.0} ms",
+        first_prepare * 1e3
+    );
 
     for (name, scenario) in cases {
         let fmus = if std::ptr::eq(scenario, &e1) { &fmus_e1 } else { &fmus_virm };
@@ -126,7 +142,8 @@ fn main() {
         if !std::ptr::eq(scenario, &e1) {
             common.extend(["--coupling", "gauss-seidel", "--extrapolation", "0"]);
         }
-        let with_end = |e: &str| [common.clone(), vec!["--end", e]].concat().into_iter().map(String::from).collect::<Vec<_>>();
+        let with_end =
+            |e: &str| [common.clone(), vec!["--end", e]].concat().into_iter().map(String::from).collect::<Vec<_>>();
         let (startup_min, startup_med) = process(&with_end("0.001").iter().map(String::as_str).collect::<Vec<_>>(), 15);
         let (run_min, run_med) = process(&with_end(&end).iter().map(String::as_str).collect::<Vec<_>>(), 15);
         let t = Instant::now();
@@ -145,13 +162,18 @@ fn main() {
         }
         let (plain, consistent, recorded) = (median(plain), median(consistent), median(recorded));
         let rows = (steps + 1) as f64;
-        let (row, sweeps, own) = ((recorded - plain) / rows, (consistent - plain) / rows, (recorded - consistent) / rows);
+        let (row, sweeps, own) =
+            ((recorded - plain) / rows, (consistent - plain) / rows, (recorded - consistent) / rows);
         println!("{name}:");
         println!(
             "  vbi run, process start to exit: {:.1} ms fastest, {:.1} ms median{}",
             run_min * 1e3,
             run_med * 1e3,
-            if std::ptr::eq(scenario, &e1) { format!(" (target < 50 ms: {})", if run_med < 0.05 { "met" } else { "NOT met" }) } else { String::new() }
+            if std::ptr::eq(scenario, &e1) {
+                format!(" (target < 50 ms: {})", if run_med < 0.05 { "met" } else { "NOT met" })
+            } else {
+                String::new()
+            }
         );
         println!(
             "  start-up (a run of one step): {:.1} ms fastest, {:.1} ms median (target < 20 ms: {}); opening the cached FMUs in process {:.2} ms",

@@ -29,7 +29,8 @@ fn ours(fmus: &ScenarioFmus, scenario: &Scenario, h: f64, runs: usize) -> (f64, 
         let every = ((0.008 / h).round() as usize).max(1);
         let mut recorder = Recorder::in_memory(vec![Column::of(&sim, "bridge.midspan.u").unwrap()], every);
         let start = Instant::now();
-        let report = simulate(&mut sim, scheme.as_mut(), h, scenario.end_time(), &mut [&mut recorder], |_, _| {}).unwrap();
+        let report =
+            simulate(&mut sim, scheme.as_mut(), h, scenario.end_time(), &mut [&mut recorder], |_, _| {}).unwrap();
         best = best.min(start.elapsed().as_secs_f64() / report.steps as f64);
         steps = report.steps;
         top = recorder.rows().map(|r| r[1].abs()).fold(0.0, f64::max);
@@ -78,7 +79,11 @@ fn main() {
     let finest = rows.last().unwrap().1.2;
     for (h, (cost, steps, top)) in &rows {
         assert!((top / finest - 1.0).abs() < 2e-3, "H = {h}: peak {top} vs {finest}");
-        println!("  H = {:>5.2} ms: {steps:>6} steps, {:.2} µs per step; peak midspan {top:.6e} m", h * 1e3, cost * 1e6);
+        println!(
+            "  H = {:>5.2} ms: {steps:>6} steps, {:.2} µs per step; peak midspan {top:.6e} m",
+            h * 1e3,
+            cost * 1e6
+        );
     }
     let costs: Vec<f64> = rows.iter().map(|r| r.1.0).collect();
     let spread = costs.iter().copied().fold(0.0, f64::max) / costs.iter().copied().fold(f64::INFINITY, f64::min);
@@ -89,7 +94,9 @@ fn main() {
     let (crossing, mut options) = reference_problem(&e1).unwrap();
     options.step = 0.008;
     let reference = peak(&solve(&crossing, &options).unwrap().midspan_u);
-    for (name, scenario, check) in [("25 m case (App. E.1.3)", &e1, Some(reference)), ("VIRM-6 coach model", &virm, None)] {
+    for (name, scenario, check) in
+        [("25 m case (App. E.1.3)", &e1, Some(reference)), ("VIRM-6 coach model", &virm, None)]
+    {
         let fmus = ScenarioFmus::new(scenario).unwrap();
         let h = scenario.run.step;
         let (cost, _, top) = ours(&fmus, scenario, h, 5);
@@ -100,14 +107,17 @@ fn main() {
         let ssp = dir.path().join("system.ssp");
         fmus.write_ssp(&ssp, scenario.end_time()).unwrap();
         println!("{name}, H = {} ms: vbi {:.2} µs per step (peak midspan {top:.6e} m)", h * 1e3, cost * 1e6);
-        for (peer_name, script) in [("ecos", "benches/ecos_peer.py"), ("fmpy simulate_ssp", "benches/fmpy_ssp_peer.py")] {
+        for (peer_name, script) in [("ecos", "benches/ecos_peer.py"), ("fmpy simulate_ssp", "benches/fmpy_ssp_peer.py")]
+        {
             match peer(&python, &root.join(script), &ssp, scenario.end_time(), h) {
-                Ok((theirs, their_peak)) if their_peak.is_nan() || (their_peak / yardstick - 1.0).abs() < 1e-2 => println!(
-                    "  {peer_name}: {:.2} µs per step{}: vbi is {:.1}× faster",
-                    theirs * 1e6,
-                    if their_peak.is_nan() { String::new() } else { format!(" (peak midspan {their_peak:.6e} m)") },
-                    theirs / cost
-                ),
+                Ok((theirs, their_peak)) if their_peak.is_nan() || (their_peak / yardstick - 1.0).abs() < 1e-2 => {
+                    println!(
+                        "  {peer_name}: {:.2} µs per step{}: vbi is {:.1}× faster",
+                        theirs * 1e6,
+                        if their_peak.is_nan() { String::new() } else { format!(" (peak midspan {their_peak:.6e} m)") },
+                        theirs / cost
+                    )
+                }
                 Ok((theirs, their_peak)) => println!(
                     "  {peer_name}: {:.2} µs per step, but its peak midspan {their_peak:.3e} m is not the physics (vbi {yardstick:.6e} m): not compared",
                     theirs * 1e6

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
-use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond};
+use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, RangeGuard};
 use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, InterfaceJacobian, Jacobi};
 use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
 use vbi_cosim::{Fmu, Instance, System};
@@ -17,6 +17,9 @@ use crate::package::{fmu_libraries, prepared};
 /// The interface energy residual, relative to the largest work exchanged, past which a run is taken
 /// to diverge: stable runs of the shipped scenarios stay below 1e-3 (the 25 m case: 2e-4).
 pub const ENERGY_LIMIT: f64 = 0.5;
+
+/// The largest rail acceleration under a wheel that a run accepts, m/s² (10 g).
+pub const RAIL_ACCELERATION_LIMIT: f64 = 98.1;
 
 /// The simulators' names, in the order of the system: the vehicle is 0, the bridge 1.
 pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
@@ -70,7 +73,10 @@ impl ScenarioFmus {
         let mut names = Vec::new();
         for i in 1..=self.contacts {
             for (from, to, variable) in [(0, 1, "x"), (0, 1, "force"), (1, 0, "u"), (1, 0, "v"), (1, 0, "a")] {
-                names.push((format!("{}.contact[{i}].{variable}", NAMES[from]), format!("{}.contact[{i}].{variable}", NAMES[to])));
+                names.push((
+                    format!("{}.contact[{i}].{variable}", NAMES[from]),
+                    format!("{}.contact[{i}].{variable}", NAMES[to]),
+                ));
             }
         }
         names
@@ -102,6 +108,18 @@ impl ScenarioFmus {
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(EnergyMonitor::new(sim, bonds)?.with_limit(ENERGY_LIMIT))
+    }
+
+    /// The plausibility guard of the wheel–rail contacts: the rail under a wheel accelerating faster
+    /// than [`RAIL_ACCELERATION_LIMIT`] means the coupling became unstable (a real deck stays far
+    /// below: EN 1990 A2.4.4.2.1 limits it to 3.5 m/s² on ballasted track).
+    pub fn range_guard(&self, sim: &System) -> Result<RangeGuard> {
+        let bounds = (1..=self.contacts)
+            .filter_map(|i| {
+                sim.connection_into(&format!("vehicle.contact[{i}].a")).map(|c| (c, RAIL_ACCELERATION_LIMIT))
+            })
+            .collect();
+        Ok(RangeGuard::new(sim, bounds)?)
     }
 
     /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
@@ -181,7 +199,11 @@ pub fn scheme_of(run: &Run, names: &[String]) -> Result<Box<dyn CouplingScheme>>
                     })
                     .collect::<Result<Vec<_>>>()?,
                 None if names == NAMES => {
-                    if run.first == FirstFmu::Vehicle { vec![0, 1] } else { vec![1, 0] }
+                    if run.first == FirstFmu::Vehicle {
+                        vec![0, 1]
+                    } else {
+                        vec![1, 0]
+                    }
                 }
                 None => (0..names.len()).collect(),
             };

@@ -116,16 +116,18 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
         Command::Run { scenario, out, every, variables, quiet, log, ssp, options, settings } => {
-            commands::run::run(commands::run::RunArgs {
-                scenario: &scenario,
-                out: out.as_deref(),
-                every,
-                variables,
-                quiet,
-                log,
-                ssp: ssp.as_deref(),
-                settings: settings.as_deref(),
-                overrides: options.overrides(),
+            options.overrides().and_then(|overrides| {
+                commands::run::run(commands::run::RunArgs {
+                    scenario: &scenario,
+                    out: out.as_deref(),
+                    every,
+                    variables,
+                    quiet,
+                    log,
+                    ssp: ssp.as_deref(),
+                    settings: settings.as_deref(),
+                    overrides,
+                })
             })
         }
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),

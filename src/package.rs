@@ -212,11 +212,8 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
     let name = format!("{identifier}-{}", cache_key(identifier, library, config)?);
     let entry = root.join(&name);
     let ready = Prepared { dir: entry.join("unpacked"), archive: entry.join(format!("{identifier}.fmu")) };
-    let binary = ready
-        .dir
-        .join("binaries")
-        .join(platform())
-        .join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
+    let binary =
+        ready.dir.join("binaries").join(platform()).join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
     if ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() && binary.is_file() {
         return Ok(ready);
     }

@@ -131,11 +131,8 @@ impl Observer for CouplingConditions {
 #[test]
 fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
     let fmus = ScenarioFmus::new(&scenario()).unwrap();
-    let schemes: [Box<dyn CouplingScheme>; 3] = [
-        Box::new(Jacobi { degree: 2 }),
-        Box::new(GaussSeidel::two(2, 0)),
-        Box::new(GaussSeidel::two(1, 1)),
-    ];
+    let schemes: [Box<dyn CouplingScheme>; 3] =
+        [Box::new(Jacobi { degree: 2 }), Box::new(GaussSeidel::two(2, 0)), Box::new(GaussSeidel::two(1, 1))];
     for mut scheme in schemes {
         let mut sim = fmus.system(false).unwrap();
         let mut check = CouplingConditions { worst: 0.0 };

@@ -10,7 +10,9 @@ use vbi_scenario::Scenario;
 
 #[test]
 fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
-    let scenario = Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml"))).unwrap();
+    let scenario =
+        Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
+            .unwrap();
     let fmus = ScenarioFmus::new(&scenario).unwrap();
     let mut sim = fmus.system(false).unwrap();
     // Run 1 s: the first coach is on the span.
@@ -40,7 +42,11 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
         sim.simulator_mut(bridge).directional_derivative(&unknowns, &[known], &[1.0], &mut out).unwrap();
         for (k, &i) in on_span.iter().enumerate() {
             let exact: f64 = -(1..=modes).map(|n| shape(n, x[i]) * shape(n, x[j])).sum::<f64>() / (mass * length / 2.0);
-            assert!((out[2 * k] - exact).abs() <= 1e-12 * exact.abs().max(1e-9), "∂a{i}/∂F{j}: {} vs {exact}", out[2 * k]);
+            assert!(
+                (out[2 * k] - exact).abs() <= 1e-12 * exact.abs().max(1e-9),
+                "∂a{i}/∂F{j}: {} vs {exact}",
+                out[2 * k]
+            );
             assert_eq!(out[2 * k + 1], 0.0, "∂u{i}/∂F{j}");
         }
     }

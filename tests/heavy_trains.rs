@@ -1,7 +1,7 @@
 //! The thesis's own train, the VIRM-6, over the 25 m beam at 125 km/h with 10 modes: the default
 //! coupling (Gauss–Seidel, vehicle first, degree 1, the interface closed at every communication
 //! point with the interface Jacobian) is stable for every train model at H = 1 ms and agrees with the
-//! same scheme converged in H (degree 2 at 0.125 ms); with the interface left open, the guard refuses
+//! same scheme converged in H (at 0.125 ms); with the interface left open, the guard refuses
 //! the run, naming how fast the loop's error would grow, and the CSV written so far is kept.
 //!
 //! The yardstick is the co-simulation's own limit, not an independent solution: the reference does
@@ -38,9 +38,10 @@ fn peaks(csv: &Path) -> Vec<(String, f64)> {
 #[test]
 fn the_default_coupling_is_stable_and_converged_for_every_virm_model() {
     let dir = tempfile::tempdir().unwrap();
-    for (model, midspan, body) in [("coach", 1e-3, 1e-2), ("2dof", 1e-3, 1e-2), ("1dof", 2e-3, 6e-2)] {
+    for (model, midspan, body) in [("coach", 1e-3, 1e-2), ("2dof", 1e-3, 1e-2), ("1dof", 1e-3, 1e-2)] {
         let path = scenario(dir.path(), model);
-        let (coarse, fine) = (dir.path().join(format!("{model}-1ms.csv")), dir.path().join(format!("{model}-fine.csv")));
+        let (coarse, fine) =
+            (dir.path().join(format!("{model}-1ms.csv")), dir.path().join(format!("{model}-fine.csv")));
         let out = vbi(&["run", path.to_str().unwrap(), "--quiet", "--out", coarse.to_str().unwrap()]);
         assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
         let out = vbi(&[
@@ -53,13 +54,14 @@ fn the_default_coupling_is_stable_and_converged_for_every_virm_model() {
             "0.000125",
             "--every",
             "8",
-            "--extrapolation",
-            "2",
         ]);
         assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
         for ((name, a), (_, b)) in peaks(&coarse).into_iter().zip(peaks(&fine)) {
             let tolerance = if name == "bridge.midspan.u" { midspan } else { body };
-            assert!(a.is_finite() && b > 0.0 && (a / b - 1.0).abs() <= tolerance, "{model} {name}: {a} at 1 ms, {b} converged");
+            assert!(
+                a.is_finite() && b > 0.0 && (a / b - 1.0).abs() <= tolerance,
+                "{model} {name}: {a} at 1 ms, {b} converged"
+            );
         }
     }
 }
@@ -69,7 +71,15 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
     let dir = tempfile::tempdir().unwrap();
     let path = scenario(dir.path(), "coach");
     let csv = dir.path().join("open.csv");
-    let out = vbi(&["run", path.to_str().unwrap(), "--quiet", "--out", csv.to_str().unwrap(), "--interface-jacobian", "false"]);
+    let out = vbi(&[
+        "run",
+        path.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        csv.to_str().unwrap(),
+        "--interface-jacobian",
+        "false",
+    ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "an unstable run must not exit 0");
     assert!(stderr.contains("would grow by") && stderr.contains("interface_jacobian = true"), "{stderr}");

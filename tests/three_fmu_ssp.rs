@@ -22,7 +22,17 @@ fn write_ssp(dir: &Path) -> PathBuf {
     let lib = common::library("oscillator");
     let roles = [
         ("mass", vec![("F", "input"), ("x1", "output"), ("v1", "output")]),
-        ("spring", vec![("x1", "input"), ("v1", "input"), ("x2", "input"), ("v2", "input"), ("F1", "output"), ("F2", "output")]),
+        (
+            "spring",
+            vec![
+                ("x1", "input"),
+                ("v1", "input"),
+                ("x2", "input"),
+                ("v2", "input"),
+                ("F1", "output"),
+                ("F2", "output"),
+            ],
+        ),
         ("mass2", vec![("F", "input"), ("x2", "output"), ("v2", "output")]),
     ];
     let mut fmus = Vec::new();
@@ -37,7 +47,8 @@ fn write_ssp(dir: &Path) -> PathBuf {
             parameters: vec![],
         });
     }
-    let link = |a: &str, b: &str, c: &str, d: &str| SspConnection { from: (a.into(), b.into()), to: (c.into(), d.into()) };
+    let link =
+        |a: &str, b: &str, c: &str, d: &str| SspConnection { from: (a.into(), b.into()), to: (c.into(), d.into()) };
     let connections = vec![
         link("mass", "x1", "spring", "x1"),
         link("mass", "v1", "spring", "v1"),
@@ -57,7 +68,15 @@ fn write_ssp(dir: &Path) -> PathBuf {
 fn vbi_run(ssp: &Path, h: f64, args: &[&str]) -> Result<Vec<[f64; 3]>, String> {
     let csv = ssp.with_extension(format!("{h}{}.csv", args.join("_").replace([',', '-'], "")));
     let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(["run", ssp.to_str().unwrap(), "--quiet", "--variables", "mass.x1,mass2.x2", "--out", csv.to_str().unwrap()])
+        .args([
+            "run",
+            ssp.to_str().unwrap(),
+            "--quiet",
+            "--variables",
+            "mass.x1,mass2.x2",
+            "--out",
+            csv.to_str().unwrap(),
+        ])
         .args(["--step", &h.to_string()])
         .args(args)
         .output()
@@ -96,7 +115,8 @@ fn worst_error(rows: &[[f64; 3]]) -> f64 {
 fn a_three_fmu_ssp_runs_in_vbi_and_in_fmpy_with_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
     let ssp = write_ssp(dir.path());
-    let ours = vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap();
+    let ours =
+        vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap();
     assert_eq!(ours.len(), 2001);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let python = std::env::var("VBI_PYTHON").unwrap_or_else(|_| root.join(".venv/bin/python").display().to_string());
@@ -104,7 +124,8 @@ fn a_three_fmu_ssp_runs_in_vbi_and_in_fmpy_with_the_same_results() {
         "from fmpy.ssp.simulation import simulate_ssp\nr = simulate_ssp(r'{}', stop_time={END}, step_size={H})\nfor row in r: print(repr(float(row['time'])), repr(float(row['mass.x1'])), repr(float(row['mass2.x2'])))",
         ssp.display()
     );
-    let out = Command::new(&python).args(["-c", &script]).output().expect("python with fmpy (scripts/test makes .venv)");
+    let out =
+        Command::new(&python).args(["-c", &script]).output().expect("python with fmpy (scripts/test makes .venv)");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&out.stdout)
         .lines()
@@ -126,13 +147,28 @@ fn a_three_fmu_ssp_runs_in_vbi_and_in_fmpy_with_the_same_results() {
 fn any_scheme_runs_a_three_fmu_ssp_and_a_bad_order_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let ssp = write_ssp(dir.path());
-    let jacobi = worst_error(&vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap());
-    let gs = worst_error(&vbi_run(&ssp, H, &["--coupling", "gauss-seidel", "--extrapolation", "1", "--order", "mass,spring,mass2"]).unwrap());
-    let implicit = worst_error(&vbi_run(&ssp, H, &["--coupling", "implicit", "--extrapolation", "2", "--tolerance", "1e-12"]).unwrap());
-    let half = worst_error(&vbi_run(&ssp, H / 2.0, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap());
-    println!("worst |x − exact|: jacobi 0 {jacobi:.3e} (half the step {half:.3e}), gauss-seidel 1 {gs:.3e}, implicit 2 {implicit:.3e}");
+    let jacobi = worst_error(
+        &vbi_run(&ssp, H, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"]).unwrap(),
+    );
+    let gs = worst_error(
+        &vbi_run(&ssp, H, &["--coupling", "gauss-seidel", "--extrapolation", "1", "--order", "mass,spring,mass2"])
+            .unwrap(),
+    );
+    let implicit = worst_error(
+        &vbi_run(&ssp, H, &["--coupling", "implicit", "--extrapolation", "2", "--tolerance", "1e-12"]).unwrap(),
+    );
+    let half = worst_error(
+        &vbi_run(&ssp, H / 2.0, &["--coupling", "jacobi", "--extrapolation", "0", "--interface-jacobian", "false"])
+            .unwrap(),
+    );
+    println!(
+        "worst |x − exact|: jacobi 0 {jacobi:.3e} (half the step {half:.3e}), gauss-seidel 1 {gs:.3e}, implicit 2 {implicit:.3e}"
+    );
     assert!((1.8..2.2).contains(&(jacobi / half)), "jacobi of degree 0 is first order: {jacobi:e} → {half:e}");
-    assert!(gs < jacobi / 50.0 && implicit < gs / 50.0, "jacobi {jacobi:e}, gauss-seidel {gs:e}, implicit {implicit:e}");
+    assert!(
+        gs < jacobi / 50.0 && implicit < gs / 50.0,
+        "jacobi {jacobi:e}, gauss-seidel {gs:e}, implicit {implicit:e}"
+    );
     let e = vbi_run(&ssp, H, &["--order", "mass,damper,mass2"]).unwrap_err();
     assert!(e.contains("run.order: no component `damper`"), "{e}");
     let e = vbi_run(&ssp, H, &["--order", "mass,spring"]).unwrap_err();

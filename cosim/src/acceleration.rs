@@ -4,7 +4,6 @@
 
 use nalgebra::{DMatrix, DVector};
 
-
 /// Updates the guess from the fixed-point map's output.
 pub trait Accelerator {
     /// A name for reports.

@@ -40,13 +40,7 @@ pub struct LinearSimulator {
 impl LinearSimulator {
     /// A simulator called `name` with state x(0) = `x0`; `inputs` and `outputs` name the columns of B
     /// and the rows of C (value references: inputs 0…m−1, outputs m…m+p−1).
-    pub fn new(
-        name: &str,
-        matrices: [DMatrix<f64>; 4],
-        x0: &[f64],
-        inputs: &[&str],
-        outputs: &[&str],
-    ) -> Result<Self> {
+    pub fn new(name: &str, matrices: [DMatrix<f64>; 4], x0: &[f64], inputs: &[&str], outputs: &[&str]) -> Result<Self> {
         let [a, b, c, d] = matrices;
         let (n, m, p) = (a.nrows(), inputs.len(), outputs.len());
         let shapes = [(a.shape(), (n, n)), (b.shape(), (n, m)), (c.shape(), (p, n)), (d.shape(), (p, m))];
@@ -69,10 +63,13 @@ impl LinearSimulator {
             start: Some(0.0),
             nominal: None,
         };
-        let mut variables: Vec<ScalarVariable> = inputs.iter().enumerate().map(|(k, v)| variable(k, v, "input")).collect();
+        let mut variables: Vec<ScalarVariable> =
+            inputs.iter().enumerate().map(|(k, v)| variable(k, v, "input")).collect();
         variables.extend(outputs.iter().enumerate().map(|(k, v)| variable(m + k, v, "output")));
         let output_dependencies = (0..p)
-            .map(|i| ((m + i) as u32, Dependencies::Only((0..m).filter(|&j| d[(i, j)] != 0.0).map(|j| j as u32).collect())))
+            .map(|i| {
+                ((m + i) as u32, Dependencies::Only((0..m).filter(|&j| d[(i, j)] != 0.0).map(|j| j as u32).collect()))
+            })
             .collect();
         let description = ModelDescription {
             model_name: name.to_string(),
@@ -157,7 +154,15 @@ impl LinearSimulator {
         let m = self.inputs();
         let k = vr as usize;
         let ok = if inputs { k < m } else { k < m + self.c.nrows() };
-        if ok { Ok(k) } else { Err(Error::Invalid(format!("{}: no {} with value reference {vr}", self.name, if inputs { "input" } else { "variable" }))) }
+        if ok {
+            Ok(k)
+        } else {
+            Err(Error::Invalid(format!(
+                "{}: no {} with value reference {vr}",
+                self.name,
+                if inputs { "input" } else { "variable" }
+            )))
+        }
     }
 }
 
@@ -276,11 +281,20 @@ impl Simulator for LinearSimulator {
     }
 
     /// D · seed: the outputs are C x + D u.
-    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         self.call(Call::GetDirectionalDerivative, |s| {
             let m = s.inputs();
             for (o, &y) in out.iter_mut().zip(unknowns) {
-                let i = s.slot(y, false)?.checked_sub(m).ok_or_else(|| Error::Invalid(format!("{}: {y} is not an output", s.name)))?;
+                let i = s
+                    .slot(y, false)?
+                    .checked_sub(m)
+                    .ok_or_else(|| Error::Invalid(format!("{}: {y} is not an output", s.name)))?;
                 *o = 0.0;
                 for (&u, &v) in knowns.iter().zip(seed) {
                     *o += s.d[(i, s.slot(u, true)?)] * v;

@@ -125,12 +125,26 @@ pub enum Error {
         iteration: usize,
     },
     /// An output the coupling carries is no longer a finite number: the coupled system diverged.
-    #[error("{output} is {value}: the coupled system diverged (try a smaller step, another scheme, or implicit coupling)")]
+    #[error(
+        "{output} is {value}: the coupled system diverged (try a smaller step, another scheme, or implicit coupling)"
+    )]
     NonFinite {
         /// `<instance>.<variable>` of the output.
         output: String,
         /// Its value.
         value: f64,
+    },
+    /// A connected output beyond the range its system declares possible.
+    #[error(
+        "{output} is {value:.4e}, beyond ±{bound:.4e}, the most this system can physically reach: the coupling became unstable (try a smaller step or another scheme)"
+    )]
+    OutOfRange {
+        /// `<instance>.<variable>` of the output.
+        output: String,
+        /// Its value.
+        value: f64,
+        /// The bound.
+        bound: f64,
     },
     /// The interface created or destroyed more energy than the limit allows, relative to the work
     /// exchanged: the coupling is unstable or far from converged.

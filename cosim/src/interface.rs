@@ -16,9 +16,9 @@ use crate::{Error, Result};
 pub struct AlgebraicLoop {
     /// Connections whose source output depends directly on a connected input of its simulator.
     pub connections: Vec<usize>,
-    /// Per simulator: its outputs in the loop (position in `connections`, value reference) and its
-    /// inputs in the loop (the same).
+    /// Per simulator: its outputs in the loop (position in `connections`, value reference).
     pub(crate) unknowns: Vec<Vec<(usize, u32)>>,
+    /// Per simulator: its inputs in the loop (the same).
     pub(crate) knowns: Vec<Vec<(usize, u32)>>,
     /// Per simulator: its loop inputs in groups that no loop output depends on two of (so that one
     /// directional derivative with a seed of ones over a group gives all their columns: Curtis,
@@ -53,7 +53,11 @@ impl System {
         // input reaches a member's output; prune until nothing changes.
         let reaches = |out: usize, into: usize| {
             conns[out].from.instance == conns[into].to.instance
-                && self.simulator(conns[out].from.instance).description().dependencies(conns[out].from.vr).contains(conns[into].to.vr)
+                && self
+                    .simulator(conns[out].from.instance)
+                    .description()
+                    .dependencies(conns[out].from.vr)
+                    .contains(conns[into].to.vr)
         };
         loop {
             let kept: Vec<usize> = members
@@ -79,7 +83,8 @@ impl System {
                 let mut groups: Vec<SeedGroup> = Vec::new();
                 for (j, &(_, kv)) in knowns[k].iter().enumerate() {
                     let rows: Vec<bool> = unknowns[k].iter().map(|&(_, uv)| depends(uv, kv)).collect();
-                    let fits = groups.iter().position(|(_, owner)| owner.iter().zip(&rows).all(|(o, r)| o.is_none() || !r));
+                    let fits =
+                        groups.iter().position(|(_, owner)| owner.iter().zip(&rows).all(|(o, r)| o.is_none() || !r));
                     let g = fits.unwrap_or_else(|| {
                         groups.push((vec![], vec![None; unknowns[k].len()]));
                         groups.len() - 1
@@ -130,14 +135,17 @@ impl System {
             return Ok(0.0);
         }
         let j = self.loop_jacobian(lp)?;
-        Ok(j.complex_eigenvalues().iter().map(|e| e.norm()).fold(0.0, f64::max))
+        Ok(j.complex_eigenvalues().iter().map(|e| e.norm()).fold(0.0, nan_max))
     }
 
     /// Closes the interface at communication point t (the newest samples are at t): every input is
     /// set to its source's output there, and the algebraic loop is solved by Newton's method with the
     /// interface Jacobian until the loop's inputs hold their sources' outputs to `tolerance` (relative
-    /// to each value's size, at least 1). The outputs read at the end replace the samples at t.
-    /// Returns the Newton steps taken.
+    /// to each value's size, at least 1, in the units of the variables). The Jacobian is formed once
+    /// per point (a chord method: exact in one step for outputs affine in the loop's inputs). The
+    /// outputs read at the end replace the samples at t. An input outside the loop is set once, before
+    /// the loop is solved: it must not be fed by an output that the loop's values move. Returns the
+    /// Newton steps taken.
     pub fn close_interface(&mut self, lp: &AlgebraicLoop, t: f64, tolerance: f64, max_steps: usize) -> Result<usize> {
         for c in 0..self.connections().len() {
             self.point[c] = self.latest(c);
@@ -152,9 +160,15 @@ impl System {
         let m = lp.connections.len();
         let mut factors: Option<Lu> = None;
         for step in 1..=max_steps {
-            let mut residual: Vec<f64> =
-                lp.connections.iter().map(|&c| self.latest(c) - self.point[c]).collect();
+            let mut residual: Vec<f64> = lp.connections.iter().map(|&c| self.latest(c) - self.point[c]).collect();
             let size = |i: usize| self.point[lp.connections[i]].abs().max(1.0);
+            if let Some(i) = (0..m).find(|&i| !residual[i].is_finite()) {
+                let c = lp.connections[i];
+                return Err(Error::NonFinite {
+                    output: self.connections()[c].from.name.clone(),
+                    value: self.latest(c),
+                });
+            }
             if (0..m).all(|i| residual[i].abs() <= tolerance * size(i)) {
                 return Ok(step - 1);
             }
@@ -187,7 +201,7 @@ impl System {
             .connections
             .iter()
             .map(|&c| (self.latest(c) - self.point[c]).abs() / self.point[c].abs().max(1.0))
-            .fold(0.0, f64::max);
+            .fold(0.0, nan_max);
         if worst <= tolerance {
             Ok(max_steps)
         } else {
@@ -196,6 +210,11 @@ impl System {
             )))
         }
     }
+}
+
+/// The larger of two numbers, NaN if either is (so that a NaN is never passed over).
+pub(crate) fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) }
 }
 
 /// LU factors with partial pivoting of a small dense matrix (the loop is a few dozen connections;

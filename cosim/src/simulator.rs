@@ -46,7 +46,13 @@ pub trait Simulator: Send {
     /// (providesDirectionalDerivative = false) the master probes: it moves the inputs by a small
     /// multiple of the seed, reads the outputs again and puts the inputs back (exact for outputs affine
     /// in those inputs, up to rounding).
-    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         probe_derivative(self, unknowns, knowns, seed, out)
     }
 

@@ -152,9 +152,10 @@ impl SystemStructure {
             let from = (required(c.start_element, "@startElement")?, required(c.start_connector, "@startConnector")?);
             let to = (required(c.end_element, "@endElement")?, required(c.end_connector, "@endConnector")?);
             for (element, connector) in [&from, &to] {
-                let known = components.iter().find(|k| &k.name == element).ok_or_else(|| {
-                    bad(origin, format!("a connection names the unknown element `{element}`"))
-                })?;
+                let known = components
+                    .iter()
+                    .find(|k| &k.name == element)
+                    .ok_or_else(|| bad(origin, format!("a connection names the unknown element `{element}`")))?;
                 if !known.connectors.iter().any(|(n, _)| n == connector) {
                     return Err(bad(origin, format!("element `{element}` has no connector `{connector}`")));
                 }
@@ -225,7 +226,10 @@ impl SspSystem {
         if structure.components.is_empty() {
             return Err(bad(&at, "the system has no components"));
         }
-        let folder = tempfile::Builder::new().prefix("vbi-ssp-").tempdir().map_err(Error::io("cannot make a temporary folder"))?;
+        let folder = tempfile::Builder::new()
+            .prefix("vbi-ssp-")
+            .tempdir()
+            .map_err(Error::io("cannot make a temporary folder"))?;
         let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {at}")))?;
         let mut archive = zip::ZipArchive::new(file).map_err(Error::archive(format!("{at} is not a zip archive")))?;
         archive.extract(folder.path()).map_err(Error::archive(format!("cannot unpack {at}")))?;
@@ -423,6 +427,8 @@ mod tests {
     #[test]
     fn a_connection_to_an_unknown_connector_is_refused() {
         let bad = system().to_ssd().replace("endConnector=\"contact[1].x\"", "endConnector=\"contact[9].x\"");
-        assert!(SystemStructure::from_ssd(&bad, "test").unwrap_err().to_string().contains("no connector `contact[9].x`"));
+        assert!(
+            SystemStructure::from_ssd(&bad, "test").unwrap_err().to_string().contains("no connector `contact[9].x`")
+        );
     }
 }

@@ -106,13 +106,13 @@ impl SystemBuilder {
             let (instance, variable) = full
                 .split_once('.')
                 .ok_or_else(|| Error::Invalid(format!("`{full}` is not `<instance>.<variable>`")))?;
-            let k = names
-                .iter()
-                .position(|n| n == instance)
-                .ok_or_else(|| Error::Invalid(format!("`{full}`: no simulator `{instance}` (have {})", names.join(", "))))?;
-            let v = sims[k].description().variable(variable).map_err(|_| {
-                Error::Invalid(format!("`{full}`: {instance} has no variable `{variable}`"))
+            let k = names.iter().position(|n| n == instance).ok_or_else(|| {
+                Error::Invalid(format!("`{full}`: no simulator `{instance}` (have {})", names.join(", ")))
             })?;
+            let v = sims[k]
+                .description()
+                .variable(variable)
+                .map_err(|_| Error::Invalid(format!("`{full}`: {instance} has no variable `{variable}`")))?;
             if v.causality != causality || !v.is_real {
                 return Err(Error::Invalid(format!(
                     "`{full}` is a {} {} variable; a connection goes from a Real output to a Real input",
@@ -126,13 +126,20 @@ impl SystemBuilder {
         for (from, to, scale) in &self.connections {
             let (from, to) = (port(from, "output")?, port(to, "input")?);
             if let Some(other) = connections.iter().find(|c| c.to == to) {
-                return Err(Error::Invalid(format!("`{}` is fed twice: from `{}` and `{}`", to.name, other.from.name, from.name)));
+                return Err(Error::Invalid(format!(
+                    "`{}` is fed twice: from `{}` and `{}`",
+                    to.name, other.from.name, from.name
+                )));
             }
             if let Some(s) = scale.filter(|s| !(s.is_finite() && *s > 0.0)) {
-                return Err(Error::Invalid(format!("connection `{}` → `{}`: scale {s} is not positive", from.name, to.name)));
+                return Err(Error::Invalid(format!(
+                    "connection `{}` → `{}`: scale {s} is not positive",
+                    from.name, to.name
+                )));
             }
             let scale = scale.or_else(|| {
-                let nominal = sims[to.instance].description().variables.iter().find(|v| v.value_reference == to.vr)?.nominal;
+                let nominal =
+                    sims[to.instance].description().variables.iter().find(|v| v.value_reference == to.vr)?.nominal;
                 nominal.filter(|n| n.is_finite() && *n > 0.0)
             });
             connections.push(Connection { from, to, scale });
@@ -219,7 +226,8 @@ impl System {
     pub fn port(&self, full: &str) -> Result<Port> {
         let (instance, variable) =
             full.split_once('.').ok_or_else(|| Error::Invalid(format!("`{full}` is not `<instance>.<variable>`")))?;
-        let k = self.index_of(instance).ok_or_else(|| Error::Invalid(format!("`{full}`: no simulator `{instance}`")))?;
+        let k =
+            self.index_of(instance).ok_or_else(|| Error::Invalid(format!("`{full}`: no simulator `{instance}`")))?;
         let v = self.simulators[k]
             .description()
             .variable(variable)
@@ -268,7 +276,10 @@ impl System {
     pub fn set_inputs(&mut self, k: usize, t: f64, degree: usize) -> Result<()> {
         let degree = match degree.min(self.accepts_degree[k]) {
             0 => 0,
-            d => self.wiring.input_runs[k].iter().map(|(s, _)| self.rings[*s].len().saturating_sub(1)).fold(d, usize::min),
+            d => self.wiring.input_runs[k]
+                .iter()
+                .map(|(s, _)| self.rings[*s].len().saturating_sub(1))
+                .fold(d, usize::min),
         };
         let m = self.wiring.inputs[k].len();
         if m == 0 {

@@ -6,12 +6,16 @@ use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
 
 /// A contraction-free map: M has eigenvalues beyond −1, so the plain iteration x ← G(x) diverges.
 fn problem() -> (DMatrix<f64>, DVector<f64>, DVector<f64>) {
-    let m = DMatrix::from_row_slice(4, 4, &[
-        -1.5, 0.2, 0.0, 0.1, //
-        0.3, -0.8, 0.1, 0.0, //
-        0.0, 0.1, 0.4, 0.2, //
-        0.1, 0.0, 0.2, -1.2,
-    ]);
+    let m = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            -1.5, 0.2, 0.0, 0.1, //
+            0.3, -0.8, 0.1, 0.0, //
+            0.0, 0.1, 0.4, 0.2, //
+            0.1, 0.0, 0.2, -1.2,
+        ],
+    );
     let b = DVector::from_column_slice(&[1.0, -2.0, 0.5, 3.0]);
     let exact = (DMatrix::identity(4, 4) - &m).lu().solve(&b).unwrap();
     (m, b, exact)

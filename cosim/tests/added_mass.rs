@@ -80,7 +80,8 @@ fn the_guard_measures_the_loop_gain_and_refuses_an_unstable_explicit_scheme() {
 #[test]
 fn without_the_guard_an_unstable_explicit_scheme_diverges_and_is_stopped() {
     for mut scheme in [Box::new(Jacobi { degree: 0 }) as Box<dyn CouplingScheme>, Box::new(GaussSeidel::two(1, 0))] {
-        // √2 per step (Jacobi) or 2 (Gauss–Seidel): beyond 1e100 within the second, then overflow.
+        // √2 per step (Jacobi of degree 0) or 2 + √6 (Gauss–Seidel of degree 1): past 1e100 within the
+        // second, or overflow.
         match error(2.0, scheme.as_mut(), 1e-3, false) {
             Err(e) => assert!(matches!(e.root(), Error::NonFinite { .. }), "{e}"),
             Ok(e) => assert!(e > 1e100, "{}: error {e}", scheme.name()),
@@ -92,18 +93,21 @@ fn without_the_guard_an_unstable_explicit_scheme_diverges_and_is_stopped() {
 fn closing_the_interface_makes_explicit_schemes_stable_and_of_their_order() {
     let steps = [4e-3, 2e-3, 1e-3, 5e-4];
     for degree in 0..=2usize {
-        for jacobi in [true, false] {
+        for (jacobi, first) in [(true, 0), (false, 0), (false, 1)] {
             let errors: Vec<f64> = steps
                 .iter()
                 .map(|&h| {
                     let inner: Box<dyn CouplingScheme> =
-                        if jacobi { Box::new(Jacobi { degree }) } else { Box::new(GaussSeidel::two(degree, 0)) };
+                        if jacobi { Box::new(Jacobi { degree }) } else { Box::new(GaussSeidel::two(degree, first)) };
                     error(2.0, &mut InterfaceJacobian::new(inner), h, false).unwrap()
                 })
                 .collect();
             let p = (errors[0] / errors[3]).ln() / (steps[0] / steps[3]).ln();
-            println!("jacobi {jacobi}, degree {degree}: order {p:.2}, {errors:?}");
-            assert!((p - (degree + 1) as f64).abs() < 0.2, "jacobi {jacobi}, degree {degree}: order {p:.2}, {errors:?}");
+            println!("jacobi {jacobi}, first {first}, degree {degree}: order {p:.2}, {errors:?}");
+            assert!(
+                (p - (degree + 1) as f64).abs() < 0.2,
+                "jacobi {jacobi}, first {first}, degree {degree}: order {p:.2}, {errors:?}"
+            );
             assert!(errors[2] < 0.05 * X0, "{errors:?}");
         }
     }

@@ -67,7 +67,8 @@ fn a_library_without_the_fmi_functions_is_refused_naming_one() {
 fn a_bad_model_description_is_refused_naming_the_fault() {
     let e = ModelDescription::parse("<fmiModelDescription fmiVersion=\"2.0\"", "x.xml").unwrap_err();
     assert!(matches!(&e, Error::ModelDescription { origin, .. } if origin == "x.xml"), "{e}");
-    let no_cs = r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g"><ModelVariables/></fmiModelDescription>"#;
+    let no_cs =
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g"><ModelVariables/></fmiModelDescription>"#;
     assert!(ModelDescription::parse(no_cs, "x.xml").unwrap_err().to_string().contains("not a Co-Simulation FMU"));
 }
 

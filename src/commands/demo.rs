@@ -6,9 +6,9 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use vbi::coupled::{ScenarioFmus, fmu_config, scheme_of};
 use vbi::package::{fmu_libraries, package};
+use vbi::summary::reference_summary;
 use vbi_cosim::observer::Recorder;
 use vbi_cosim::simulate;
-use vbi::summary::reference_summary;
 use vbi_reference::peak;
 use vbi_scenario::Scenario;
 
@@ -48,9 +48,8 @@ pub fn run(out_dir: &Path) -> Result<()> {
     let mut energy = fmus.energy_monitor(&sim)?;
     let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names())?;
     let mut memory = Recorder::in_memory(columns.clone(), 1);
-    let sink = Box::new(
-        std::fs::File::create(&cosim_csv).with_context(|| format!("cannot create {}", cosim_csv.display()))?,
-    );
+    let sink =
+        Box::new(std::fs::File::create(&cosim_csv).with_context(|| format!("cannot create {}", cosim_csv.display()))?);
     let mut recorder = Recorder::to_csv(columns, 1, sink)?;
     let mut scheme = scheme_of(&scenario.run, sim.names())?;
     let report = simulate(

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{EnergyMonitor, Observer, Recorder, StabilityGuard};
+use vbi_cosim::observer::{EnergyMonitor, Observer, RangeGuard, Recorder, StabilityGuard};
 use vbi_cosim::simulate::held_inputs;
 use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System, simulate};
@@ -104,8 +104,9 @@ fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
     })
 }
 
-/// Steps the system with a progress bar, then finishes the recorder whatever happened, so that what
-/// was recorded is on disk.
+/// Steps the system with a progress bar and the guards, then finishes the recorder whatever happened,
+/// so that what was recorded is on disk.
+#[allow(clippy::too_many_arguments)]
 fn run_system(
     sim: &mut System,
     run: &Run,
@@ -113,6 +114,7 @@ fn run_system(
     end: f64,
     recorder: &mut Recorder,
     energy: Option<&mut EnergyMonitor>,
+    range: Option<&mut RangeGuard>,
     quiet: bool,
 ) -> Result<RunReport> {
     if !quiet {
@@ -134,6 +136,9 @@ fn run_system(
     }
     if let Some(e) = energy {
         observers.push(e);
+    }
+    if let Some(r) = range {
+        observers.push(r);
     }
     let result = simulate(sim, scheme.as_mut(), run.step, end, &mut observers, |done, all| {
         if started.elapsed().as_secs_f64() > 1.0 {
@@ -218,7 +223,7 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let columns = ScenarioFmus::columns(&sim, &names)?;
     let scheme = scheme_of(&run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &run, scheme, end, &mut recorder, None, args.quiet)?;
+    let report = run_system(&mut sim, &run, scheme, end, &mut recorder, None, None, args.quiet)?;
     print_summary(args, summary(&report, run.step, &recorder, None));
     Ok(())
 }
@@ -247,9 +252,19 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     let names = if args.variables.is_empty() { fmus.default_column_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names).context("--variables")?;
     let mut energy = fmus.energy_monitor(&sim)?;
+    let mut range = fmus.range_guard(&sim)?;
     let scheme = scheme_of(&scenario.run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &scenario.run, scheme, end, &mut recorder, Some(&mut energy), args.quiet)?;
+    let report = run_system(
+        &mut sim,
+        &scenario.run,
+        scheme,
+        end,
+        &mut recorder,
+        Some(&mut energy),
+        Some(&mut range),
+        args.quiet,
+    )?;
     print_summary(&args, summary(&report, scenario.run.step, &recorder, Some(&energy)));
     Ok(())
 }
@@ -307,7 +322,7 @@ pub struct RunOptions {
 
 impl RunOptions {
     /// The options given, as a TOML table of `[run]` keys.
-    pub fn overrides(&self) -> toml::Table {
-        toml::Table::try_from(self).unwrap_or_default()
+    pub fn overrides(&self) -> Result<toml::Table> {
+        toml::Table::try_from(self).context("the command line's run options")
     }
 }

@@ -76,7 +76,10 @@ impl Study {
     pub fn errors(&self, scheme: &mut dyn CouplingScheme, h: f64) -> Result<ErrorRow> {
         let every = (self.compare_every / h).round() as usize;
         let (mut sim, mut energy) = (self.make)()?;
-        let columns = ["bridge.midspan.u", "vehicle.body[1].a"].map(|n| Column::of(&sim, n)).into_iter().collect::<Result<Vec<_>, _>>()?;
+        let columns = ["bridge.midspan.u", "vehicle.body[1].a"]
+            .map(|n| Column::of(&sim, n))
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
         let mut recorder = Recorder::in_memory(columns, every);
         let report = simulate(&mut sim, scheme, h, self.end, &mut [&mut recorder, &mut energy], |_, _| {})?;
         recorder.finish()?;

@@ -178,8 +178,8 @@ fn number<T: std::str::FromStr>(text: &str, origin: &str, what: impl FnOnce() ->
 impl ModelDescription {
     /// Parses the XML text; `origin` names it in errors.
     pub fn parse(xml: &str, origin: &str) -> Result<Self> {
-        let raw: RawDescription = serde_xml_rs::from_str(xml)
-            .map_err(|e| bad(origin, format!("not a valid modelDescription.xml: {e}")))?;
+        let raw: RawDescription =
+            serde_xml_rs::from_str(xml).map_err(|e| bad(origin, format!("not a valid modelDescription.xml: {e}")))?;
         let required = |v: Option<String>, what: &str| v.ok_or_else(|| bad(origin, format!("missing required {what}")));
         let version = required(raw.fmi_version, "attribute fmiModelDescription/@fmiVersion")?;
         if version != "2.0" {

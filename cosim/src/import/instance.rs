@@ -136,6 +136,15 @@ impl Instance {
         self.life.end(call, outcome)
     }
 
+    /// Refuses arrays of different lengths before they reach the FMU.
+    fn same_length(&self, call: &str, a: usize, b: usize) -> Result<()> {
+        if a == b {
+            Ok(())
+        } else {
+            Err(Error::Invalid(format!("{}: {call} with arrays of {a} and {b} elements", self.name)))
+        }
+    }
+
     fn state(&self, state: StateId) -> Result<*mut c_void> {
         self.saved
             .get(state.0)
@@ -159,7 +168,9 @@ impl Simulator for Instance {
 
     fn enter_initialization(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
         let (defined, stop) = (c_int::from(stop.is_some()), stop.unwrap_or(0.0));
-        self.call(Call::SetupExperiment, |l, c| unsafe { (l.functions.setup_experiment)(c, 0, 0.0, start, defined, stop) })?;
+        self.call(Call::SetupExperiment, |l, c| unsafe {
+            (l.functions.setup_experiment)(c, 0, 0.0, start, defined, stop)
+        })?;
         self.call(Call::EnterInitializationMode, |l, c| unsafe { (l.functions.enter_initialization_mode)(c) })
     }
 
@@ -168,19 +179,20 @@ impl Simulator for Instance {
     }
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        assert_eq!(vrs.len(), values.len());
+        self.same_length("fmi2SetReal", vrs.len(), values.len())?;
         self.call(Call::SetReal, |l, c| unsafe { (l.functions.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
-        assert_eq!(vrs.len(), values.len());
+        self.same_length("fmi2GetReal", vrs.len(), values.len())?;
         self.call(Call::GetReal, |l, c| unsafe {
             (l.functions.get_real)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
         })
     }
 
     fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()> {
-        assert!(vrs.len() == orders.len() && vrs.len() == values.len());
+        self.same_length("fmi2SetRealInputDerivatives", vrs.len(), orders.len())?;
+        self.same_length("fmi2SetRealInputDerivatives", vrs.len(), values.len())?;
         self.call(Call::SetRealInputDerivatives, |l, c| unsafe {
             (l.functions.set_real_input_derivatives)(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr())
         })
@@ -214,11 +226,18 @@ impl Simulator for Instance {
     }
 
     /// fmi2GetDirectionalDerivative if the FMU provides it, else a probe.
-    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<()> {
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         if !self.description.capabilities.directional_derivative {
             return crate::simulator::probe_derivative(self, unknowns, knowns, seed, out);
         }
-        assert!(knowns.len() == seed.len() && unknowns.len() == out.len());
+        self.same_length("fmi2GetDirectionalDerivative", knowns.len(), seed.len())?;
+        self.same_length("fmi2GetDirectionalDerivative", unknowns.len(), out.len())?;
         self.call(Call::GetDirectionalDerivative, |l, c| unsafe {
             (l.functions.get_directional_derivative)(
                 c,

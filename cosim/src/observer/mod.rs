@@ -3,10 +3,12 @@
 //! [`EnergyMonitor`] adds up the work done across power bonds.
 
 mod energy;
+mod range;
 mod recorder;
 mod stability;
 
 pub use energy::{EnergyMonitor, InterfaceWork, PowerBond};
+pub use range::RangeGuard;
 pub use recorder::{Column, Peak, Recorder};
 pub use stability::StabilityGuard;
 

@@ -64,11 +64,21 @@ pub struct Recorder {
 }
 
 fn quoted(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) { format!("\"{}\"", field.replace('"', "\"\"")) } else { field.to_string() }
+    if field.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_string()
+    }
 }
 
 /// Formats batches of rows `width` wide as CSV lines into `out`.
-fn write_rows(out: Box<dyn Write + Send>, width: usize, header: String, batches: Receiver<Vec<f64>>, empties: SyncSender<Vec<f64>>) -> std::io::Result<()> {
+fn write_rows(
+    out: Box<dyn Write + Send>,
+    width: usize,
+    header: String,
+    batches: Receiver<Vec<f64>>,
+    empties: SyncSender<Vec<f64>>,
+) -> std::io::Result<()> {
     let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
     out.write_all(header.as_bytes())?;
     let mut number = ryu::Buffer::new();

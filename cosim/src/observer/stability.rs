@@ -5,7 +5,9 @@
 //! e_{n+1} = μ Σ_k c_k e_{n−k}, c = (1), (2, −1), (3, −3, 1) for p = 0, 1, 2, with μ = λ for Jacobi
 //! and μ = λ² for Gauss–Seidel of two simulators (the second takes the first's new values). The
 //! growth is the largest root of z^{p+1} = μ Σ_k c_k z^{p−k}; at 1 or more the scheme diverges (the
-//! added-mass instability; for a real negative μ: |μ| ≥ 1, 1/3, 1/7 for p = 0, 1, 2).
+//! added-mass instability; for a real negative μ, as for Gauss–Seidel on the wheel–rail loop:
+//! |μ| ≥ 1, 1/3, 1/7 for p = 0, 1, 2). The model takes both sides to extrapolate alike and leaves
+//! out the simulators' own step responses: a screen for the loop, not a proof of stability.
 
 use nalgebra::Complex;
 
@@ -36,7 +38,8 @@ pub fn growth_per_step(mu: Complex<f64>, degree: usize) -> f64 {
     // Monic polynomial z^n + a_1 z^{n−1} + … + a_n with a_k = −μ c_{k−1}.
     let a: Vec<Complex<f64>> = c.iter().map(|&ck| -mu * ck).collect();
     let p = |z: Complex<f64>| a.iter().fold(Complex::new(1.0, 0.0), |acc, ak| acc * z + ak);
-    let mut roots: Vec<Complex<f64>> = (0..n).map(|k| Complex::new(0.4, 0.9).powu(k as u32) * (1.0 + mu.norm())).collect();
+    let mut roots: Vec<Complex<f64>> =
+        (0..n).map(|k| Complex::new(0.4, 0.9).powu(k as u32) * (1.0 + mu.norm())).collect();
     for _ in 0..500 {
         let mut moved = 0.0f64;
         for i in 0..n {
@@ -48,11 +51,11 @@ pub fn growth_per_step(mu: Complex<f64>, degree: usize) -> f64 {
             roots[i] -= step;
             moved = moved.max(step.norm());
         }
-        if moved < 1e-14 {
+        if moved <= 1e-14 * (1.0 + mu.norm()) || !moved.is_finite() {
             break;
         }
     }
-    roots.iter().map(|r| r.norm()).fold(0.0, f64::max)
+    roots.iter().map(|r| r.norm()).fold(0.0, crate::interface::nan_max)
 }
 
 impl StabilityGuard {
@@ -87,11 +90,15 @@ impl Observer for StabilityGuard {
             .complex_eigenvalues()
             .iter()
             .map(|&l| growth_per_step(if sequential { l * l } else { l }, degree))
-            .fold(0.0, f64::max);
+            .fold(0.0, crate::interface::nan_max);
         self.largest = self.largest.max(gain);
-        if gain >= 1.0 {
+        if gain.is_nan() || gain >= 1.0 {
             let through = lp.connections.iter().map(|&c| sim.connections()[c].to.name.clone()).collect::<Vec<_>>();
-            let through = if through.len() > 4 { format!("{}, … ({} connections)", through[..4].join(", "), through.len()) } else { through.join(", ") };
+            let through = if through.len() > 4 {
+                format!("{}, … ({} connections)", through[..4].join(", "), through.len())
+            } else {
+                through.join(", ")
+            };
             return Err(Error::Unstable { gain, through });
         }
         Ok(())

@@ -3,10 +3,10 @@
 //! solved with the interface Jacobian, so that the samples the next step extrapolates from satisfy
 //! the coupling conditions.
 
+use crate::Result;
 use crate::interface::AlgebraicLoop;
 use crate::scheme::{CouplingScheme, StepReport};
 use crate::system::System;
-use crate::Result;
 
 /// `inner`, with the interface closed after each of its steps.
 pub struct InterfaceJacobian {

@@ -67,8 +67,9 @@ pub struct StepCache {
     steps: Vec<ModeStep>,
 }
 
-/// Whether two step sizes are the same up to rounding (1e-12 relative), so that cached exact steps
-/// are reused; the difference it ignores is far below the integrator's truncation error.
+/// Whether two step sizes are the same up to rounding, so that cached exact steps are reused: 1e-12
+/// relative, plus the rounding of a master's t_{k+1} − t_k at time `time` (8 ulp of t), which grows
+/// with t; the difference it ignores is far below the integrator's truncation error.
 pub fn same_step(a: f64, b: f64, time: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 8.0 * f64::EPSILON * (time.abs() + a.abs().max(b.abs()))
 }
@@ -137,7 +138,10 @@ impl ModalBeam {
         cuts.dedup();
         if cuts.len() == 2 {
             // A master computing h as t_{k+1} − t_k gets step sizes that differ in the last bits: reuse.
-            if !same_step(cache.h, h, time) || cache.parameters != self.parameters() || cache.steps.len() != self.modes() {
+            if !same_step(cache.h, h, time)
+                || cache.parameters != self.parameters()
+                || cache.steps.len() != self.modes()
+            {
                 *cache = StepCache { h, parameters: self.parameters(), steps: self.mode_steps(h) };
             }
             let steps = std::mem::take(&mut cache.steps);

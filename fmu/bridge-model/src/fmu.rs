@@ -40,6 +40,10 @@ pub struct BridgeFmu {
     /// Positions at the previous communication point, and that step's length (for the speed when no
     /// derivative is given).
     previous_x: Option<(Vec<f64>, f64)>,
+    /// The speed each contact moved at over the last step: the speed of the outputs until the next
+    /// step (a master that sets the positions again at the communication point does not change it).
+    #[serde(default)]
+    step_speed: Vec<f64>,
     #[serde(skip)]
     cache: StepCache,
     #[serde(skip)]
@@ -71,22 +75,25 @@ impl BridgeFmu {
         [Slot::MidspanU, Slot::QuarterU, Slot::MidspanA][k - PER_CONTACT * self.contacts]
     }
 
-    /// The speed of contact i: its input derivative; else the change of position over the last step;
-    /// before any step, the train speed parameter (vehicles run at constant speed).
-    fn speed(&self, i: usize) -> f64 {
+    /// The speed of contact i: its input derivative; else, for a step, the change of the position
+    /// given since the start of the last step, and for the outputs at a communication point, the
+    /// speed of the last step; before any step, the train speed parameter (vehicles run at constant
+    /// speed).
+    fn speed(&self, i: usize, for_step: bool) -> f64 {
         if let Some(v) = self.x_rate[i] {
             return v;
         }
-        match &self.previous_x {
-            Some((x, h)) => (self.x[i] - x[i]) / h,
-            None => self.train_speed,
+        match (&self.previous_x, for_step) {
+            (Some((x, h)), true) => (self.x[i] - x[i]) / h,
+            (Some(_), false) => self.step_speed.get(i).copied().unwrap_or(self.train_speed),
+            (None, _) => self.train_speed,
         }
     }
 
     fn output(&mut self, k: usize) -> f64 {
         if !self.outputs.valid {
             let mut o = std::mem::take(&mut self.outputs);
-            self.loads_into(&mut o.loads);
+            self.loads_into(&mut o.loads, false);
             let b = &self.beam;
             let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
             o.values.clear();
@@ -98,11 +105,11 @@ impl BridgeFmu {
         self.outputs.values[k]
     }
 
-    fn loads_into(&self, loads: &mut Vec<ContactLoad>) {
+    fn loads_into(&self, loads: &mut Vec<ContactLoad>, for_step: bool) {
         loads.clear();
         loads.extend((0..self.contacts).map(|i| ContactLoad {
             x: self.x[i],
-            speed: self.speed(i),
+            speed: self.speed(i, for_step),
             force: [self.force[i], self.force_rate[i][0], 0.5 * self.force_rate[i][1]],
         }));
     }
@@ -136,6 +143,7 @@ impl Model for BridgeFmu {
             x_rate: vec![None; n],
             force_rate: vec![[0.0; 2]; n],
             previous_x: None,
+            step_speed: vec![],
             cache: StepCache::default(),
             outputs: Outputs::default(),
         })
@@ -242,11 +250,18 @@ impl Model for BridgeFmu {
     /// In the contact forces, in closed form: a force F_j (downward) on the span adds −φ_n(x_j) F_j / M_n
     /// to each modal acceleration (eq. D.11, M_n = m L / 2), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
     /// at the contacts and at midspan; the displacements and velocities do not depend on them.
-    fn directional_derivative(&mut self, unknowns: &[usize], knowns: &[usize], seed: &[f64], out: &mut [f64]) -> Option<Result<(), String>> {
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[usize],
+        knowns: &[usize],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Option<Result<(), String>> {
         let forces: Option<Vec<usize>> =
             knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
         let forces = forces?;
-        let modal_forces = self.beam.modal_force_derivative(&forces.iter().map(|&j| self.x[j]).collect::<Vec<_>>(), seed);
+        let modal_forces =
+            self.beam.modal_force_derivative(&forces.iter().map(|&j| self.x[j]).collect::<Vec<_>>(), seed);
         for (o, &u) in out.iter_mut().zip(unknowns) {
             *o = match self.slot(u) {
                 Slot::A(i) => self.beam.modal_sum(self.x[i], &modal_forces),
@@ -299,7 +314,7 @@ impl Model for BridgeFmu {
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         self.outputs.valid = false;
         let mut loads = std::mem::take(&mut self.outputs.loads);
-        self.loads_into(&mut loads);
+        self.loads_into(&mut loads, true);
         self.beam.advance(time, step, &loads, &mut self.cache);
         if self.beam.q.iter().chain(&self.beam.qd).any(|v| !v.is_finite()) {
             return Err("the modal state is no longer finite".into());
@@ -312,6 +327,8 @@ impl Model for BridgeFmu {
             }
             None => self.previous_x = Some((self.x.clone(), step)),
         }
+        self.step_speed.clear();
+        self.step_speed.extend(loads.iter().map(|l| l.speed));
         for (i, load) in loads.iter().enumerate() {
             self.x[i] = load.x + load.speed * step;
             let [f0, f1, f2] = load.force;

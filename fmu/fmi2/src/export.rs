@@ -192,7 +192,9 @@ macro_rules! export_fmi2 {
                 dv_known: *const f64,
                 dv_unknown: *mut f64,
             ) -> Fmi2Status {
-                unsafe { e::get_directional_derivative::<M>(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown) }
+                unsafe {
+                    e::get_directional_derivative::<M>(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(

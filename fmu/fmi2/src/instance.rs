@@ -219,14 +219,18 @@ impl<M: Model> Instance<M> {
         Fmi2Status::Ok
     }
 
-    /// fmi2SetReal: parameters before initialization (tunable ones also between steps), inputs at any
-    /// allowed point, nothing else; every value finite.
     /// fmi2GetDirectionalDerivative: `out` = (∂ unknowns / ∂ knowns) · `seed`, from the model's own
     /// outputs, unless the model gives it in closed form: for inputs in which the outputs are affine
     /// (Model::affine_in) the difference at u + seed and u, exact up to rounding; for the others a
     /// central difference along their part of the seed, with a step of 1e-6 · max(1, |u|) of theirs
     /// (error of the order of the step squared).
-    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Fmi2Status {
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Fmi2Status {
         const F: &str = "fmi2GetDirectionalDerivative";
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
             return self.fail(F, "not provided by this FMU (providesDirectionalDerivative=false)");
@@ -244,7 +248,10 @@ impl<M: Model> Instance<M> {
             match self.variable(vr) {
                 Ok(i) if self.variables[i].causality == Causality::Input && s.is_finite() => inputs.push(i),
                 Ok(i) if self.variables[i].causality == Causality::Input => {
-                    return self.fail(F, &format!("the seed of `{}` must be a finite number, got {s}", self.variables[i].name));
+                    return self.fail(
+                        F,
+                        &format!("the seed of `{}` must be a finite number, got {s}", self.variables[i].name),
+                    );
                 }
                 Ok(i) => return self.fail(F, &format!("known `{}` is not an input", self.variables[i].name)),
                 Err(e) => return self.fail(F, &e),
@@ -263,9 +270,8 @@ impl<M: Model> Instance<M> {
         let mut low = vec![0.0; outputs.len()];
         // The affine knowns and the others apart: J s = J_affine s_affine + J_other s_other.
         for affine in [true, false] {
-            let part: Vec<usize> = (0..inputs.len())
-                .filter(|&k| self.model.affine_in(inputs[k]) == affine && seed[k] != 0.0)
-                .collect();
+            let part: Vec<usize> =
+                (0..inputs.len()).filter(|&k| self.model.affine_in(inputs[k]) == affine && seed[k] != 0.0).collect();
             if part.is_empty() {
                 continue;
             }
@@ -296,6 +302,8 @@ impl<M: Model> Instance<M> {
         Fmi2Status::Ok
     }
 
+    /// fmi2SetReal: parameters before initialization (tunable ones also between steps), inputs at any
+    /// allowed point, nothing else; every value finite.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
         for (vr, value) in vrs.iter().zip(values) {
             let i = match self.variable(*vr) {

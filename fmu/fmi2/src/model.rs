@@ -52,7 +52,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The directional derivative (∂ outputs `unknowns` / ∂ inputs `knowns`) · `seed` in closed form,
     /// where the model has one for these variables; None leaves it to the layer (see
     /// [`Model::affine_in`]).
-    fn directional_derivative(&mut self, _unknowns: &[usize], _knowns: &[usize], _seed: &[f64], _out: &mut [f64]) -> Option<Result<(), String>> {
+    fn directional_derivative(
+        &mut self,
+        _unknowns: &[usize],
+        _knowns: &[usize],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Option<Result<(), String>> {
         None
     }
     /// Whether every output is affine in input `vr` at a fixed state (then the layer's directional

@@ -71,6 +71,10 @@ pub struct VehicleFmu {
     /// Rail inputs (u, v, a) per contact, and the derivatives of u and v set for the next step.
     rail: Vec<[f64; 3]>,
     rail_rates: Vec<[f64; 4]>,
+    /// The derivatives of the rail acceleration set for the next step: it enters only the wheel load
+    /// (the unsprung mass follows the rail), which after the step holds it moved on by them.
+    #[serde(default)]
+    acceleration_rates: Vec<[f64; 2]>,
     #[serde(skip)]
     outputs: Outputs,
 }
@@ -147,6 +151,7 @@ impl Model for VehicleFmu {
             experiment: (0.0, s.end_time(), s.run.step),
             rail: vec![[0.0; 3]; n],
             rail_rates: vec![[0.0; 4]; n],
+            acceleration_rates: vec![[0.0; 2]; n],
             outputs: Outputs::default(),
         };
         fmu.slots = fmu.variable_slots();
@@ -295,8 +300,8 @@ impl Model for VehicleFmu {
         match self.slots[vr] {
             Slot::RailU(c) => self.rail_rates[c][order - 1] = value,
             Slot::RailV(c) => self.rail_rates[c][1 + order] = value,
-            // The rail acceleration only enters the wheel load at the communication point.
-            Slot::RailA(_) => {}
+            // The rail acceleration only enters the wheel load: moved on over the step by these.
+            Slot::RailA(c) => self.acceleration_rates[c][order - 1] = value,
             _ => unreachable!("the layer accepts derivatives of inputs only"),
         }
         Ok(())
@@ -351,6 +356,11 @@ impl Model for VehicleFmu {
             }
         }
         // Rail inputs move on by their derivatives; the master overwrites them with its own values.
+        for (rail, rates) in self.rail.iter_mut().zip(&mut self.acceleration_rates) {
+            let [a1, a2] = *rates;
+            rail[2] += h * a1 + 0.5 * h * h * a2;
+            *rates = [0.0; 2];
+        }
         for (rail, rates) in self.rail.iter_mut().zip(&mut self.rail_rates) {
             let [u1, u2, v1, v2] = *rates;
             rail[0] += h * u1 + 0.5 * h * h * u2;
