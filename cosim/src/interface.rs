@@ -24,6 +24,8 @@ pub struct AlgebraicLoop {
     /// directional derivative with a seed of ones over a group gives all their columns: Curtis,
     /// Powell & Reid 1974), each with, per unknown, the known of the group it depends on.
     pub(crate) groups: Vec<Vec<SeedGroup>>,
+    /// Per connection of the system: whether it is in the loop.
+    pub(crate) member: Vec<bool>,
 }
 
 /// Knowns seeded together (their positions among a simulator's loop knowns) and, per unknown, the
@@ -99,7 +101,11 @@ impl System {
                 groups
             })
             .collect();
-        AlgebraicLoop { connections: members, unknowns, knowns, groups }
+        let mut member = vec![false; conns.len()];
+        for &c in &members {
+            member[c] = true;
+        }
+        AlgebraicLoop { connections: members, unknowns, knowns, groups, member }
     }
 
     /// The interface Jacobian J = ∂y/∂u over the loop's connections (row: a connection's source
@@ -143,9 +149,8 @@ impl System {
     /// interface Jacobian until the loop's inputs hold their sources' outputs to `tolerance` (relative
     /// to each value's size, at least 1, in the units of the variables). The Jacobian is formed once
     /// per point (a chord method: exact in one step for outputs affine in the loop's inputs). The
-    /// outputs read at the end replace the samples at t. An input outside the loop is set once, before
-    /// the loop is solved: it must not be fed by an output that the loop's values move. Returns the
-    /// Newton steps taken.
+    /// outputs read at the end replace the samples at t; inputs outside the loop that the loop's values
+    /// moved are set again and the loop closed again. Returns the Newton steps taken.
     pub fn close_interface(&mut self, lp: &AlgebraicLoop, t: f64, tolerance: f64, max_steps: usize) -> Result<usize> {
         for c in 0..self.connections().len() {
             self.point[c] = self.latest(c);
@@ -154,6 +159,36 @@ impl System {
             self.set_point_inputs(k)?;
             self.read_outputs(k, t)?;
         }
+        let mut steps = self.solve_loop(lp, t, tolerance, max_steps)?;
+        // An input outside the loop fed by an output that the loop's values moved: set it, read its
+        // simulator again, and close the loop again (n times at most: a chain through n simulators).
+        for _ in 0..self.len() {
+            // (A change within rounding of the value is none: the outputs are recomputed from scratch.)
+            let moved = |a: f64, b: f64| !((a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()));
+            let stale: Vec<usize> = (0..self.connections().len())
+                .filter(|&c| !lp.member[c] && moved(self.latest(c), self.point[c]))
+                .collect();
+            if stale.is_empty() {
+                break;
+            }
+            let mut fed: Vec<usize> = stale.iter().map(|&c| self.connections()[c].to.instance).collect();
+            fed.sort_unstable();
+            fed.dedup();
+            for &c in &stale {
+                self.point[c] = self.latest(c);
+            }
+            for k in fed {
+                self.set_point_inputs(k)?;
+                self.read_outputs(k, t)?;
+            }
+            steps += self.solve_loop(lp, t, tolerance, max_steps)?;
+        }
+        Ok(steps)
+    }
+
+    /// Newton's method on the loop from the values the inputs hold now (see
+    /// [`System::close_interface`]).
+    fn solve_loop(&mut self, lp: &AlgebraicLoop, t: f64, tolerance: f64, max_steps: usize) -> Result<usize> {
         if lp.is_empty() {
             return Ok(0);
         }
