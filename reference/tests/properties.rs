@@ -47,6 +47,14 @@ fn allowed(s: &Solution, beam: &Beam, rtol: f64) -> (f64, f64) {
     (displacement, displacement * modes * modes)
 }
 
+/// The seed of the random cases: `PROPTEST_RNG_SEED` if set, else a fixed one.
+fn seed() -> proptest::test_runner::RngSeed {
+    std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .map_or(proptest::test_runner::RngSeed::Fixed(20161216), proptest::test_runner::RngSeed::Fixed)
+}
+
 /// The sampled response series of a solution.
 fn responses(s: &Solution) -> Vec<&[f64]> {
     let mut all: Vec<&[f64]> = vec![&s.midspan_u, &s.quarter_u, &s.midspan_a];
@@ -62,7 +70,9 @@ fn scaled(v: &[f64], factor: f64) -> Vec<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    // A fixed seed: the same cases on every run, so that a result is reproducible (set
+    // PROPTEST_RNG_SEED to draw others).
+    #![proptest_config(ProptestConfig { rng_seed: seed(), ..ProptestConfig::with_cases(24) })]
 
     /// From rest, every response is caused by gravity: it is linear in g, to the tolerance.
     #[test]
