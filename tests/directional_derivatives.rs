@@ -1,7 +1,8 @@
 //! The Bridge FMU's directional derivatives against the beam's closed form: a downward wheel load F_j
 //! at x_j changes the rail acceleration under contact i by −Σ_n sin(nπx_i/L) sin(nπx_j/L) / (m L / 2)
 //! per newton (modal superposition, thesis eq. D.11); the rail displacement and velocity not at all.
-//! And the interface Jacobian the master builds from both FMUs has the loop gain it should.
+//! And the interface Jacobian the master builds from both FMUs has the loop gain it should; and
+//! both FMUs' derivatives agree with central differences of their outputs.
 
 use vbi::coupled::ScenarioFmus;
 use vbi_cosim::scheme::{GaussSeidel, InterfaceJacobian};
@@ -55,4 +56,60 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
     assert_eq!(lp.connections.len(), 2 * fmus.contacts);
     let gain = sim.loop_gain(&lp).unwrap();
     assert!(gain > 0.5, "the VIRM's unsprung masses make a strong loop: gain {gain}");
+}
+
+/// Both FMUs' directional derivatives, every column a test of its own, against central differences
+/// of their outputs through fmi2SetReal/fmi2GetReal: the vehicle's wheel loads and body
+/// accelerations in the rail inputs, the bridge's rail outputs in the wheel loads and positions.
+#[test]
+fn both_fmus_directional_derivatives_agree_with_finite_differences() {
+    let scenario =
+        Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
+            .unwrap();
+    let fmus = ScenarioFmus::new(&scenario).unwrap();
+    let mut sim = fmus.system(false).unwrap();
+    let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
+    simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    let cases: [(&str, &[&str], &[&str]); 2] = [
+        (
+            "vehicle",
+            &["contact[1].u", "contact[1].v", "contact[1].a", "contact[2].a"],
+            &["contact[1].force", "contact[2].force", "body[1].a", "body[2].a"],
+        ),
+        (
+            "bridge",
+            &["contact[1].force", "contact[2].force", "contact[1].x"],
+            &["contact[1].a", "contact[2].a", "contact[1].u", "contact[1].v", "midspan.a"],
+        ),
+    ];
+    for (name, knowns, unknowns) in cases {
+        let k = sim.index_of(name).unwrap();
+        let description = sim.simulator(k).description().clone();
+        let vr = |n: &str| description.variable(n).unwrap().value_reference;
+        let unknown: Vec<u32> = unknowns.iter().map(|n| vr(n)).collect();
+        for known in knowns {
+            let kv = vr(known);
+            let mut dd = vec![0.0; unknown.len()];
+            sim.simulator_mut(k).directional_derivative(&unknown, &[kv], &[1.0], &mut dd).unwrap();
+            let mut held = [0.0];
+            sim.simulator_mut(k).get_real(&[kv], &mut held).unwrap();
+            let step = 1e-4 * held[0].abs().max(1.0);
+            let (mut high, mut low) = (vec![0.0; unknown.len()], vec![0.0; unknown.len()]);
+            sim.simulator_mut(k).set_real(&[kv], &[held[0] + step]).unwrap();
+            sim.simulator_mut(k).get_real(&unknown, &mut high).unwrap();
+            sim.simulator_mut(k).set_real(&[kv], &[held[0] - step]).unwrap();
+            sim.simulator_mut(k).get_real(&unknown, &mut low).unwrap();
+            sim.simulator_mut(k).set_real(&[kv], &held).unwrap();
+            for (j, u) in unknowns.iter().enumerate() {
+                let fd = (high[j] - low[j]) / (2.0 * step);
+                // Central differences err by O(step²) on curvature and by rounding / step.
+                let allowed = 1e-6 * fd.abs().max(dd[j].abs()) + 1e-12 * high[j].abs().max(1.0) / step;
+                assert!(
+                    (dd[j] - fd).abs() <= allowed,
+                    "{name}: ∂{u}/∂{known} = {} by the FMU, {fd} by differences",
+                    dd[j]
+                );
+            }
+        }
+    }
 }
