@@ -228,9 +228,7 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
         .with_context(|| format!("cannot write in the FMU cache {}", root.display()))?;
     let archive = package(identifier, library, config, scratch.path())?;
     let unpacked = scratch.path().join("unpacked");
-    zip::ZipArchive::new(std::fs::File::open(&archive)?)?
-        .extract(&unpacked)
-        .with_context(|| format!("cannot unpack {}", archive.display()))?;
+    vbi_cosim::import::unpack(&archive, &unpacked)?;
     let scratch = scratch.keep();
     if std::fs::rename(&scratch, &entry).is_err() {
         // Another run put the same entry in place first; ours is not needed.

@@ -9,16 +9,21 @@ use vbi_cosim::scheme::{GaussSeidel, InterfaceJacobian};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
 
-#[test]
-fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
+/// The VIRM-6 coach case after 1 s of the default coupling: the first coach is on the span.
+fn virm6_after_one_second() -> (Scenario, ScenarioFmus, vbi_cosim::System) {
     let scenario =
         Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
             .unwrap();
     let fmus = ScenarioFmus::new(&scenario).unwrap();
     let mut sim = fmus.system(false).unwrap();
-    // Run 1 s: the first coach is on the span.
     let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
     simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    (scenario, fmus, sim)
+}
+
+#[test]
+fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
+    let (scenario, fmus, mut sim) = virm6_after_one_second();
     let (length, mass) = (scenario.bridge.length.unwrap(), scenario.bridge.mass_per_length.unwrap());
     let modes = scenario.bridge.modes;
     let bridge = sim.index_of("bridge").unwrap();
@@ -63,13 +68,7 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
 /// accelerations in the rail inputs, the bridge's rail outputs in the wheel loads and positions.
 #[test]
 fn both_fmus_directional_derivatives_agree_with_finite_differences() {
-    let scenario =
-        Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
-            .unwrap();
-    let fmus = ScenarioFmus::new(&scenario).unwrap();
-    let mut sim = fmus.system(false).unwrap();
-    let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
-    simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    let (_, _, mut sim) = virm6_after_one_second();
     let cases: [(&str, &[&str], &[&str]); 2] = [
         (
             "vehicle",

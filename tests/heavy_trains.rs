@@ -17,8 +17,16 @@ fn scenario(dir: &Path, model: &str) -> PathBuf {
     path
 }
 
-fn vbi(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vbi")).args(args).output().unwrap()
+/// `vbi run SCENARIO --quiet --out CSV` with more options.
+fn vbi_run(scenario: &Path, csv: &Path, options: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("run")
+        .arg(scenario)
+        .args(["--quiet", "--out"])
+        .arg(csv)
+        .args(options)
+        .output()
+        .unwrap()
 }
 
 /// Peak |value| of the midspan deflection and of every body acceleration.
@@ -42,20 +50,10 @@ fn the_default_coupling_is_stable_and_converged_for_every_virm_model() {
         let path = scenario(dir.path(), model);
         let (coarse, fine) =
             (dir.path().join(format!("{model}-1ms.csv")), dir.path().join(format!("{model}-fine.csv")));
-        let out = vbi(&["run", path.to_str().unwrap(), "--quiet", "--out", coarse.to_str().unwrap()]);
-        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
-        let out = vbi(&[
-            "run",
-            path.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            fine.to_str().unwrap(),
-            "--step",
-            "0.000125",
-            "--every",
-            "8",
-        ]);
-        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        for (csv, options) in [(&coarse, &[][..]), (&fine, &["--step", "0.000125", "--every", "8"][..])] {
+            let out = vbi_run(&path, csv, options);
+            assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        }
         for ((name, a), (_, b)) in peaks(&coarse).into_iter().zip(peaks(&fine)) {
             let tolerance = if name == "bridge.midspan.u" { midspan } else { body };
             assert!(
@@ -71,15 +69,7 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
     let dir = tempfile::tempdir().unwrap();
     let path = scenario(dir.path(), "coach");
     let csv = dir.path().join("open.csv");
-    let out = vbi(&[
-        "run",
-        path.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        csv.to_str().unwrap(),
-        "--interface-jacobian",
-        "false",
-    ]);
+    let out = vbi_run(&path, &csv, &["--interface-jacobian", "false"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "an unstable run must not exit 0");
     assert!(stderr.contains("would grow by") && stderr.contains("interface_jacobian = true"), "{stderr}");

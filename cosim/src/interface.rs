@@ -164,7 +164,7 @@ impl System {
         // simulator again, and close the loop again (n times at most: a chain through n simulators).
         for _ in 0..self.len() {
             // (A change within rounding of the value is none: the outputs are recomputed from scratch.)
-            let moved = |a: f64, b: f64| !((a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()));
+            let moved = |a: f64, b: f64| (a - b).is_nan() || (a - b).abs() > 4.0 * f64::EPSILON * a.abs().max(b.abs());
             let stale: Vec<usize> = (0..self.connections().len())
                 .filter(|&c| !lp.member[c] && moved(self.latest(c), self.point[c]))
                 .collect();

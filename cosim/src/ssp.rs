@@ -230,9 +230,7 @@ impl SspSystem {
             .prefix("vbi-ssp-")
             .tempdir()
             .map_err(Error::io("cannot make a temporary folder"))?;
-        let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {at}")))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(Error::archive(format!("{at} is not a zip archive")))?;
-        archive.extract(folder.path()).map_err(Error::archive(format!("cannot unpack {at}")))?;
+        crate::import::unpack(path, folder.path())?;
         let mut fmus = Vec::new();
         for c in &structure.components {
             let source = folder.path().join(&c.source);

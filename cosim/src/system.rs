@@ -103,16 +103,7 @@ impl SystemBuilder {
             }
         }
         let port = |full: &str, causality: &str| -> Result<Port> {
-            let (instance, variable) = full
-                .split_once('.')
-                .ok_or_else(|| Error::Invalid(format!("`{full}` is not `<instance>.<variable>`")))?;
-            let k = names.iter().position(|n| n == instance).ok_or_else(|| {
-                Error::Invalid(format!("`{full}`: no simulator `{instance}` (have {})", names.join(", ")))
-            })?;
-            let v = sims[k]
-                .description()
-                .variable(variable)
-                .map_err(|_| Error::Invalid(format!("`{full}`: {instance} has no variable `{variable}`")))?;
+            let (k, v) = lookup(&sims, full)?;
             if v.causality != causality || !v.is_real {
                 return Err(Error::Invalid(format!(
                     "`{full}` is a {} {} variable; a connection goes from a Real output to a Real input",
@@ -147,6 +138,21 @@ impl SystemBuilder {
         let feedthrough: Vec<Feedthrough> = sims.iter().map(|s| Feedthrough::of(s.description())).collect();
         Ok(System::join(sims, connections, &feedthrough))
     }
+}
+
+/// The simulator and variable that `<instance>.<variable>` names.
+fn lookup<'a>(sims: &'a [Box<dyn Simulator>], full: &str) -> Result<(usize, &'a crate::import::ScalarVariable)> {
+    let (instance, variable) =
+        full.split_once('.').ok_or_else(|| Error::Invalid(format!("`{full}` is not `<instance>.<variable>`")))?;
+    let k = sims.iter().position(|s| s.name() == instance).ok_or_else(|| {
+        let names: Vec<&str> = sims.iter().map(|s| s.name()).collect();
+        Error::Invalid(format!("`{full}`: no simulator `{instance}` (have {})", names.join(", ")))
+    })?;
+    let v = sims[k]
+        .description()
+        .variable(variable)
+        .map_err(|_| Error::Invalid(format!("`{full}`: {instance} has no variable `{variable}`")))?;
+    Ok((k, v))
 }
 
 impl System {
@@ -224,14 +230,7 @@ impl System {
 
     /// A variable of a simulator as a port, from `<instance>.<variable>`.
     pub fn port(&self, full: &str) -> Result<Port> {
-        let (instance, variable) =
-            full.split_once('.').ok_or_else(|| Error::Invalid(format!("`{full}` is not `<instance>.<variable>`")))?;
-        let k =
-            self.index_of(instance).ok_or_else(|| Error::Invalid(format!("`{full}`: no simulator `{instance}`")))?;
-        let v = self.simulators[k]
-            .description()
-            .variable(variable)
-            .map_err(|_| Error::Invalid(format!("`{full}`: {instance} has no variable `{variable}`")))?;
+        let (k, v) = lookup(&self.simulators, full)?;
         Ok(Port { instance: k, vr: v.value_reference, name: full.to_string() })
     }
 

@@ -18,6 +18,14 @@ pub fn platform() -> &'static str {
     }
 }
 
+/// Unpacks the zip archive at `path` into `dir` (an FMU, an SSP), the error naming the archive.
+pub fn unpack(path: &Path, dir: &Path) -> Result<()> {
+    let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {}", path.display())))?;
+    let mut archive =
+        zip::ZipArchive::new(file).map_err(Error::archive(format!("{} is not a zip archive", path.display())))?;
+    archive.extract(dir).map_err(Error::archive(format!("cannot unpack {}", path.display())))
+}
+
 /// Where the unpacked FMU lies.
 enum Folder {
     /// Unpacked by us; removed on drop.
@@ -38,14 +46,11 @@ pub struct Fmu {
 impl Fmu {
     /// Opens a .fmu file.
     pub fn open(path: &Path) -> Result<Self> {
-        let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {}", path.display())))?;
-        let mut archive =
-            zip::ZipArchive::new(file).map_err(Error::archive(format!("{} is not a zip archive", path.display())))?;
         let folder = tempfile::Builder::new()
             .prefix("vbi-fmu-")
             .tempdir()
             .map_err(Error::io("cannot make a temporary folder"))?;
-        archive.extract(folder.path()).map_err(Error::archive(format!("cannot unpack {}", path.display())))?;
+        unpack(path, folder.path())?;
         let dir = folder.path().to_path_buf();
         Fmu::load(&dir, &path.display().to_string(), Folder::Temporary(folder))
     }

@@ -7,6 +7,6 @@ pub mod instance;
 pub mod library;
 
 pub use description::{Capabilities, Dependencies, ModelDescription, ScalarVariable};
-pub use fmu::{Fmu, platform};
+pub use fmu::{Fmu, platform, unpack};
 pub use instance::Instance;
 pub use library::{Callbacks, Fmi2Library};

@@ -16,7 +16,7 @@ impl RangeGuard {
     /// Bounds as (connection index, largest |value|).
     pub fn new(sim: &System, bounds: Vec<(usize, f64)>) -> Result<Self> {
         let m = sim.connections().len();
-        if let Some(b) = bounds.iter().find(|(c, b)| *c >= m || !(*b > 0.0)) {
+        if let Some(b) = bounds.iter().find(|(c, b)| *c >= m || b.is_nan() || *b <= 0.0) {
             return Err(Error::Invalid(format!(
                 "range bound {b:?} does not name one of the {m} connections with a positive bound"
             )));

@@ -67,12 +67,7 @@ pub struct StepCache {
     steps: Vec<ModeStep>,
 }
 
-/// Whether two step sizes are the same up to rounding, so that cached exact steps are reused: 1e-12
-/// relative, plus the rounding of a master's t_{k+1} − t_k at time `time` (8 ulp of t), which grows
-/// with t; the difference it ignores is far below the integrator's truncation error.
-pub fn same_step(a: f64, b: f64, time: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 8.0 * f64::EPSILON * (time.abs() + a.abs().max(b.abs()))
-}
+pub use vbi_fmi2::same_step;
 
 impl ModalBeam {
     /// An unloaded beam with `modes` modes.

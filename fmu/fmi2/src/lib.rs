@@ -18,5 +18,5 @@ pub mod model;
 pub mod resources;
 pub mod variable;
 
-pub use model::{DefaultExperiment, MAX_INPUT_DERIVATIVE_ORDER, Model};
+pub use model::{DefaultExperiment, MAX_INPUT_DERIVATIVE_ORDER, Model, same_step};
 pub use variable::{Causality, Variability, Variable};

@@ -9,6 +9,14 @@ use crate::variable::Variable;
 /// canInterpolateInputs).
 pub const MAX_INPUT_DERIVATIVE_ORDER: usize = 2;
 
+/// Whether step size `b` is step size `a` up to rounding, so that a model reuses the exact step it
+/// made for `a`: 1e-12 relative, plus the rounding of a master's t_{k+1} − t_k at time `time` (8 ulp
+/// of t), which grows with t. The difference it ignores is far below any integrator's truncation error.
+pub fn same_step(a: f64, b: f64, time: f64) -> bool {
+    let size = a.abs().max(b.abs());
+    (a - b).abs() <= 1e-12 * size + 8.0 * f64::EPSILON * (time.abs() + size)
+}
+
 /// The DefaultExperiment of modelDescription.xml.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {

@@ -330,10 +330,8 @@ impl Model for VehicleFmu {
             if unit.built.dofs() == 0 {
                 continue;
             }
-            // Step sizes equal up to rounding (a master's t_{k+1} − t_k, whose rounding grows with t)
-            // reuse the exact step.
-            let rounding = 1e-12 * h.abs() + 8.0 * f64::EPSILON * (time.abs() + h.abs());
-            if unit.step.as_ref().is_none_or(|(step, _)| (step - h).abs() > rounding) {
+            // Step sizes equal up to rounding (a master's t_{k+1} − t_k) reuse the exact step.
+            if unit.step.as_ref().is_none_or(|(step, _)| !vbi_fmi2::same_step(*step, h, time)) {
                 let m: Matrices = unit.built.matrices();
                 unit.step = Some((h, UnitStep::new(&m, h)));
                 unit.inputs = vec![0.0; 6 * unit.spec.contacts.len()];
