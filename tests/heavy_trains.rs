@@ -1,11 +1,9 @@
 //! The thesis's own train, the VIRM-6, over the 25 m beam at 125 km/h with 10 modes: the default
-//! coupling (Gauss–Seidel, vehicle first, degree 1, the interface closed at every communication
-//! point with the interface Jacobian) is stable for every train model at H = 1 ms and agrees with the
-//! same scheme converged in H (at 0.125 ms); with the interface left open, the guard refuses
-//! the run, naming how fast the loop's error would grow, and the CSV written so far is kept.
-//!
-//! The yardstick is the co-simulation's own limit, not an independent solution: the reference does
-//! not solve multi-body vehicles yet (issue 9).
+//! coupling is stable for every train model at H = 1 ms and agrees with the independent monolithic
+//! reference (`vbi reference`: the vehicles' own equations D.45–D.51 with the modal beam and the
+//! wheelsets in its mass matrix) within 0.1 % of the peak midspan deflection and 1 % of every peak
+//! body acceleration; with the interface left open, the guard refuses the run, naming how fast the
+//! loop's error would grow, and the CSV written so far is kept.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -43,22 +41,35 @@ fn peaks(csv: &Path) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// `vbi reference SCENARIO --quiet --out CSV`.
+fn vbi_reference(scenario: &Path, csv: &Path) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("reference")
+        .arg(scenario)
+        .args(["--quiet", "--out"])
+        .arg(csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 #[test]
-fn the_default_coupling_is_stable_and_converged_for_every_virm_model() {
+fn the_default_coupling_agrees_with_the_reference_for_every_virm_model() {
     let dir = tempfile::tempdir().unwrap();
-    for (model, midspan, body) in [("coach", 1e-3, 1e-2), ("2dof", 1e-3, 1e-2), ("1dof", 1e-3, 1e-2)] {
+    for model in ["coach", "2dof", "1dof"] {
         let path = scenario(dir.path(), model);
-        let (coarse, fine) =
-            (dir.path().join(format!("{model}-1ms.csv")), dir.path().join(format!("{model}-fine.csv")));
-        for (csv, options) in [(&coarse, &[][..]), (&fine, &["--step", "0.000125", "--every", "8"][..])] {
-            let out = vbi_run(&path, csv, options);
-            assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
-        }
-        for ((name, a), (_, b)) in peaks(&coarse).into_iter().zip(peaks(&fine)) {
-            let tolerance = if name == "bridge.midspan.u" { midspan } else { body };
+        let (cosim, reference) = (dir.path().join(format!("{model}.csv")), dir.path().join(format!("{model}-ref.csv")));
+        let out = vbi_run(&path, &cosim, &[]);
+        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        vbi_reference(&path, &reference);
+        let (ours, exact) = (peaks(&cosim), peaks(&reference));
+        assert_eq!(ours.len(), 13, "{model}: midspan and 12 bodies");
+        for ((name, a), (reference_name, b)) in ours.into_iter().zip(exact) {
+            assert_eq!(name, reference_name);
+            let tolerance = if name == "bridge.midspan.u" { 1e-3 } else { 1e-2 };
             assert!(
                 a.is_finite() && b > 0.0 && (a / b - 1.0).abs() <= tolerance,
-                "{model} {name}: {a} at 1 ms, {b} converged"
+                "{model} {name}: {a} at 1 ms, {b} in the reference"
             );
         }
     }

@@ -22,7 +22,9 @@ fn case(modes: usize) -> Crossing {
         },
         speed: 27.78,
         gravity: GRAVITY,
-        masses: vec![SprungMass { offset: 0.0, mass: 5750.0, stiffness: 1.595e6, damping: 0.0 }],
+        masses: vec![SprungMass::new(0.0, 5750.0, 1.595e6, 0.0)],
+        bogies: vec![],
+        coaches: vec![],
         forces: vec![],
     }
 }

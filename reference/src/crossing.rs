@@ -1,15 +1,16 @@
-//! A crossing: a train of sprung masses and moving forces at constant speed over the beam.
+//! A crossing: a train of vehicles and moving forces at constant speed over the beam.
 
 use crate::beam::Beam;
 use crate::error::{ParameterError, non_negative, positive};
-use crate::vehicle::{MovingForce, SprungMass};
+use crate::vehicle::{Contact, FullCoach, MovingForce, Rider, SprungMass, TwoDofBogie};
 
 /// Standard gravity, m/s² (the thesis uses 9.81).
 pub const GRAVITY: f64 = 9.81;
 
-/// Sprung masses and moving forces crossing a simply supported beam at constant speed. Time 0 is when
+/// Vehicles and moving forces crossing a simply supported beam at constant speed. Time 0 is when
 /// the first of them (offset 0) reaches the left support x = 0; a contact at x < 0 or x > L is on
-/// rigid track.
+/// rigid track. The vehicles' contacts are numbered masses first, then bogies, then coaches (front
+/// bogie before rear).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Crossing {
     /// The bridge.
@@ -18,8 +19,12 @@ pub struct Crossing {
     pub speed: f64,
     /// Gravitational acceleration g, m/s².
     pub gravity: f64,
-    /// The sprung masses.
+    /// 1-DOF sprung masses (App. D.3–D.4).
     pub masses: Vec<SprungMass>,
+    /// 2-DOF bogies (App. D.5).
+    pub bogies: Vec<TwoDofBogie>,
+    /// Full coaches with bounce and pitch (App. D.6).
+    pub coaches: Vec<FullCoach>,
     /// The moving constant forces.
     pub forces: Vec<MovingForce>,
 }
@@ -33,10 +38,33 @@ impl Crossing {
         for (i, m) in self.masses.iter().enumerate() {
             m.validate(&format!("masses[{}]", i + 1))?;
         }
+        for (i, b) in self.bogies.iter().enumerate() {
+            b.validate(&format!("bogies[{}]", i + 1))?;
+        }
+        for (i, c) in self.coaches.iter().enumerate() {
+            c.validate(&format!("coaches[{}]", i + 1))?;
+        }
         for (i, f) in self.forces.iter().enumerate() {
             f.validate(&format!("forces[{}]", i + 1))?;
         }
         Ok(())
+    }
+
+    /// A crossing of moving forces and 1-DOF sprung masses only.
+    pub fn of_masses(beam: Beam, speed: f64, gravity: f64, masses: Vec<SprungMass>, forces: Vec<MovingForce>) -> Self {
+        Crossing { beam, speed, gravity, masses, bogies: vec![], coaches: vec![], forces }
+    }
+
+    /// Every vehicle, in contact order.
+    pub fn riders(&self) -> impl Iterator<Item = &dyn Rider> {
+        let masses = self.masses.iter().map(|m| m as &dyn Rider);
+        let bogies = self.bogies.iter().map(|b| b as &dyn Rider);
+        masses.chain(bogies).chain(self.coaches.iter().map(|c| c as &dyn Rider))
+    }
+
+    /// Every vehicle contact, in order.
+    pub fn vehicle_contacts(&self) -> Vec<Contact> {
+        self.riders().flat_map(|r| r.contacts()).collect()
     }
 
     /// Position of a contact with the given offset at time t: x = v t − offset.
@@ -50,7 +78,7 @@ impl Crossing {
     }
 
     fn offsets(&self) -> impl Iterator<Item = f64> + '_ {
-        self.masses.iter().map(|m| m.offset).chain(self.forces.iter().map(|f| f.offset))
+        self.vehicle_contacts().into_iter().map(|c| c.offset).chain(self.forces.iter().map(|f| f.offset))
     }
 
     /// The time at which the last contact leaves the span, s.

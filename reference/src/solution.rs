@@ -2,7 +2,7 @@
 
 use crate::dop853::Statistics;
 
-/// Sampled histories of one sprung mass.
+/// Sampled histories of the car-body point above one vehicle contact, and of that contact's load.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BodyHistory {
     /// Displacement from static equilibrium, m (upward positive).
@@ -32,7 +32,8 @@ impl BodyHistory {
 pub struct EnergyHistory {
     /// Beam: Σ (M/2)(q̇_n² + ω_n² q_n²).
     pub beam: Vec<f64>,
-    /// Sprung masses: Σ ½ m u̇² + ½ k s² + m g w(x_r), with s the spring elongation from static.
+    /// Vehicles: kinetic energy, strain energy of the suspensions (elongation from static), the
+    /// unsprung masses' ½ m_w ẇ², and Σ m_r g w(x_r) of the mass each contact carries.
     pub vehicles: Vec<f64>,
     /// Potential of the moving forces, Σ P w(x_j).
     pub loads: Vec<f64>,
@@ -65,7 +66,7 @@ pub struct Solution {
     pub quarter_u: Vec<f64>,
     /// Midspan acceleration, m/s².
     pub midspan_a: Vec<f64>,
-    /// One history per sprung mass, in input order.
+    /// One history per vehicle contact, in the crossing's contact order.
     pub bodies: Vec<BodyHistory>,
     /// Energy terms.
     pub energy: EnergyHistory,

@@ -45,7 +45,7 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
     options.validate()?;
     let times = options.sample_times();
     let t_final = *times.last().expect("at least the sample at t = 0");
-    let layout = StateLayout { modes: crossing.beam.modes, masses: crossing.masses.len() };
+    let layout = StateLayout::of(crossing);
     let mut recorder = Recorder::new(crossing, layout, times.len());
     let mut y = vec![0.0; layout.dimension()];
     let mut integrator = Dop853::new(options.tolerances, layout.dimension())
@@ -79,10 +79,10 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
     Ok(recorder.finish(integrator.statistics()))
 }
 
-/// The largest natural circular frequency of the uncoupled beam modes and masses, rad/s.
+/// The largest natural circular frequency of the uncoupled beam modes and vehicles, rad/s.
 fn fastest_frequency(crossing: &Crossing) -> f64 {
     let beam = crossing.beam.circular_frequency(crossing.beam.modes);
-    crossing.masses.iter().map(|m| (m.stiffness / m.mass).sqrt()).fold(beam, f64::max)
+    crossing.riders().map(|r| r.fastest_circular_frequency()).fold(beam, f64::max)
 }
 
 /// Error groups: the modal coordinates and rates together (in the energy norm, see
@@ -108,6 +108,8 @@ struct Recorder<'a> {
     quarter_shape: Vec<f64>,
     omegas: Vec<f64>,
     dydt: Vec<f64>,
+    /// Body points (scratch).
+    points: Vec<f64>,
     solution: Solution,
 }
 
@@ -115,7 +117,7 @@ impl<'a> Recorder<'a> {
     fn new(crossing: &'a Crossing, layout: StateLayout, capacity: usize) -> Self {
         let beam = &crossing.beam;
         let shape = |x: f64| (1..=beam.modes).map(|n| beam.mode_shape(n, x)).collect();
-        let bodies = (0..layout.masses).map(|_| BodyHistory::with_capacity(capacity)).collect();
+        let bodies = crossing.vehicle_contacts().iter().map(|_| BodyHistory::with_capacity(capacity)).collect();
         Recorder {
             crossing,
             layout,
@@ -123,6 +125,7 @@ impl<'a> Recorder<'a> {
             quarter_shape: shape(0.25 * beam.length),
             omegas: (1..=beam.modes).map(|n| beam.circular_frequency(n)).collect(),
             dydt: vec![0.0; layout.dimension()],
+            points: Vec::new(),
             solution: Solution {
                 time: Vec::with_capacity(capacity),
                 midspan_u: Vec::with_capacity(capacity),
@@ -153,20 +156,18 @@ impl<'a> Recorder<'a> {
                 0.5 * beam.modal_mass() * (y[l.q_rate() + n].powi(2) + (w * y[l.q() + n]).powi(2))
             })
             .sum();
-        let mut vehicle_energy = 0.0;
-        for (r, vehicle) in c.masses.iter().enumerate() {
-            let x = c.position(vehicle.offset, t);
-            let rail = ode.rail_at(x, ode.mass_on_span(r), y);
-            let (spring, _) = ode.spring_force(r, y, rail);
-            let elongation = y[l.u() + r] - rail.deflection;
-            let body = &mut s.bodies[r];
-            body.u.push(y[l.u() + r]);
-            body.v.push(y[l.u_rate() + r]);
-            body.a.push(self.dydt[l.u_rate() + r]);
-            body.contact_force.push(vehicle.mass * c.gravity - spring);
-            vehicle_energy += 0.5 * vehicle.mass * y[l.u_rate() + r].powi(2)
-                + 0.5 * vehicle.stiffness * elongation.powi(2)
-                + vehicle.mass * c.gravity * rail.deflection;
+        let vehicle_energy = ode.vehicle_energy(y);
+        let dofs = l.u()..l.u() + l.dofs;
+        let rates = l.u_rate()..l.u_rate() + l.dofs;
+        for (column, range) in [(0, dofs), (1, rates.clone()), (2, rates)] {
+            let values = if column == 2 { &self.dydt[range] } else { &y[range] };
+            ode.body_points(values, &mut self.points);
+            for (body, p) in s.bodies.iter_mut().zip(&self.points) {
+                [&mut body.u, &mut body.v, &mut body.a][column].push(*p);
+            }
+        }
+        for (r, body) in s.bodies.iter_mut().enumerate() {
+            body.contact_force.push(-ode.contact_state(r).force_on_track);
         }
         let mut load_energy = 0.0;
         for load in &c.forces {

@@ -24,6 +24,8 @@ fn train(damping_ratio: f64, damper: f64) -> Crossing {
         speed: 33.0,
         gravity: GRAVITY,
         masses: vec![bogie(0.0, damper), bogie(8.0, damper), bogie(19.5, damper)],
+        bogies: vec![],
+        coaches: vec![],
         forces: vec![MovingForce { offset: 4.0, force: 8.0e4 }],
     }
 }

@@ -137,7 +137,7 @@ pub fn script_inertia() -> f64 {
 
 /// The VIRM bogie as a 1-DOF sprung mass in the scripts: 5750 kg on 1.595e6 N/m, undamped.
 pub fn script_bogie(offset: f64) -> SprungMass {
-    SprungMass { offset, mass: 5750.0, stiffness: 1.595e6, damping: 0.0 }
+    SprungMass::new(offset, 5750.0, 1.595e6, 0.0)
 }
 
 /// App. E.1.1: one sprung mass at 100/3.6 m/s over the 25 m beam; the script's end time is 2L/v.
@@ -147,6 +147,8 @@ pub fn single_mass_script(modes: usize) -> Crossing {
         speed: 100.0 / 3.6,
         gravity: GRAVITY,
         masses: vec![script_bogie(0.0)],
+        bogies: vec![],
+        coaches: vec![],
         forces: vec![],
     }
 }
@@ -159,6 +161,8 @@ pub fn two_mass_script(length: f64, modes: usize) -> Crossing {
         speed: 27.78,
         gravity: GRAVITY,
         masses: vec![script_bogie(0.0), script_bogie(8.0)],
+        bogies: vec![],
+        coaches: vec![],
         forces: vec![],
     }
 }

@@ -1,7 +1,10 @@
-//! The reference problem of a scenario: a beam with 1-DOF sprung masses and moving forces.
+//! The reference problem of a scenario: a beam with the scenario's train — 1-DOF sprung masses and
+//! moving forces, or a preset consist as 1-DOF, 2-DOF or full-coach vehicles.
 
-use vbi_reference::{Beam, Crossing, MovingForce, SolveOptions, SprungMass, Tolerances};
-use vbi_scenario::{BridgeModel, Scenario};
+use vbi_reference::{
+    Beam, CoachBogie, Crossing, FullCoach, MovingForce, SolveOptions, SprungMass, Suspension, Tolerances, TwoDofBogie,
+};
+use vbi_scenario::{Bogie, BridgeModel, Consist, Scenario, TrainModel};
 
 /// Why a scenario has no reference solution.
 #[derive(Debug, thiserror::Error)]
@@ -14,26 +17,13 @@ pub struct NotCovered {
 }
 
 /// The crossing and solve options of a (validated) scenario, for the cases the reference covers:
-/// `bridge.model = "beam"` with 1-DOF sprung masses and moving forces.
+/// `bridge.model = "beam"` with any train.
 pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions), NotCovered> {
     let b = &scenario.bridge;
     if b.model != BridgeModel::Beam {
         return Err(NotCovered {
             key: "bridge.model".into(),
             reason: "the reference covers the simply supported beam only (model = \"beam\")".into(),
-        });
-    }
-    if scenario.train.preset.is_some() {
-        return Err(NotCovered {
-            key: "train.preset".into(),
-            reason: "the reference covers explicit 1-DOF sprung masses ([[train.vehicle]]) and moving forces only"
-                .into(),
-        });
-    }
-    if let Some(i) = scenario.train.vehicle.iter().position(|v| v.unsprung_mass != 0.0) {
-        return Err(NotCovered {
-            key: format!("train.vehicle[{}].unsprung_mass", i + 1),
-            reason: "the reference has no unsprung (moving) masses".into(),
         });
     }
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
@@ -47,13 +37,25 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         },
         speed: scenario.train.speed_ms(),
         gravity: scenario.run.gravity,
-        masses: scenario
-            .train
-            .vehicle
-            .iter()
-            .map(|v| SprungMass { offset: v.offset, mass: v.mass, stiffness: v.stiffness, damping: v.damping })
-            .collect(),
+        masses: vec![],
+        bogies: vec![],
+        coaches: vec![],
         forces: scenario.train.force.iter().map(|f| MovingForce { offset: f.offset, force: f.force }).collect(),
+    };
+    let crossing = match scenario.consist() {
+        None => Crossing {
+            masses: scenario
+                .train
+                .vehicle
+                .iter()
+                .map(|v| SprungMass {
+                    unsprung_mass: v.unsprung_mass,
+                    ..SprungMass::new(v.offset, v.mass, v.stiffness, v.damping)
+                })
+                .collect(),
+            ..crossing
+        },
+        Some(consist) => with_consist(crossing, &consist, scenario.train.model),
     };
     let options = SolveOptions {
         step: scenario.run.step,
@@ -61,4 +63,56 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         tolerances: Tolerances { rtol: scenario.reference.rtol, atol: scenario.reference.atol },
     };
     Ok((crossing, options))
+}
+
+/// The consist's vehicles as the train model has them (thesis App. C.3): a 1-DOF sprung mass per bogie
+/// (half the body on the secondary suspension, frame and wheelsets unsprung), a 2-DOF bogie per bogie,
+/// or a full coach per coach.
+fn with_consist(crossing: Crossing, consist: &Consist, model: TrainModel) -> Crossing {
+    let suspension = |s: vbi_scenario::Suspension| Suspension { stiffness: s.stiffness, damping: s.damping };
+    let coach_bogie = |b: &Bogie| CoachBogie {
+        frame_mass: b.frame_mass,
+        wheelset_mass: b.wheelset_mass,
+        primary: suspension(b.primary),
+        secondary: suspension(b.secondary),
+    };
+    let halves = || consist.coaches.iter().flat_map(|c| c.bogies.iter().map(move |b| (0.5 * c.body_mass, b)));
+    match model {
+        TrainModel::OneDof => Crossing {
+            masses: halves()
+                .map(|(body, b)| SprungMass {
+                    unsprung_mass: b.frame_mass + b.wheelset_mass,
+                    ..SprungMass::new(b.offset, body, b.secondary.stiffness, b.secondary.damping)
+                })
+                .collect(),
+            ..crossing
+        },
+        TrainModel::TwoDof => Crossing {
+            bogies: halves()
+                .map(|(body, b)| TwoDofBogie {
+                    offset: b.offset,
+                    body_mass: body,
+                    frame_mass: b.frame_mass,
+                    wheelset_mass: b.wheelset_mass,
+                    primary: suspension(b.primary),
+                    secondary: suspension(b.secondary),
+                })
+                .collect(),
+            ..crossing
+        },
+        TrainModel::Coach => Crossing {
+            coaches: consist
+                .coaches
+                .iter()
+                .map(|c| FullCoach {
+                    offset: c.bogies[0].offset,
+                    body_mass: c.body_mass,
+                    pitch_inertia: c.pitch_inertia,
+                    half_bogie_distance: 0.5 * (c.bogies[1].offset - c.bogies[0].offset),
+                    bogies: [coach_bogie(&c.bogies[0]), coach_bogie(&c.bogies[1])],
+                })
+                .collect(),
+            ..crossing
+        },
+    }
 }

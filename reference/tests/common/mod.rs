@@ -10,17 +10,17 @@ pub fn beam_25m(modes: usize, damping_ratio: f64) -> Beam {
 
 /// The VIRM bogie of the scripts as a 1-DOF sprung mass.
 pub fn bogie(offset: f64, damping: f64) -> SprungMass {
-    SprungMass { offset, mass: 5750.0, stiffness: 1.595e6, damping }
+    SprungMass::new(offset, 5750.0, 1.595e6, damping)
 }
 
 /// Sprung masses over a beam.
 pub fn with_masses(beam: Beam, speed: f64, masses: Vec<SprungMass>) -> Crossing {
-    Crossing { beam, speed, gravity: GRAVITY, masses, forces: vec![] }
+    Crossing { beam, speed, gravity: GRAVITY, masses, bogies: vec![], coaches: vec![], forces: vec![] }
 }
 
 /// Moving forces over a beam.
 pub fn with_forces(beam: Beam, speed: f64, forces: Vec<MovingForce>) -> Crossing {
-    Crossing { beam, speed, gravity: GRAVITY, masses: vec![], forces }
+    Crossing { beam, speed, gravity: GRAVITY, masses: vec![], bogies: vec![], coaches: vec![], forces }
 }
 
 /// max |a − b| / max |b| (the plain max |a − b| where b is zero throughout).
