@@ -1,10 +1,11 @@
-//! Cost per macro step of the default coupling (Gauss–Seidel, vehicle first, degree 1, interface
-//! closed with the interface Jacobian) on the VIRM-6 coach model at H = 2, 1, 0.5, 0.25 and 0.1 ms,
-//! and, on the .ssp of the same systems, the peers ecos (C++, `ecospy`) and fmpy's simulate_ssp.
+//! Cost per macro step of the default coupling (Gauss–Seidel, bridge first, degree 1, the unsprung
+//! masses on the bridge side) on the VIRM-6 coach model at H = 2, 1, 0.5, 0.25 and 0.1 ms, and, on
+//! the .ssp of the same systems, the peers ecos (C++, `ecospy`) and fmpy's simulate_ssp.
 //!
 //! Every timed run is checked first: finite, and its peak midspan deflection (sampled every 8 ms)
-//! within 0.2 % of the finest run (VIRM-6; a step where it is not is reported unstable, not timed) or 1 % of the reference solution (25 m case); a peer run
-//! that fails its check is reported, not timed against.
+//! within 0.2 % (VIRM-6; a step where it is not is reported, not timed) or 1 % (peers, and the 25 m
+//! case) of the independent reference solution; a peer run that fails its check is reported, not
+//! timed against.
 //!
 //! Run: `cargo bench --bench step_cost` (the peers need `.venv` from `scripts/test` with ecospy and
 //! tbb: `.venv/bin/pip install ecospy tbb`).
@@ -76,7 +77,13 @@ fn main() {
         let fmus = ScenarioFmus::new(&s).unwrap();
         rows.push((h, ours(&fmus, &s, h, 3)));
     }
-    let finest = rows.last().unwrap().1.2;
+    let reference_peak = |scenario: &Scenario| {
+        let (crossing, mut options) = reference_problem(scenario).unwrap();
+        options.step = 0.008;
+        peak(&solve(&crossing, &options).unwrap().midspan_u)
+    };
+    let finest = reference_peak(&virm);
+    println!("  reference: peak midspan {finest:.6e} m");
     let mut costs = Vec::new();
     for (h, (cost, steps, top)) in &rows {
         if (top / finest - 1.0).abs() < 2e-3 {
@@ -88,30 +95,23 @@ fn main() {
             costs.push(*cost);
         } else {
             println!(
-                "  H = {:>5.2} ms: peak midspan {top:.3e} m against {finest:.6e} m at the finest step: unstable at this step, not timed",
+                "  H = {:>5.2} ms: peak midspan {top:.3e} m against the reference's {finest:.6e} m: not timed",
                 h * 1e3
             );
         }
     }
-    assert!(costs.len() >= 3, "too few steps agree with the finest");
+    assert_eq!(costs.len(), steps_h.len(), "every step agrees with the reference");
     let spread = costs.iter().copied().fold(0.0, f64::max) / costs.iter().copied().fold(f64::INFINITY, f64::min);
     println!("  largest / smallest cost per step: {spread:.2} (target within 1.5)");
 
     // The peers on the .ssp of the same systems.
     let e1 = Scenario::load(&root.join("scenarios/thesis-e1-single-25m.toml")).unwrap();
-    let (crossing, mut options) = reference_problem(&e1).unwrap();
-    options.step = 0.008;
-    let reference = peak(&solve(&crossing, &options).unwrap().midspan_u);
-    for (name, scenario, check) in
-        [("25 m case (App. E.1.3)", &e1, Some(reference)), ("VIRM-6 coach model", &virm, None)]
-    {
+    for (name, scenario) in [("25 m case (App. E.1.3)", &e1), ("VIRM-6 coach model", &virm)] {
         let fmus = ScenarioFmus::new(scenario).unwrap();
         let h = scenario.run.step;
         let (cost, _, top) = ours(&fmus, scenario, h, 5);
-        let yardstick = check.unwrap_or(top);
-        if let Some(r) = check {
-            assert!((top / r - 1.0).abs() < 1e-2, "{name}: ours {top} vs reference {r}");
-        }
+        let yardstick = reference_peak(scenario);
+        assert!((top / yardstick - 1.0).abs() < 1e-2, "{name}: ours {top} vs reference {yardstick}");
         let ssp = dir.path().join("system.ssp");
         fmus.write_ssp(&ssp, scenario.end_time()).unwrap();
         println!("{name}, H = {} ms: vbi {:.2} µs per step (peak midspan {top:.6e} m)", h * 1e3, cost * 1e6);
@@ -127,7 +127,7 @@ fn main() {
                     )
                 }
                 Ok((theirs, their_peak)) => println!(
-                    "  {peer_name}: {:.2} µs per step, but its peak midspan {their_peak:.3e} m is not the physics (vbi {yardstick:.6e} m): not compared",
+                    "  {peer_name}: {:.2} µs per step, but its peak midspan {their_peak:.3e} m is not the physics (reference {yardstick:.6e} m): not compared",
                     theirs * 1e6
                 ),
                 Err(e) => println!("  {peer_name}: not run ({e})"),

@@ -9,8 +9,8 @@ use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
 use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, RangeGuard};
 use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, InterfaceJacobian, Jacobi};
 use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
-use vbi_cosim::{Fmu, Instance, System};
-use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario};
+use vbi_cosim::{Discontinuity, Fmu, Instance, System};
+use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario, UnsprungSide};
 
 use crate::package::{fmu_libraries, prepared};
 
@@ -20,6 +20,10 @@ pub const ENERGY_LIMIT: f64 = 0.5;
 
 /// The largest rail acceleration under a wheel that a run accepts, m/s² (10 g).
 pub const RAIL_ACCELERATION_LIMIT: f64 = 98.1;
+
+/// The largest rail velocity under a wheel that a run accepts, m/s: 100 times what a train at
+/// 100 m/s over a deck sloped by 1e-3 sees.
+pub const RAIL_VELOCITY_LIMIT: f64 = 10.0;
 
 /// The simulators' names, in the order of the system: the vehicle is 0, the bridge 1.
 pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
@@ -40,6 +44,29 @@ pub struct ScenarioFmus {
     pub contacts: usize,
     /// The .fmu files (vehicle, bridge).
     pub files: [PathBuf; 2],
+    /// Whether the rail accelerations are connected to the vehicle (it carries the unsprung masses).
+    pub connect_accelerations: bool,
+    /// When each contact enters and leaves the span ([`wheel_events`]).
+    pub events: Vec<(usize, f64)>,
+}
+
+/// The times at which a contact enters or leaves the span: the rail velocity and acceleration under
+/// it jump there (the rail kinks at the supports), so the master puts a communication point at each
+/// and extrapolates nothing across it (the Bridge FMU reports a contact at a support as already on
+/// its new side).
+/// As (contact, time), contacts from 1.
+pub fn wheel_events(scenario: &Scenario) -> Vec<(usize, f64)> {
+    let (Some(length), speed) = (scenario.bridge.length, scenario.train.speed_ms()) else {
+        return vec![];
+    };
+    let end = scenario.end_time();
+    scenario
+        .contact_offsets()
+        .iter()
+        .enumerate()
+        .flat_map(|(i, d)| [(i + 1, d / speed), (i + 1, (d + length) / speed)])
+        .filter(|&(_, t)| t > 0.0 && t < end)
+        .collect()
 }
 
 impl ScenarioFmus {
@@ -54,7 +81,14 @@ impl ScenarioFmus {
         }
         let (bridge, bridge_file) = opened.pop().context("Bridge.fmu")?;
         let (vehicle, vehicle_file) = opened.pop().context("Vehicle.fmu")?;
-        Ok(ScenarioFmus { vehicle, bridge, contacts: scenario.contact_count(), files: [vehicle_file, bridge_file] })
+        Ok(ScenarioFmus {
+            vehicle,
+            bridge,
+            contacts: scenario.contact_count(),
+            files: [vehicle_file, bridge_file],
+            connect_accelerations: scenario.run.unsprung == UnsprungSide::Vehicle,
+            events: wheel_events(scenario),
+        })
     }
 
     /// Opens given FMU files (for tests and for FMUs made elsewhere) for a scenario's contacts.
@@ -64,15 +98,19 @@ impl ScenarioFmus {
             bridge: Fmu::open(bridge)?,
             contacts,
             files: [vehicle.to_path_buf(), bridge.to_path_buf()],
+            connect_accelerations: true,
+            events: vec![],
         })
     }
 
-    /// The connections as (from, to): vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v,
-    /// a} → vehicle.
+    /// The connections as (from, to): vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v}
+    /// → vehicle, and bridge.contact[i].a → vehicle when the vehicle carries the unsprung masses.
     pub fn connection_names(&self) -> Vec<(String, String)> {
         let mut names = Vec::new();
+        let variables = [(0, 1, "x"), (0, 1, "force"), (1, 0, "u"), (1, 0, "v"), (1, 0, "a")];
+        let connected = if self.connect_accelerations { 5 } else { 4 };
         for i in 1..=self.contacts {
-            for (from, to, variable) in [(0, 1, "x"), (0, 1, "force"), (1, 0, "u"), (1, 0, "v"), (1, 0, "a")] {
+            for &(from, to, variable) in &variables[..connected] {
                 names.push((
                     format!("{}.contact[{i}].{variable}", NAMES[from]),
                     format!("{}.contact[{i}].{variable}", NAMES[to]),
@@ -90,7 +128,23 @@ impl ScenarioFmus {
         for (from, to) in self.connection_names() {
             builder.connect(&from, &to);
         }
-        Ok(builder.build()?)
+        let mut sim = builder.build()?;
+        // At a wheel's entry or exit its load and the rail under it jump; the other signals do not.
+        let discontinuities = self
+            .events
+            .iter()
+            .map(|&(i, time)| {
+                let names = [
+                    format!("bridge.contact[{i}].force"),
+                    format!("vehicle.contact[{i}].u"),
+                    format!("vehicle.contact[{i}].v"),
+                    format!("vehicle.contact[{i}].a"),
+                ];
+                Discontinuity { time, connections: names.iter().filter_map(|n| sim.connection_into(n)).collect() }
+            })
+            .collect();
+        sim.set_discontinuities(discontinuities)?;
+        Ok(sim)
     }
 
     /// The energy monitor of the wheel–rail contacts: per contact the wheel load (downward positive)
@@ -111,12 +165,14 @@ impl ScenarioFmus {
     }
 
     /// The plausibility guard of the wheel–rail contacts: the rail under a wheel accelerating faster
-    /// than [`RAIL_ACCELERATION_LIMIT`] means the coupling became unstable (a real deck stays far
-    /// below: EN 1990 A2.4.4.2.1 limits it to 3.5 m/s² on ballasted track).
+    /// than [`RAIL_ACCELERATION_LIMIT`] or moving faster than [`RAIL_VELOCITY_LIMIT`] means the
+    /// coupling became unstable (a real deck stays far below: EN 1990 A2.4.4.2.1 limits its
+    /// acceleration to 3.5 m/s² on ballasted track).
     pub fn range_guard(&self, sim: &System) -> Result<RangeGuard> {
         let bounds = (1..=self.contacts)
-            .filter_map(|i| {
-                sim.connection_into(&format!("vehicle.contact[{i}].a")).map(|c| (c, RAIL_ACCELERATION_LIMIT))
+            .flat_map(|i| [("a", RAIL_ACCELERATION_LIMIT), ("v", RAIL_VELOCITY_LIMIT)].map(move |b| (i, b)))
+            .filter_map(|(i, (variable, limit))| {
+                sim.connection_into(&format!("vehicle.contact[{i}].{variable}")).map(|c| (c, limit))
             })
             .collect();
         Ok(RangeGuard::new(sim, bounds)?)

@@ -175,14 +175,17 @@ pub struct Prepared {
 /// The cache of prepared FMUs: `$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus`, else
 /// `~/.cache/vbi/fmus`, else a folder in the temporary directory.
 pub fn cache_dir() -> PathBuf {
-    if let Some(d) = std::env::var_os("VBI_CACHE_DIR") {
-        return PathBuf::from(d);
-    }
-    let base = std::env::var_os("XDG_CACHE_HOME")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-        .unwrap_or_else(std::env::temp_dir);
-    base.join("vbi").join("fmus")
+    let dir = match std::env::var_os("VBI_CACHE_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => std::env::var_os("XDG_CACHE_HOME")
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .unwrap_or_else(std::env::temp_dir)
+            .join("vbi")
+            .join("fmus"),
+    };
+    // The FMUs' resource locations are file: URIs, which must be absolute.
+    std::path::absolute(&dir).unwrap_or(dir)
 }
 
 /// Changes whenever what `package` writes changes, so that older cache entries are not used.

@@ -105,7 +105,8 @@ fn an_iteration_limit_stops_the_run_with_a_clear_message() {
     assert!(e.contains("did not converge") && e.contains("max_iterations"), "{e}");
 }
 
-/// Records the largest |input − its source output| over all connections at every communication point.
+/// Records the largest |input − its source output| over all connections at every communication point,
+/// relative to the output (0 where both are 0).
 struct CouplingConditions {
     worst: f64,
 }
@@ -120,14 +121,19 @@ impl Observer for CouplingConditions {
             let (mut source, mut input) = ([0.0], [0.0]);
             sim.simulator_mut(from.instance).get_real(&[from.vr], &mut source)?;
             sim.simulator_mut(to.instance).get_real(&[to.vr], &mut input)?;
-            self.worst = self.worst.max((source[0] - input[0]).abs());
+            let scale = source[0].abs().max(input[0].abs());
+            if scale > 0.0 {
+                self.worst = self.worst.max((source[0] - input[0]).abs() / scale);
+            }
         }
         Ok(())
     }
 }
 
-/// At every communication point of the explicit schemes each input holds exactly its source's output
-/// (the coupling conditions), so that outputs with feedthrough are read consistent.
+/// At every communication point of the explicit schemes each input holds its source's output (the
+/// coupling conditions) to rounding (4 ulp: an output re-evaluated where the other FMU sets a position
+/// that differs in its last bit from the bridge's own), so that outputs with feedthrough are read
+/// consistent.
 #[test]
 fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
     let fmus = ScenarioFmus::new(&scenario()).unwrap();
@@ -137,7 +143,7 @@ fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
         let mut sim = fmus.system(false).unwrap();
         let mut check = CouplingConditions { worst: 0.0 };
         simulate(&mut sim, scheme.as_mut(), 1e-3, 0.3, &mut [&mut check], |_, _| {}).unwrap();
-        assert_eq!(check.worst, 0.0, "{}", scheme.name());
+        assert!(check.worst <= 4.0 * f64::EPSILON, "{}: {:e}", scheme.name(), check.worst);
     }
 }
 

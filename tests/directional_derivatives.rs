@@ -7,13 +7,15 @@
 use vbi::coupled::ScenarioFmus;
 use vbi_cosim::scheme::{GaussSeidel, InterfaceJacobian};
 use vbi_cosim::simulate;
-use vbi_scenario::Scenario;
+use vbi_scenario::{Scenario, UnsprungSide};
 
-/// The VIRM-6 coach case after 1 s of the default coupling: the first coach is on the span.
-fn virm6_after_one_second() -> (Scenario, ScenarioFmus, vbi_cosim::System) {
-    let scenario =
+/// The VIRM-6 coach case after 1 s of the coupling with the interface closed: the first coach is on
+/// the span; the unsprung masses on the given side.
+fn virm6_after_one_second(unsprung: UnsprungSide) -> (Scenario, ScenarioFmus, vbi_cosim::System) {
+    let mut scenario =
         Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
             .unwrap();
+    scenario.run.unsprung = unsprung;
     let fmus = ScenarioFmus::new(&scenario).unwrap();
     let mut sim = fmus.system(false).unwrap();
     let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
@@ -23,7 +25,7 @@ fn virm6_after_one_second() -> (Scenario, ScenarioFmus, vbi_cosim::System) {
 
 #[test]
 fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
-    let (scenario, fmus, mut sim) = virm6_after_one_second();
+    let (scenario, fmus, mut sim) = virm6_after_one_second(UnsprungSide::Vehicle);
     let (length, mass) = (scenario.bridge.length.unwrap(), scenario.bridge.mass_per_length.unwrap());
     let modes = scenario.bridge.modes;
     let bridge = sim.index_of("bridge").unwrap();
@@ -68,7 +70,7 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
 /// accelerations in the rail inputs, the bridge's rail outputs in the wheel loads and positions.
 #[test]
 fn both_fmus_directional_derivatives_agree_with_finite_differences() {
-    let (_, _, mut sim) = virm6_after_one_second();
+    let (_, _, mut sim) = virm6_after_one_second(UnsprungSide::Vehicle);
     let cases: [(&str, &[&str], &[&str]); 2] = [
         (
             "vehicle",
@@ -111,4 +113,49 @@ fn both_fmus_directional_derivatives_agree_with_finite_differences() {
             }
         }
     }
+}
+
+/// With the wheelsets on the bridge side their masses enter the modal mass matrix, so the bridge's
+/// accelerations respond to a wheel load through (M I + Σ m_w φ φᵀ)⁻¹ (thesis D.48), solved here
+/// independently by nalgebra; and there is no algebraic loop across the interface any more.
+#[test]
+fn with_the_wheelsets_on_the_bridge_its_derivatives_include_their_masses() {
+    let (scenario, fmus, mut sim) = virm6_after_one_second(UnsprungSide::Bridge);
+    let (length, mass) = (scenario.bridge.length.unwrap(), scenario.bridge.mass_per_length.unwrap());
+    let modes = scenario.bridge.modes;
+    let bridge = sim.index_of("bridge").unwrap();
+    let description = fmus.bridge.description.clone();
+    let vr = |name: &str| description.variable(name).unwrap().value_reference;
+    let value = |sim: &mut vbi_cosim::System, name: &str| {
+        let mut v = [0.0];
+        sim.simulator_mut(bridge).get_real(&[vr(name)], &mut v).unwrap();
+        v[0]
+    };
+    let x: Vec<f64> = (1..=fmus.contacts).map(|i| value(&mut sim, &format!("contact[{i}].x"))).collect();
+    let m_w: Vec<f64> = (1..=fmus.contacts).map(|i| value(&mut sim, &format!("contact[{i}].unsprung_mass"))).collect();
+    assert_eq!(m_w, scenario.unsprung_masses());
+    let on_span: Vec<usize> = (0..x.len()).filter(|&i| x[i] > 0.0 && x[i] < length).collect();
+    assert!(on_span.len() >= 2, "positions {x:?}");
+    let shapes =
+        |x: f64| nalgebra::DVector::from_fn(modes, |n, _| ((n + 1) as f64 * std::f64::consts::PI * x / length).sin());
+    let mut matrix = nalgebra::DMatrix::identity(modes, modes) * (mass * length / 2.0);
+    for &i in &on_span {
+        let phi = shapes(x[i]);
+        matrix += &phi * phi.transpose() * m_w[i];
+    }
+    let inverse = matrix.try_inverse().unwrap();
+    for &j in &on_span {
+        let unknowns: Vec<u32> = on_span.iter().map(|&i| vr(&format!("contact[{}].a", i + 1))).collect();
+        let mut out = vec![0.0; unknowns.len()];
+        let known = vr(&format!("contact[{}].force", j + 1));
+        sim.simulator_mut(bridge).directional_derivative(&unknowns, &[known], &[1.0], &mut out).unwrap();
+        for (k, &i) in on_span.iter().enumerate() {
+            let exact = -(shapes(x[i]).transpose() * &inverse * shapes(x[j]))[(0, 0)];
+            let plain: f64 =
+                -(1..=modes).map(|n| shapes(x[i])[n - 1] * shapes(x[j])[n - 1]).sum::<f64>() / (mass * length / 2.0);
+            assert!((out[k] - exact).abs() <= 1e-10 * exact.abs().max(1e-9), "∂a{i}/∂F{j}: {} vs {exact}", out[k]);
+            assert!(i != j || (plain - exact).abs() > 1e-3 * exact.abs(), "the wheelsets change ∂a{i}/∂F{j}");
+        }
+    }
+    assert!(sim.find_loop().connections.is_empty(), "no acceleration crosses the interface");
 }

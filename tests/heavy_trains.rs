@@ -2,8 +2,9 @@
 //! coupling is stable for every train model at H = 1 ms and agrees with the independent monolithic
 //! reference (`vbi reference`: the vehicles' own equations D.45–D.51 with the modal beam and the
 //! wheelsets in its mass matrix) within 0.1 % of the peak midspan deflection and 1 % of every peak
-//! body acceleration; with the interface left open, the guard refuses the run, naming how fast the
-//! loop's error would grow, and the CSV written so far is kept.
+//! body acceleration; with the unsprung masses on the vehicle side and the interface left open, the
+//! guard refuses the run, naming how fast the loop's error would grow, and the CSV written so far is
+//! kept.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -80,10 +81,93 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
     let dir = tempfile::tempdir().unwrap();
     let path = scenario(dir.path(), "coach");
     let csv = dir.path().join("open.csv");
-    let out = vbi_run(&path, &csv, &["--interface-jacobian", "false"]);
+    let out = vbi_run(&path, &csv, &["--unsprung", "vehicle", "--first", "vehicle", "--interface-jacobian", "false"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "an unstable run must not exit 0");
     assert!(stderr.contains("would grow by") && stderr.contains("interface_jacobian = true"), "{stderr}");
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 10, "the rows until the stop are kept: {rows}");
+}
+
+/// max |ours − reference| / max |reference| of column `name`, on the reference's 1 ms rows.
+fn error_against(ours: &[(f64, Vec<f64>)], reference: &[(f64, Vec<f64>)], column: usize) -> f64 {
+    let peak = reference.iter().map(|(_, r)| r[column].abs()).fold(0.0, f64::max);
+    let worst = ours.iter().zip(reference).map(|((_, a), (_, b))| (a[column] - b[column]).abs()).fold(0.0, f64::max);
+    worst / peak
+}
+
+/// (header, rows as (time, values)) of a CSV.
+fn table(csv: &Path) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[0], v)
+        })
+        .collect();
+    (header, rows)
+}
+
+/// Least-squares slope of log(error) over log(H).
+fn order(steps: &[f64], errors: &[f64]) -> f64 {
+    let (x, y): (Vec<f64>, Vec<f64>) = steps.iter().zip(errors).map(|(h, e)| (h.ln(), e.ln())).unzip();
+    let (mx, my) = (x.iter().sum::<f64>() / x.len() as f64, y.iter().sum::<f64>() / y.len() as f64);
+    x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>() / x.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
+}
+
+/// The default coupling's orders on the VIRM-6 over H = 1, 0.5, 0.25, 0.125 ms against the reference
+/// (max error over the 1 ms rows of the whole crossing, 24 wheel entries and exits included), for the
+/// midspan deflection and every body acceleration: at least degree + 1 − 0.15, except the 2-DOF and
+/// coach bodies of degree 2, at least 2.65. Each entry restarts the entering wheel's histories, so
+/// its polynomials are of lower degree for two steps; those steps add errors of the same order with
+/// large constants, and the observed order rises toward 3 as H falls (pairwise 2.4–2.7, 2.6–2.9,
+/// 2.8–3.2 for the coach's bodies). Above: no more than degree + 1.6 (the 1-DOF bodies of degree 1
+/// fall faster than second order at the coarse steps, pairwise 2.8, 2.6, 2.2 for body 2).
+#[test]
+fn the_default_coupling_converges_with_its_order_on_the_virm() {
+    let dir = tempfile::tempdir().unwrap();
+    let steps = [1e-3, 5e-4, 2.5e-4, 1.25e-4];
+    for model in ["coach", "2dof", "1dof"] {
+        let path = scenario(dir.path(), model);
+        let reference_csv = dir.path().join(format!("{model}-ref.csv"));
+        vbi_reference(&path, &reference_csv);
+        let (header, reference) = table(&reference_csv);
+        for degree in 0..=2usize {
+            let mut errors = vec![];
+            for h in steps {
+                let csv = dir.path().join(format!("{model}-{degree}-{h}.csv"));
+                let every = ((1e-3 / h) as usize).to_string();
+                let options = ["--extrapolation", &degree.to_string(), "--step", &h.to_string(), "--every", &every];
+                let out = vbi_run(&path, &csv, &options);
+                assert!(out.status.success(), "{model} {degree} {h}: {}", String::from_utf8_lossy(&out.stderr));
+                let (ours_header, ours) = table(&csv);
+                let columns: Vec<(String, usize, usize)> = header
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, n)| *n == "bridge.midspan.u" || (n.starts_with("vehicle.body") && n.ends_with(".a")))
+                    .map(|(k, n)| (n.clone(), k, ours_header.iter().position(|m| m == n).unwrap()))
+                    .collect();
+                errors.push(
+                    columns
+                        .iter()
+                        .map(|(n, r, o)| {
+                            let ours: Vec<(f64, Vec<f64>)> = ours.iter().map(|(t, v)| (*t, vec![v[*o]])).collect();
+                            let theirs: Vec<(f64, Vec<f64>)> =
+                                reference.iter().map(|(t, v)| (*t, vec![v[*r]])).collect();
+                            (n.clone(), error_against(&ours, &theirs, 0))
+                        })
+                        .collect::<Vec<_>>(),
+                );
+            }
+            for (c, (name, _)) in errors[0].iter().enumerate() {
+                let p = order(&steps, &errors.iter().map(|e| e[c].1).collect::<Vec<_>>());
+                let expected = degree as f64 + 1.0;
+                let lowest =
+                    if degree == 2 && model != "1dof" && name != "bridge.midspan.u" { 2.65 } else { expected - 0.15 };
+                assert!(p >= lowest && p <= expected + 0.6, "{model}, degree {degree}, {name}: order {p:.2}");
+            }
+        }
+    }
 }

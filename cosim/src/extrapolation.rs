@@ -16,6 +16,9 @@ pub struct SampleRing {
     width: usize,
     newest: usize,
     len: usize,
+    /// Columns restarted at a discontinuity, with its time, while their rows since do not yet fill a
+    /// polynomial of the highest degree: their polynomials use those rows only.
+    restarted: Vec<(usize, f64)>,
 }
 
 impl SampleRing {
@@ -36,7 +39,21 @@ impl SampleRing {
             self.newest = (self.newest + 1) & 3;
             self.times[self.newest] = t;
             self.len = (self.len + 1).min(4);
+            if !self.restarted.is_empty() {
+                self.prune_restarts();
+            }
         }
+        let w = self.width;
+        &mut self.values[self.newest * w..(self.newest + 1) * w]
+    }
+
+    /// The newest row, moved to time t and to be written (a sample just past a discontinuity takes
+    /// the place of the one at it, so that no two rows lie closer than a step's fraction).
+    pub fn newest_row_moved_to(&mut self, t: f64) -> &mut [f64] {
+        if self.len == 0 {
+            return self.row_at(t);
+        }
+        self.times[self.newest] = t;
         let w = self.width;
         &mut self.values[self.newest * w..(self.newest + 1) * w]
     }
@@ -47,6 +64,32 @@ impl SampleRing {
             self.newest = (self.newest + 3) & 3;
             self.len -= 1;
         }
+    }
+
+    /// Drops every row but the newest (after a discontinuity in every signal).
+    pub fn keep_newest(&mut self) {
+        self.len = self.len.min(1);
+        self.restarted.clear();
+    }
+
+    /// Restarts the given columns at the newest row (after a discontinuity in those signals only):
+    /// their polynomials reach back no further than it.
+    pub fn restart_columns(&mut self, columns: &[usize]) {
+        let t = self.newest_time();
+        self.restarted.retain(|(c, _)| !columns.contains(c));
+        self.restarted.extend(columns.iter().map(|&c| (c, t)));
+    }
+
+    /// The newest rows at or after time t, counted.
+    fn rows_since(&self, t: f64) -> usize {
+        (0..self.len).take_while(|&k| self.times[self.slot(k)] >= t).count()
+    }
+
+    /// Forgets restarts whose columns have rows enough since for any degree.
+    fn prune_restarts(&mut self) {
+        let full: Vec<bool> = self.restarted.iter().map(|&(_, t)| self.rows_since(t) >= 3).collect();
+        let mut keep = full.iter().map(|f| !f);
+        self.restarted.retain(|_| keep.next().unwrap_or(true));
     }
 
     /// The time of the newest row (0 before any).
@@ -94,7 +137,11 @@ impl SampleRing {
     /// The weights of the polynomial of degree ≤ `degree` through the newest degree + 1 rows (fewer
     /// if fewer exist), for its value and first two derivatives at t0.
     pub fn weights(&self, t0: f64, degree: usize) -> TaylorWeights {
-        let n = (degree + 1).min(self.len);
+        self.weights_of_rows(t0, (degree + 1).min(self.len))
+    }
+
+    /// The weights of the polynomial through the newest n rows (n ≤ 3, n ≤ rows held).
+    fn weights_of_rows(&self, t0: f64, n: usize) -> TaylorWeights {
         let mut slots = [0; 3];
         let mut x = [0.0; 3];
         for k in 0..n {
@@ -122,12 +169,22 @@ impl SampleRing {
                 w[2][j] = 2.0 * a2[j];
             }
         }
-        TaylorWeights { n, offsets: slots.map(|s| s * self.width), w }
+        TaylorWeights { n, t0, offsets: slots.map(|s| s * self.width), w }
+    }
+
+    /// The weights for `column`: `weights`, or fewer rows if the column restarted since its oldest.
+    fn column_weights(&self, weights: &TaylorWeights, column: usize) -> Option<TaylorWeights> {
+        let &(_, since) = self.restarted.iter().find(|(c, _)| *c == column)?;
+        let n = self.rows_since(since).min(weights.n);
+        (n < weights.n).then(|| self.weights_of_rows(weights.t0, n))
     }
 
     /// Value, first and second derivative of signal `column` with weights from [`SampleRing::weights`].
     #[inline(always)]
     pub fn taylor(&self, weights: &TaylorWeights, column: usize) -> [f64; 3] {
+        if let Some(own) = self.column_weights(weights, column) {
+            return self.taylor(&own, column);
+        }
         let (o, w) = (&weights.offsets, &weights.w);
         let y = |k: usize| self.values[o[k] + column];
         match weights.n {
@@ -186,6 +243,12 @@ impl SampleRing {
                 }
             }
         }
+        for &(column, _) in &self.restarted {
+            for &(j, c, _) in slots.iter().filter(|(_, _, col)| *col == column) {
+                let p = self.taylor(weights, column);
+                put(j, c, p);
+            }
+        }
     }
 }
 
@@ -194,6 +257,7 @@ impl SampleRing {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TaylorWeights {
     n: usize,
+    t0: f64,
     offsets: [usize; 3],
     w: [[f64; 3]; 3],
 }

@@ -37,4 +37,4 @@ pub use error::{Error, Result, Status};
 pub use import::{Fmu, Instance, ModelDescription};
 pub use simulate::{RunReport, simulate};
 pub use simulator::{Simulator, StateId};
-pub use system::{Connection, Port, System, SystemBuilder};
+pub use system::{Connection, Discontinuity, Port, System, SystemBuilder};

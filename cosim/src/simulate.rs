@@ -57,8 +57,9 @@ pub fn held_inputs(sim: &System, scheme: &dyn CouplingScheme) -> Vec<String> {
         .collect()
 }
 
-/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h), calling the
-/// observers after initialization and after each step; `progress` is told the steps done and the
+/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h, with extra
+/// communication points at and just past each of the system's discontinuities, see
+/// [`System::set_discontinuities`]), calling the observers after initialization and after each step; `progress` is told the steps done and the
 /// steps in all. A connected output that is no longer finite stops the run ([`Error::NonFinite`]).
 /// Observers are not finished here: the caller finishes them, also after an error.
 pub fn simulate(
@@ -77,13 +78,22 @@ pub fn simulate(
         o.observe(0, 0.0, sim)?;
     }
     let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
+    // The short step past a discontinuity, and how near a step's end a discontinuity is taken to be
+    // at it (a shorter step would make the divided differences of the samples noise).
+    let (past, snap) = (1e-6 * h, 1e-3 * h);
+    let mut now = 0.0;
     for k in 0..steps {
         let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
         let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };
-        let s = scheme.step(sim, t, t_next).map_err(at)?;
-        report.iterations += s.iterations;
-        report.max_iterations = report.max_iterations.max(s.iterations);
-        report.max_residual = report.max_residual.max(s.residual);
+        while now < t_next {
+            let inside = sim.discontinuity_in(now + snap, t_next - snap);
+            let t1 = inside.unwrap_or(t_next);
+            let s = scheme.step(sim, now, t1).map_err(at)?;
+            report.iterations += s.iterations;
+            report.max_iterations = report.max_iterations.max(s.iterations);
+            report.max_residual = report.max_residual.max(s.residual);
+            now = if inside.is_some() { sim.pass_discontinuity(t1, snap, past).map_err(at)? } else { t1 };
+        }
         if let Some(c) = (0..sim.connections().len()).find(|&c| !sim.latest(c).is_finite()) {
             let output = sim.connections()[c].from.name.clone();
             return Err(at(Error::NonFinite { output, value: sim.latest(c) }));
@@ -94,6 +104,7 @@ pub fn simulate(
         for o in observers.iter_mut() {
             o.observe(k + 1, t_next, sim).map_err(at)?;
         }
+        now = sim.pass_discontinuity(t_next, snap, past).map_err(at)?;
         if k % 256 == 0 {
             progress(k, steps);
         }

@@ -43,6 +43,8 @@ pub struct System {
     rings: Vec<SampleRing>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
     sent: Vec<[f64; 3]>,
+    /// Per simulator: the time its input polynomials start at.
+    sent_at: Vec<f64>,
     /// Per connection: its source's output at the current communication point.
     pub(crate) point: Vec<f64>,
     /// Per connection: the value its destination holds at the current communication point.
@@ -51,6 +53,17 @@ pub struct System {
     pub(crate) reaches: Vec<bool>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
+    /// Where connected signals jump or kink, by time.
+    discontinuities: Vec<Discontinuity>,
+}
+
+/// A time at which some connected signals jump or kink.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Discontinuity {
+    /// When, s.
+    pub time: f64,
+    /// The connections whose signals jump (indices into [`System::connections`]); empty: all.
+    pub connections: Vec<usize>,
 }
 
 /// Builds a [`System`]: add simulators, connect `<instance>.<variable>` names, build.
@@ -175,12 +188,106 @@ impl System {
             wiring,
             rings,
             sent: vec![[0.0; 3]; m],
+            sent_at: vec![0.0; n],
             point: vec![0.0; m],
             held: vec![f64::NAN; m],
             reaches,
             values: vec![],
             derivatives: vec![],
+            discontinuities: vec![],
         }
+    }
+
+    /// Declares where connected signals jump or kink (a wheel entering or leaving a span):
+    /// [`crate::simulate`] puts a communication point at each, where the simulators report the
+    /// values before the jump (the limit from the left), steps a millionth of a macro step past it
+    /// with held inputs, and restarts the histories of the connections that jump there, so that no
+    /// polynomial reaches back across the jump. A time that is not finite, or a connection that does
+    /// not exist, is refused.
+    pub fn set_discontinuities(&mut self, mut discontinuities: Vec<Discontinuity>) -> Result<()> {
+        let m = self.connections.len();
+        if let Some(d) = discontinuities.iter().find(|d| !d.time.is_finite() || d.connections.iter().any(|&c| c >= m)) {
+            return Err(Error::Invalid(format!(
+                "a discontinuity needs a finite time and connections among the {m}: {d:?}"
+            )));
+        }
+        discontinuities.sort_by(|a, b| a.time.total_cmp(&b.time));
+        self.discontinuities = discontinuities;
+        Ok(())
+    }
+
+    /// The first declared discontinuity in the open interval (t0, t1).
+    pub fn discontinuity_in(&self, t0: f64, t1: f64) -> Option<f64> {
+        let first = self.discontinuities.partition_point(|d| d.time <= t0);
+        self.discontinuities.get(first).map(|d| d.time).filter(|&t| t < t1)
+    }
+
+    /// The connections that jump at the discontinuities within `snap` of t (all, if one says so);
+    /// `None` if there is none.
+    fn jumping_at(&self, t: f64, snap: f64) -> Option<Vec<usize>> {
+        let near: Vec<&Discontinuity> = self.discontinuities.iter().filter(|d| (d.time - t).abs() <= snap).collect();
+        if near.is_empty() {
+            return None;
+        }
+        if near.iter().any(|d| d.connections.is_empty()) {
+            return Some(vec![]);
+        }
+        let mut all: Vec<usize> = near.iter().flat_map(|d| d.connections.iter().copied()).collect();
+        all.sort_unstable();
+        all.dedup();
+        Some(all)
+    }
+
+    /// At a communication point t: if a discontinuity lies within `snap` of it, steps `past` beyond
+    /// it with held inputs and restarts the histories that jump there; returns the time reached.
+    pub fn pass_discontinuity(&mut self, t: f64, snap: f64, past: f64) -> Result<f64> {
+        let Some(jumping) = self.jumping_at(t, snap) else {
+            return Ok(t);
+        };
+        self.step_held(t, past)?;
+        self.restart_histories(t + past, &jumping)?;
+        Ok(t + past)
+    }
+
+    /// Steps every simulator from t by h with its inputs held at the newest samples (Jacobi of
+    /// degree 0), and samples the outputs at t + h in place of those at t: the short step past a
+    /// discontinuity.
+    pub fn step_held(&mut self, t: f64, h: f64) -> Result<()> {
+        let n = self.simulators.len();
+        for k in 0..n {
+            self.set_inputs(k, t, 0)?;
+        }
+        for k in 0..n {
+            self.do_step(k, t, h)?;
+        }
+        for k in 0..n {
+            if !self.wiring.output_vrs[k].is_empty() {
+                let row = self.rings[k].newest_row_moved_to(t + h);
+                self.simulators[k].get_real(&self.wiring.output_vrs[k], row)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Restarts histories at a discontinuity at t (the communication point the system is at): the
+    /// inputs are set to their sources' outputs and the outputs read again, in n sweeps over the n
+    /// simulators so that feedthrough settles; then the polynomials of the `jumping` connections (of
+    /// all, if empty) reach back no further than this consistent row.
+    pub fn restart_histories(&mut self, t: f64, jumping: &[usize]) -> Result<()> {
+        let n = self.simulators.len();
+        for _ in 0..n {
+            for k in 0..n {
+                self.set_inputs(k, t, 0)?;
+                self.read_outputs(k, t)?;
+            }
+        }
+        if jumping.is_empty() {
+            self.rings.iter_mut().for_each(SampleRing::keep_newest);
+        }
+        for &c in jumping {
+            self.rings[self.wiring.source[c]].restart_columns(&[self.wiring.column[c]]);
+        }
+        Ok(())
     }
 
     /// The number of simulators.
@@ -281,6 +388,7 @@ impl System {
                 .fold(d, usize::min),
         };
         let m = self.wiring.inputs[k].len();
+        self.sent_at[k] = t;
         if m == 0 {
             return Ok(());
         }
@@ -326,6 +434,12 @@ impl System {
     /// connection c for the current step.
     pub fn sent(&self, c: usize) -> [f64; 3] {
         self.sent[c]
+    }
+
+    /// The time the polynomial of [`System::sent`] on connection c starts at (the start of the last
+    /// step, or of the last part of a step split at a discontinuity).
+    pub fn sent_at(&self, c: usize) -> f64 {
+        self.sent_at[self.connections[c].to.instance]
     }
 
     /// Connection c's source output at the two ends of the step [t0, t1] (the newest samples at or

@@ -63,7 +63,8 @@ pub fn solve(crossing: &Crossing, options: &SolveOptions) -> Result<Solution, So
             recorder.record(&mut ode, times[next], &y);
             next += 1;
         }
-        let inner_end = times[next..].partition_point(|&t| t < t1);
+        // A sample at an event is the limit from before it, as the FMUs report it there.
+        let inner_end = times[next..].partition_point(|&t| t <= t1);
         let inner = &times[next..next + inner_end];
         // A second copy of the interval's equations evaluates the outputs while the first is stepped.
         let mut probe = CrossingOde::new(crossing, 0.5 * (t0 + t1));

@@ -127,6 +127,23 @@ impl Scenario {
         }
     }
 
+    /// The unsprung mass that follows the rail at each contact, kg: the wheelsets of a bogie (with its
+    /// frame in the 1-DOF model, App. C.3.2), an explicit vehicle's `unsprung_mass`, 0 for a force.
+    pub fn unsprung_masses(&self) -> Vec<f64> {
+        match self.consist() {
+            Some(c) => c
+                .bogies()
+                .map(|b| match self.train.model {
+                    TrainModel::OneDof => b.frame_mass + b.wheelset_mass,
+                    TrainModel::TwoDof | TrainModel::Coach => b.wheelset_mass,
+                })
+                .collect(),
+            None => {
+                self.train.vehicle.iter().map(|v| v.unsprung_mass).chain(self.train.force.iter().map(|_| 0.0)).collect()
+            }
+        }
+    }
+
     /// Whether the vehicles are 1-DOF sprung masses (as the reference needs).
     pub fn is_one_dof(&self) -> bool {
         self.train.model == TrainModel::OneDof

@@ -167,9 +167,12 @@ pub enum Coupling {
 #[serde(rename_all = "lowercase")]
 pub enum FirstFmu {
     /// The vehicle.
-    #[default]
     Vehicle,
-    /// The bridge.
+    /// The bridge (the default: the vehicle, whose wheel loads respond at once to the rail through
+    /// its primary suspension, then steps on rail inputs interpolated through the bridge's new
+    /// samples; with the vehicle first, extrapolated rail velocities of degree 2 make the VIRM-6
+    /// unstable).
+    #[default]
     Bridge,
 }
 
@@ -219,6 +222,21 @@ pub struct Run {
     pub order: Option<Vec<String>>,
     /// `gravity`, m/s² (default 9.81).
     pub gravity: f64,
+    /// `unsprung`: which FMU carries the unsprung masses (wheelsets) that follow the rail.
+    pub unsprung: UnsprungSide,
+}
+
+/// `[run] unsprung`: the partition of the unsprung masses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UnsprungSide {
+    /// The Bridge FMU (the default): their inertia loads the beam there, and no acceleration crosses
+    /// the interface.
+    #[default]
+    Bridge,
+    /// The Vehicle FMU: its wheel load includes m ẅ of the rail acceleration it receives (an algebraic
+    /// loop through the bridge's acceleration, which the interface Jacobian closes).
+    Vehicle,
 }
 
 impl Default for Run {
@@ -237,6 +255,7 @@ impl Default for Run {
             reuse: 8,
             order: None,
             gravity: 9.81,
+            unsprung: UnsprungSide::default(),
         }
     }
 }

@@ -9,7 +9,8 @@ mod validate;
 
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
-    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel, Vehicle,
+    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel, UnsprungSide,
+    Vehicle,
 };
 
 use std::path::Path;

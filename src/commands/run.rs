@@ -318,6 +318,10 @@ pub struct RunOptions {
     #[arg(long)]
     #[serde(skip_serializing_if = "Option::is_none")]
     interface_jacobian: Option<bool>,
+    /// Which FMU carries the unsprung masses that follow the rail: bridge | vehicle.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unsprung: Option<String>,
 }
 
 impl RunOptions {

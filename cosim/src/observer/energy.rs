@@ -86,6 +86,11 @@ impl Observer for EnergyMonitor {
         let Some(t) = self.last.replace(t_next) else { return Ok(()) };
         let h = t_next - t;
         for (bond, work) in self.bonds.iter().zip(&mut self.work) {
+            // A step split at a discontinuity has no one polynomial over it: its work is left out,
+            // on both sides alike.
+            if sim.sent_at(bond.force) != t || sim.sent_at(bond.velocity) != t {
+                continue;
+            }
             let (f_sent, v_sent) = (sim.sent(bond.force), sim.sent(bond.velocity));
             let (f0, f1) = sim.step_ends(bond.force, t, t_next);
             let (v0, v1) = sim.step_ends(bond.velocity, t, t_next);

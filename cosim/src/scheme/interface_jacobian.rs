@@ -37,17 +37,24 @@ impl CouplingScheme for InterfaceJacobian {
     fn prepare(&mut self, sim: &mut System) -> Result<()> {
         self.inner.prepare(sim)?;
         self.lp = sim.find_loop();
-        sim.close_interface(&self.lp, sim.start_time(), self.tolerance, 4)?;
+        if !self.lp.connections.is_empty() {
+            sim.close_interface(&self.lp, sim.start_time(), self.tolerance, 4)?;
+        }
         Ok(())
     }
 
-    /// Every input holds its source's output after the interface is closed.
-    fn settled(&self, _k: usize) -> bool {
-        true
+    /// Every input holds its source's output after the interface is closed (without a loop, the
+    /// inner scheme says).
+    fn settled(&self, k: usize) -> bool {
+        !self.lp.connections.is_empty() || self.inner.settled(k)
     }
 
+    /// The inner scheme's step, then the loop closed; a system without a loop is the inner scheme's.
     fn step(&mut self, sim: &mut System, t: f64, t_next: f64) -> Result<StepReport> {
         let report = self.inner.step(sim, t, t_next)?;
+        if self.lp.connections.is_empty() {
+            return Ok(report);
+        }
         let newton = sim.close_interface(&self.lp, t_next, self.tolerance, 4)?;
         Ok(StepReport { iterations: report.iterations + newton, residual: report.residual })
     }

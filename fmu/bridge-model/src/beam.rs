@@ -10,6 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::modal_step::{FORCE_TERMS, ModeStep};
+use crate::wheelsets::{InstantScratch, StepScratch};
 
 /// A contact over one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -20,6 +21,9 @@ pub struct ContactLoad {
     pub speed: f64,
     /// Force coefficients (F₀, F₁, F₂) of F(τ) = F₀ + F₁ τ + F₂ τ², N, downward positive.
     pub force: [f64; 3],
+    /// Unsprung mass that rides on the rail at this contact, kg: its inertia m ẅ adds to the load
+    /// (the wheelsets on the bridge side of the partition, [`crate::wheelsets`]).
+    pub unsprung_mass: f64,
 }
 
 /// The rail under a contact: displacement and its total first and second time derivatives.
@@ -40,6 +44,7 @@ pub struct RailScratch {
     shapes: Vec<(f64, f64)>,
     force: Vec<f64>,
     qdd: Vec<f64>,
+    instant: InstantScratch,
 }
 
 /// The beam and its modal state.
@@ -62,12 +67,53 @@ pub struct ModalBeam {
 /// Exact steps of each mode for the last full step length.
 #[derive(Clone, Debug, Default)]
 pub struct StepCache {
-    h: f64,
+    pub(crate) h: f64,
     parameters: [f64; 4],
-    steps: Vec<ModeStep>,
+    pub(crate) steps: Vec<ModeStep>,
+    /// The steps of h/2, for the wheelsets' collocation, and the h they belong to.
+    pub(crate) half_steps: Vec<ModeStep>,
+    pub(crate) half_for: Option<f64>,
+    /// Scratch space: the cut times of a step, and the wheelsets' collocation.
+    pub(crate) cuts: Vec<f64>,
+    pub(crate) wheelsets: StepScratch,
+    /// The last other step size's steps and half steps (a step cut short at a discontinuity), so
+    /// that the regular ones are not rebuilt after it, and whether the last step used them.
+    pub(crate) odd: Option<(f64, Vec<ModeStep>, Vec<ModeStep>, bool)>,
 }
 
 pub use vbi_fmi2::same_step;
+
+impl StepCache {
+    /// Puts back the steps [`ModalBeam::cached_steps`] took out for a step of length h.
+    pub(crate) fn put_back(&mut self, h: f64, time: f64, steps: Vec<ModeStep>) {
+        match self.odd.as_mut() {
+            Some((ho, odd, _, _)) if !same_step(self.h, h, time) && same_step(*ho, h, time) => *odd = steps,
+            _ => self.steps = steps,
+        }
+    }
+
+    /// The half steps for a step of length h, if kept: (regular or odd slot).
+    pub(crate) fn take_halves(&mut self, h: f64, time: f64) -> Option<Vec<ModeStep>> {
+        if same_step(self.h, h, time) && self.half_for == Some(self.h) {
+            return Some(std::mem::take(&mut self.half_steps));
+        }
+        match self.odd.as_mut() {
+            Some((ho, _, half, _)) if same_step(*ho, h, time) && !half.is_empty() => Some(std::mem::take(half)),
+            _ => None,
+        }
+    }
+
+    /// Puts back half steps for a step of length h.
+    pub(crate) fn put_back_halves(&mut self, h: f64, time: f64, half: Vec<ModeStep>) {
+        match self.odd.as_mut() {
+            Some((ho, _, odd_half, _)) if !same_step(self.h, h, time) && same_step(*ho, h, time) => *odd_half = half,
+            _ => {
+                self.half_steps = half;
+                self.half_for = Some(self.h);
+            }
+        }
+    }
+}
 
 impl ModalBeam {
     /// An unloaded beam with `modes` modes.
@@ -88,7 +134,7 @@ impl ModalBeam {
     }
 
     /// β_1 = π/L (eq. D.13).
-    fn beta1(&self) -> f64 {
+    pub(crate) fn beta1(&self) -> f64 {
         std::f64::consts::PI / self.length
     }
 
@@ -98,7 +144,7 @@ impl ModalBeam {
     }
 
     /// m L / 2 (eq. D.20).
-    fn modal_mass(&self) -> f64 {
+    pub(crate) fn modal_mass(&self) -> f64 {
         self.mass_per_length * self.length / 2.0
     }
 
@@ -107,23 +153,98 @@ impl ModalBeam {
         (0.0..=self.length).contains(&x)
     }
 
+    /// Whether the rail under a contact at x (moving toward larger x) is the span's, as the limit from
+    /// before: a contact at a support, within rounding (1e-13 L), is still on its old side, off the
+    /// span at the left one and on it at the right one, so that a master that stops at a wheel's
+    /// entry or exit reads the rail the wheel ran on until then.
+    pub fn rail_on_span(&self, x: f64) -> bool {
+        let tolerance = 1e-13 * self.length;
+        x > tolerance && x <= self.length + tolerance
+    }
+
     fn parameters(&self) -> [f64; 4] {
         [self.length, self.bending_stiffness, self.mass_per_length, self.damping_ratio]
     }
 
-    fn mode_steps(&self, h: f64) -> Vec<ModeStep> {
+    pub(crate) fn mode_steps(&self, h: f64) -> Vec<ModeStep> {
         (1..=self.modes()).map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h)).collect()
     }
 
     /// Advances the beam by `h` under the contacts, from time `time` (for recognising a step size
     /// that differs from the last only by the rounding of a master's t_{k+1} − t_k).
     pub fn advance(&mut self, time: f64, h: f64, contacts: &[ContactLoad], cache: &mut StepCache) {
-        let mut cuts = vec![0.0, h];
+        if contacts.iter().any(|c| c.unsprung_mass > 0.0) {
+            self.advance_with_wheelsets(time, h, contacts, cache);
+            return;
+        }
+        let mut cuts = std::mem::take(&mut cache.cuts);
+        self.cuts_into(h, contacts, &mut cuts);
+        if cuts.len() == 2 {
+            let steps = self.cached_steps(time, h, cache);
+            self.advance_part(0.0, h, contacts, &steps);
+            cache.put_back(h, time, steps);
+        } else {
+            for w in cuts.windows(2) {
+                let steps = self.mode_steps(w[1] - w[0]);
+                self.advance_part(w[0], w[1], contacts, &steps);
+            }
+        }
+        cache.cuts = cuts;
+    }
+
+    /// The mode steps of a full step of length h, from the cache or new (taken out of the cache; the
+    /// caller puts them back).
+    pub(crate) fn cached_steps(&self, time: f64, h: f64, cache: &mut StepCache) -> Vec<ModeStep> {
+        // A master computing h as t_{k+1} − t_k gets step sizes that differ in the last bits: reuse.
+        let valid = cache.parameters == self.parameters() && cache.steps.len() == self.modes();
+        if valid && !same_step(cache.h, h, time) {
+            // Another size: an odd step (kept beside the regular one), or the new regular size once
+            // it is used three times in a row.
+            match cache.odd.take() {
+                Some((ho, steps, half, used)) if same_step(ho, h, time) && steps.len() == self.modes() => {
+                    if used {
+                        cache.h = ho;
+                        cache.steps = steps;
+                        cache.half_steps = half;
+                        cache.half_for = if cache.half_steps.is_empty() { None } else { Some(ho) };
+                    } else {
+                        cache.odd = Some((ho, steps, half, true));
+                    }
+                }
+                _ => cache.odd = Some((h, self.mode_steps(h), vec![], false)),
+            }
+            if let Some((_, steps, _, _)) = cache.odd.as_mut() {
+                return std::mem::take(steps);
+            }
+        } else if let Some(odd) = cache.odd.as_mut() {
+            odd.3 = false;
+        }
+        if !same_step(cache.h, h, time) || !valid {
+            *cache = StepCache {
+                h,
+                parameters: self.parameters(),
+                steps: self.mode_steps(h),
+                half_steps: vec![],
+                half_for: None,
+                cuts: std::mem::take(&mut cache.cuts),
+                wheelsets: std::mem::take(&mut cache.wheelsets),
+                odd: None,
+            };
+        }
+        std::mem::take(&mut cache.steps)
+    }
+
+    /// 0, the times inside (0, h) at which a contact enters or leaves the span, and h, ascending,
+    /// into `cuts`.
+    pub(crate) fn cuts_into(&self, h: f64, contacts: &[ContactLoad], cuts: &mut Vec<f64>) {
+        cuts.clear();
+        cuts.extend([0.0, h]);
         for c in contacts {
             if c.speed != 0.0 {
                 for edge in [0.0, self.length] {
                     let tau = (edge - c.x) / c.speed;
-                    if tau > 0.0 && tau < h {
+                    // A cut within rounding of an end would leave a part too short to step accurately.
+                    if tau > 1e-9 * h && tau < h * (1.0 - 1e-9) {
                         cuts.push(tau);
                     }
                 }
@@ -131,78 +252,53 @@ impl ModalBeam {
         }
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
-        if cuts.len() == 2 {
-            // A master computing h as t_{k+1} − t_k gets step sizes that differ in the last bits: reuse.
-            if !same_step(cache.h, h, time)
-                || cache.parameters != self.parameters()
-                || cache.steps.len() != self.modes()
-            {
-                *cache = StepCache { h, parameters: self.parameters(), steps: self.mode_steps(h) };
-            }
-            let steps = std::mem::take(&mut cache.steps);
-            self.advance_part(0.0, h, contacts, &steps);
-            cache.steps = steps;
-        } else {
-            for w in cuts.windows(2) {
-                let steps = self.mode_steps(w[1] - w[0]);
-                self.advance_part(w[0], w[1], contacts, &steps);
-            }
-        }
     }
 
     /// One part [a, b] of the step, where no contact enters or leaves.
     fn advance_part(&mut self, a: f64, b: f64, contacts: &[ContactLoad], steps: &[ModeStep]) {
-        let modes = self.modes();
-        let inverse_mass = 1.0 / self.modal_mass();
         let mid = 0.5 * (a + b);
-        let mut coefficients = vec![[0.0; FORCE_TERMS]; modes];
+        let mut coefficients = vec![[0.0; FORCE_TERMS]; self.modes()];
         for c in contacts.iter().filter(|c| self.on_span(c.x + c.speed * mid)) {
             // Position and force re-expanded about τ = a.
-            let x = c.x + c.speed * a;
             let [f0, f1, f2] = c.force;
             let g = [f0 + f1 * a + f2 * a * a, f1 + 2.0 * f2 * a, f2];
-            let (s1, c1) = (self.beta1() * x).sin_cos();
-            let kappa1 = self.beta1() * c.speed;
-            let (mut s, mut co) = (s1, c1);
-            for (n, coefficient) in coefficients.iter_mut().enumerate() {
-                // Taylor terms of sin(φ + κσ): κ^j/j! · sin(φ + jπ/2).
-                let k = kappa1 * (n + 1) as f64;
-                let t =
-                    [s, k * co, -k * k / 2.0 * s, -k.powi(3) / 6.0 * co, k.powi(4) / 24.0 * s, k.powi(5) / 120.0 * co];
-                for (j, cj) in coefficient.iter_mut().enumerate() {
-                    let mut p = 0.0;
-                    for (m, gm) in g.iter().enumerate().take(j + 1) {
-                        p += gm * t[j - m];
-                    }
-                    *cj -= p * inverse_mass;
-                }
-                (s, co) = (s * c1 + co * s1, co * c1 - s * s1);
-            }
+            self.add_modal_forcing(c.x + c.speed * a, c.speed, g, &mut coefficients);
         }
         for (n, step) in steps.iter().enumerate() {
             step.apply(&mut self.q[n], &mut self.qd[n], &coefficients[n]);
         }
     }
 
+    /// Adds to each mode's forcing coefficients (Taylor terms in σ of q̈ forcing, per unit modal mass)
+    /// those of a force g₀ + g₁ σ + g₂ σ² (downward) at x + ẋ σ.
+    pub(crate) fn add_modal_forcing(&self, x: f64, speed: f64, g: [f64; 3], coefficients: &mut [[f64; FORCE_TERMS]]) {
+        let inverse_mass = 1.0 / self.modal_mass();
+        let (s1, c1) = (self.beta1() * x).sin_cos();
+        let kappa1 = self.beta1() * speed;
+        let (mut s, mut co) = (s1, c1);
+        for (n, coefficient) in coefficients.iter_mut().enumerate() {
+            // Taylor terms of sin(φ + κσ): κ^j/j! · sin(φ + jπ/2).
+            let k = kappa1 * (n + 1) as f64;
+            let t = [s, k * co, -k * k / 2.0 * s, -k.powi(3) / 6.0 * co, k.powi(4) / 24.0 * s, k.powi(5) / 120.0 * co];
+            for (j, cj) in coefficient.iter_mut().enumerate() {
+                let mut p = 0.0;
+                for (m, gm) in g.iter().enumerate().take(j + 1) {
+                    p += gm * t[j - m];
+                }
+                *cj -= p * inverse_mass;
+            }
+            (s, co) = (s * c1 + co * s1, co * c1 - s * s1);
+        }
+    }
+
     /// Calls `f(n, sin β_n x, cos β_n x)` for n = 0.. (0-based) by the rotation recurrence.
-    fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64)) {
+    pub(crate) fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64)) {
         let (s1, c1) = (self.beta1() * x).sin_cos();
         let (mut s, mut c) = (s1, c1);
         for n in 0..self.modes() {
             f(n, s, c);
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
-    }
-
-    /// The modal accelerations that forces `seed[j]` (downward) at `x[j]` add: −Σ_j φ_n(x_j) seed_j / M_n
-    /// (eq. D.11; a force off the span adds nothing).
-    pub fn modal_force_derivative(&self, x: &[f64], seed: &[f64]) -> Vec<f64> {
-        let mut d = vec![0.0; self.modes()];
-        let inverse_mass = 1.0 / self.modal_mass();
-        for (&xj, &s) in x.iter().zip(seed).filter(|(x, _)| self.on_span(**x)) {
-            self.for_each_mode(xj, |n, sn, _| d[n] -= sn * s * inverse_mass);
-        }
-        d
     }
 
     /// Σ_n c_n φ_n(x) (0 off the span).
@@ -236,35 +332,39 @@ impl ModalBeam {
         rails: &mut Vec<Rail>,
     ) -> f64 {
         let modes = self.modes();
-        let RailScratch { shapes, force, qdd } = scratch;
+        let RailScratch { shapes, force, qdd, instant } = scratch;
         shapes.clear();
         for c in contacts {
-            if self.on_span(c.x) {
+            if self.rail_on_span(c.x) {
                 self.for_each_mode(c.x, |_, s, co| shapes.push((s, co)));
             } else {
                 shapes.resize(shapes.len() + modes, (0.0, 0.0));
             }
         }
-        force.clear();
-        force.resize(modes, 0.0);
-        for (c, shape) in contacts.iter().zip(shapes.chunks_exact(modes)) {
-            if self.on_span(c.x) {
-                for (f, (s, _)) in force.iter_mut().zip(shape) {
-                    *f -= c.force[0] * s;
+        if contacts.iter().any(|c| c.unsprung_mass > 0.0) {
+            self.modal_accelerations(contacts, qdd, instant);
+        } else {
+            force.clear();
+            force.resize(modes, 0.0);
+            for (c, shape) in contacts.iter().zip(shapes.chunks_exact(modes)) {
+                if self.on_span(c.x) {
+                    for (f, (s, _)) in force.iter_mut().zip(shape) {
+                        *f -= c.force[0] * s;
+                    }
                 }
             }
+            qdd.clear();
+            qdd.extend((0..modes).map(|n| {
+                let w = self.circular_frequency(n + 1);
+                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
+            }));
         }
-        qdd.clear();
-        qdd.extend((0..modes).map(|n| {
-            let w = self.circular_frequency(n + 1);
-            force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
-        }));
         let mut at_x = 0.0;
         self.for_each_mode(x, |n, s, _| at_x += qdd[n] * s);
         let b1 = self.beta1();
         rails.clear();
         rails.extend(contacts.iter().zip(shapes.chunks_exact(modes)).map(|(c, shape)| {
-            if !self.on_span(c.x) {
+            if !self.rail_on_span(c.x) {
                 return Rail::default();
             }
             let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
-use vbi_scenario::{BridgeModel, Scenario};
+use vbi_scenario::{BridgeModel, Scenario, UnsprungSide};
 
 use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
 
@@ -21,6 +21,7 @@ enum Slot {
     MidspanU,
     QuarterU,
     MidspanA,
+    Unsprung(usize),
 }
 
 /// The bridge FMU's model.
@@ -31,15 +32,15 @@ pub struct BridgeFmu {
     experiment: (f64, f64, f64),
     /// Speed of the contacts when neither a derivative nor a previous position tells it, m/s.
     train_speed: f64,
+    /// Unsprung mass riding on the rail at each contact, kg (0 when the vehicle carries it).
+    #[serde(default)]
+    unsprung: Vec<f64>,
     /// Inputs at the current communication point.
     x: Vec<f64>,
     force: Vec<f64>,
     /// Input derivatives set for the next step (cleared after it).
     x_rate: Vec<Option<f64>>,
     force_rate: Vec<[f64; 2]>,
-    /// Positions at the previous communication point, and that step's length (for the speed when no
-    /// derivative is given).
-    previous_x: Option<(Vec<f64>, f64)>,
     /// The speed each contact moved at over the last step: the speed of the outputs until the next
     /// step (a master that sets the positions again at the communication point does not change it).
     #[serde(default)]
@@ -72,21 +73,25 @@ impl BridgeFmu {
             let i = k / PER_CONTACT;
             return [Slot::X(i), Slot::Force(i), Slot::U(i), Slot::V(i), Slot::A(i)][k % PER_CONTACT];
         }
-        [Slot::MidspanU, Slot::QuarterU, Slot::MidspanA][k - PER_CONTACT * self.contacts]
+        match k - PER_CONTACT * self.contacts {
+            0 => Slot::MidspanU,
+            1 => Slot::QuarterU,
+            2 => Slot::MidspanA,
+            j => Slot::Unsprung(j - 3),
+        }
     }
 
-    /// The speed of contact i: its input derivative; else, for a step, the change of the position
-    /// given since the start of the last step, and for the outputs at a communication point, the
-    /// speed of the last step; before any step, the train speed parameter (vehicles run at constant
-    /// speed).
+    /// The speed of contact i: its input derivative; else, for the outputs at a communication point,
+    /// the speed of the last step, and for a step the train speed parameter (vehicles run at constant
+    /// speed; a speed inferred from the positions would be wrong whenever a master's positions lead
+    /// by a varying amount, as with held inputs and steps of different lengths).
     fn speed(&self, i: usize, for_step: bool) -> f64 {
         if let Some(v) = self.x_rate[i] {
             return v;
         }
-        match (&self.previous_x, for_step) {
-            (Some((x, h)), true) => (self.x[i] - x[i]) / h,
-            (Some(_), false) => self.step_speed.get(i).copied().unwrap_or(self.train_speed),
-            (None, _) => self.train_speed,
+        match self.step_speed.get(i) {
+            Some(&v) if !for_step => v,
+            _ => self.train_speed,
         }
     }
 
@@ -111,6 +116,7 @@ impl BridgeFmu {
             x: self.x[i],
             speed: self.speed(i, for_step),
             force: [self.force[i], self.force_rate[i][0], 0.5 * self.force_rate[i][1]],
+            unsprung_mass: self.unsprung.get(i).copied().unwrap_or(0.0),
         }));
     }
 }
@@ -136,13 +142,16 @@ impl Model for BridgeFmu {
                 b.modes,
             ),
             contacts: n,
+            unsprung: match s.run.unsprung {
+                UnsprungSide::Bridge => s.unsprung_masses(),
+                UnsprungSide::Vehicle => vec![0.0; n],
+            },
             experiment: (0.0, s.end_time(), s.run.step),
             train_speed: s.train.speed_ms(),
             x: s.contact_offsets().iter().map(|d| -d).collect(),
             force: vec![0.0; n],
             x_rate: vec![None; n],
             force_rate: vec![[0.0; 2]; n],
-            previous_x: None,
             step_speed: vec![],
             cache: StepCache::default(),
             outputs: Outputs::default(),
@@ -160,7 +169,7 @@ impl Model for BridgeFmu {
                 "speed",
                 self.train_speed,
                 "m/s",
-                "contact speed for the first step when contact[i].x comes without a derivative (later: the change over the last step)",
+                "contact speed when contact[i].x comes without a derivative (vehicles run at constant speed)",
             ),
         ];
         let x_index = |i: usize| PARAMETERS + PER_CONTACT * i;
@@ -201,6 +210,16 @@ impl Model for BridgeFmu {
         v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", vec![]));
         v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", vec![]));
         v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs));
+        for i in 0..self.contacts {
+            let mut p = Variable::parameter(
+                format!("contact[{}].unsprung_mass", i + 1),
+                self.unsprung[i],
+                "kg",
+                "unsprung mass (wheelsets) that follows the rail under this contact; its inertia loads the beam (0: the vehicle carries it)",
+            );
+            p.variability = Variability::Fixed;
+            v.push(p);
+        }
         for p in v.iter_mut().take(PARAMETERS) {
             p.variability = Variability::Fixed;
         }
@@ -228,6 +247,7 @@ impl Model for BridgeFmu {
             Slot::MidspanU => self.output(3 * n),
             Slot::QuarterU => self.output(3 * n + 1),
             Slot::MidspanA => self.output(3 * n + 2),
+            Slot::Unsprung(i) => self.unsprung[i],
         }
     }
 
@@ -241,6 +261,7 @@ impl Model for BridgeFmu {
             Slot::Parameter(_) => self.train_speed = value,
             Slot::X(i) => self.x[i] = value,
             Slot::Force(i) => self.force[i] = value,
+            Slot::Unsprung(i) => self.unsprung[i] = value,
             _ => unreachable!("the layer refuses to set outputs"),
         }
     }
@@ -249,7 +270,8 @@ impl Model for BridgeFmu {
 
     /// In the contact forces, in closed form: a force F_j (downward) on the span adds −φ_n(x_j) F_j / M_n
     /// to each modal acceleration (eq. D.11, M_n = m L / 2), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
-    /// at the contacts and at midspan; the displacements and velocities do not depend on them.
+    /// at the contacts and at midspan, through the modal mass matrix M I + Σ m φφᵀ when wheelsets
+    /// ride on the span; the displacements and velocities do not depend on them.
     fn directional_derivative(
         &mut self,
         unknowns: &[usize],
@@ -260,8 +282,9 @@ impl Model for BridgeFmu {
         let forces: Option<Vec<usize>> =
             knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
         let forces = forces?;
-        let modal_forces =
-            self.beam.modal_force_derivative(&forces.iter().map(|&j| self.x[j]).collect::<Vec<_>>(), seed);
+        let mut loads = Vec::new();
+        self.loads_into(&mut loads, false);
+        let modal_forces = self.beam.modal_force_derivative(&loads, &forces, seed);
         for (o, &u) in out.iter_mut().zip(unknowns) {
             *o = match self.slot(u) {
                 Slot::A(i) => self.beam.modal_sum(self.x[i], &modal_forces),
@@ -308,6 +331,9 @@ impl Model for BridgeFmu {
         if !(0.0..1.0).contains(&b.damping_ratio) {
             return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
         }
+        if let Some(i) = self.unsprung.iter().position(|m| !(*m >= 0.0 && m.is_finite())) {
+            return Err(format!("parameter `contact[{}].unsprung_mass` must be >= 0, got {}", i + 1, self.unsprung[i]));
+        }
         Ok(())
     }
 
@@ -320,13 +346,6 @@ impl Model for BridgeFmu {
             return Err("the modal state is no longer finite".into());
         }
         // Positions move on with the speed used; the master overwrites them with its own values.
-        match &mut self.previous_x {
-            Some((x, h)) => {
-                x.copy_from_slice(&self.x);
-                *h = step;
-            }
-            None => self.previous_x = Some((self.x.clone(), step)),
-        }
         self.step_speed.clear();
         self.step_speed.extend(loads.iter().map(|l| l.speed));
         for (i, load) in loads.iter().enumerate() {

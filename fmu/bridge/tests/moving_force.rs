@@ -16,7 +16,8 @@ fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
     let (mut worst, mut peak) = (0.0f64, 0.0f64);
     for k in 0..steps {
         let t = k as f64 * h;
-        let contact = ContactLoad { x: speed * t - load.offset, speed, force: [load.force, 0.0, 0.0] };
+        let contact =
+            ContactLoad { x: speed * t - load.offset, speed, force: [load.force, 0.0, 0.0], unsprung_mass: 0.0 };
         beam.advance(0.0, h, &[contact], &mut cache);
         let ours = beam.deflection(12.5);
         let exact = deflection(&reference, speed, std::slice::from_ref(&load), 12.5, t + h);

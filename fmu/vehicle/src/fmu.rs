@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variable};
-use vbi_scenario::Scenario;
+use vbi_scenario::{Scenario, UnsprungSide};
 
 use crate::step::UnitStep;
 use crate::train::{UnitSpec, units};
@@ -17,6 +17,10 @@ struct Unit {
     z: Vec<f64>,
     #[serde(skip)]
     step: Option<(f64, UnitStep)>,
+    /// The exact step of the last other step size (a step cut short at a discontinuity), so that
+    /// the regular one is not rebuilt after it; promoted when used twice in a row.
+    #[serde(skip)]
+    odd: Option<(f64, UnitStep, bool)>,
     /// Inputs of the step and scratch space (no allocation per step).
     #[serde(skip)]
     inputs: Vec<f64>,
@@ -75,8 +79,27 @@ pub struct VehicleFmu {
     /// (the unsprung mass follows the rail), which after the step holds it moved on by them.
     #[serde(default)]
     acceleration_rates: Vec<[f64; 2]>,
+    /// Whether the wheel loads include the unsprung masses' inertia m ẅ (`[run] unsprung =
+    /// "vehicle"`); otherwise the Bridge FMU carries it and the rail accelerations are not used.
+    #[serde(default = "yes")]
+    inertia_here: bool,
     #[serde(skip)]
     outputs: Outputs,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl VehicleFmu {
+    /// The unit for the current parameters, with the unsprung masses' inertia where it is carried.
+    fn build(&self, spec: &UnitSpec) -> LinearUnit {
+        let mut built = spec.build(self.gravity);
+        if !self.inertia_here {
+            built.contacts.iter_mut().for_each(|c| c.unsprung_mass = 0.0);
+        }
+        built
+    }
 }
 
 const PER_CONTACT: [fn(usize) -> Slot; 7] =
@@ -135,7 +158,7 @@ impl Model for VehicleFmu {
                 }
                 let built = spec.build(g);
                 let z = vec![0.0; 2 * built.dofs()];
-                Unit { spec, built, z, step: None, inputs: vec![], scratch: vec![] }
+                Unit { spec, built, z, step: None, odd: None, inputs: vec![], scratch: vec![] }
             })
             .collect();
         let n = offsets.len();
@@ -152,9 +175,13 @@ impl Model for VehicleFmu {
             rail: vec![[0.0; 3]; n],
             rail_rates: vec![[0.0; 4]; n],
             acceleration_rates: vec![[0.0; 2]; n],
+            inertia_here: s.run.unsprung == UnsprungSide::Vehicle,
             outputs: Outputs::default(),
         };
         fmu.slots = fmu.variable_slots();
+        for k in 0..fmu.units.len() {
+            fmu.units[k].built = fmu.build(&fmu.units[k].spec);
+        }
         Ok(fmu)
     }
 
@@ -202,7 +229,11 @@ impl Model for VehicleFmu {
                 format!("contact[{i}].a"),
                 0.0,
                 "m/s2",
-                format!("rail acceleration under contact {i} (for the unsprung mass)"),
+                if self.inertia_here {
+                    format!("rail acceleration under contact {i} (for the unsprung mass)")
+                } else {
+                    format!("rail acceleration under contact {i}: not used, the Bridge FMU carries the unsprung mass")
+                },
             ));
             v.push(Variable::output(
                 format!("contact[{i}].x"),
@@ -213,8 +244,12 @@ impl Model for VehicleFmu {
             v.push(Variable::output(
                 format!("contact[{i}].force"),
                 "N",
-                format!("wheel load of contact {i} on the rail, downward positive (static load at rest)"),
-                vec![index(c, 0), index(c, 1), index(c, 2)],
+                if self.inertia_here {
+                    format!("wheel load of contact {i} on the rail, downward positive (static load at rest)")
+                } else {
+                    format!("wheel load of contact {i} on the rail, downward positive (static load at rest), less the unsprung mass's inertia, which the Bridge FMU adds")
+                },
+                if self.inertia_here { vec![index(c, 0), index(c, 1), index(c, 2)] } else { vec![index(c, 0), index(c, 1)] },
             ));
             v.push(Variable::output(
                 format!("body[{i}].u"),
@@ -315,10 +350,11 @@ impl Model for VehicleFmu {
         if self.gravity < 0.0 {
             return Err(format!("parameter `gravity` must be >= 0, got {}", self.gravity));
         }
-        for u in &mut self.units {
-            u.spec.validate()?;
-            u.built = u.spec.build(self.gravity);
-            u.step = None;
+        for k in 0..self.units.len() {
+            self.units[k].spec.validate()?;
+            self.units[k].built = self.build(&self.units[k].spec);
+            self.units[k].step = None;
+            self.units[k].odd = None;
         }
         Ok(())
     }
@@ -331,12 +367,24 @@ impl Model for VehicleFmu {
                 continue;
             }
             // Step sizes equal up to rounding (a master's t_{k+1} − t_k) reuse the exact step.
-            if unit.step.as_ref().is_none_or(|(step, _)| !vbi_fmi2::same_step(*step, h, time)) {
-                let m: Matrices = unit.built.matrices();
-                unit.step = Some((h, UnitStep::new(&m, h)));
-                unit.inputs = vec![0.0; 6 * unit.spec.contacts.len()];
-                unit.scratch = vec![0.0; unit.z.len()];
+            let regular = unit.step.as_ref().is_some_and(|(step, _)| vbi_fmi2::same_step(*step, h, time));
+            if !regular {
+                let odd = unit.odd.as_ref().is_some_and(|(step, _, _)| vbi_fmi2::same_step(*step, h, time));
+                if !odd {
+                    let m: Matrices = unit.built.matrices();
+                    unit.odd = Some((h, UnitStep::new(&m, h), false));
+                } else if let Some((_, _, true)) = unit.odd {
+                    // Used twice in a row: the new regular step size.
+                    let (h_odd, step, _) = unit.odd.take().expect("present");
+                    unit.step = Some((h_odd, step));
+                } else if let Some(o) = unit.odd.as_mut() {
+                    o.2 = true;
+                }
+            } else if let Some(o) = unit.odd.as_mut() {
+                o.2 = false;
             }
+            unit.inputs.resize(6 * unit.spec.contacts.len(), 0.0);
+            unit.scratch.resize(unit.z.len(), 0.0);
             // [r, ṙ] and their first and second derivatives as the master gave them (0 if not given:
             // the inputs are then held over the step).
             let nc = unit.spec.contacts.len();
@@ -347,7 +395,11 @@ impl Model for VehicleFmu {
                 (w[j], w[nc + j], w[2 * nc + j], w[3 * nc + j], w[4 * nc + j], w[5 * nc + j]) =
                     (u0, v0, u1, v1, u2, v2);
             }
-            let (_, step) = unit.step.as_ref().expect("just built");
+            let step = match (&unit.step, &unit.odd) {
+                (Some((hs, step)), _) if vbi_fmi2::same_step(*hs, h, time) => step,
+                (_, Some((_, step, _))) => step,
+                _ => unreachable!("a step of this size was just built"),
+            };
             step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);
             if unit.z.iter().any(|v| !v.is_finite()) {
                 return Err(format!("the state of unit {} is no longer finite", k + 1));
