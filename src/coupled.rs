@@ -44,7 +44,8 @@ pub struct ScenarioFmus {
     pub contacts: usize,
     /// The .fmu files (vehicle, bridge).
     pub files: [PathBuf; 2],
-    /// Whether the rail accelerations are connected to the vehicle (it carries the unsprung masses).
+    /// Whether the rail accelerations are connected to the vehicle (it carries the unsprung masses;
+    /// FMUs opened from files are connected so, and a vehicle that does not use them declares so).
     pub connect_accelerations: bool,
     /// When each contact enters and leaves the span ([`wheel_events`]).
     pub events: Vec<(usize, f64)>,
@@ -52,8 +53,8 @@ pub struct ScenarioFmus {
 
 /// The times at which a contact enters or leaves the span: the rail velocity and acceleration under
 /// it jump there (the rail kinks at the supports), so the master puts a communication point at each
-/// and extrapolates nothing across it (the Bridge FMU reports a contact at a support as already on
-/// its new side).
+/// and extrapolates nothing across it (the Bridge FMU reports the rail under a contact at a support
+/// as the limit from before).
 /// As (contact, time), contacts from 1.
 pub fn wheel_events(scenario: &Scenario) -> Vec<(usize, f64)> {
     let (Some(length), speed) = (scenario.bridge.length, scenario.train.speed_ms()) else {

@@ -67,7 +67,9 @@ fn the_default_coupling_agrees_with_the_reference_for_every_virm_model() {
         assert_eq!(ours.len(), 13, "{model}: midspan and 12 bodies");
         for ((name, a), (reference_name, b)) in ours.into_iter().zip(exact) {
             assert_eq!(name, reference_name);
-            let tolerance = if name == "bridge.midspan.u" { 1e-3 } else { 1e-2 };
+            // The bounds: 0.1 % and 1 %; the 2-DOF and coach bodies are held to 0.1 % (measured
+            // 0.008 %), the 1-DOF ones, on the secondary suspension straight over the rail, to 1 % (0.13 %).
+            let tolerance = if name == "bridge.midspan.u" || model != "1dof" { 1e-3 } else { 1e-2 };
             assert!(
                 a.is_finite() && b > 0.0 && (a / b - 1.0).abs() <= tolerance,
                 "{model} {name}: {a} at 1 ms, {b} in the reference"
@@ -91,6 +93,8 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
 
 /// max |ours − reference| / max |reference| of column `name`, on the reference's 1 ms rows.
 fn error_against(ours: &[(f64, Vec<f64>)], reference: &[(f64, Vec<f64>)], column: usize) -> f64 {
+    assert_eq!(ours.len(), reference.len(), "one row per millisecond in both");
+    assert!(ours.iter().zip(reference).all(|((a, _), (b, _))| (a - b).abs() < 1e-9), "the rows' times differ");
     let peak = reference.iter().map(|(_, r)| r[column].abs()).fold(0.0, f64::max);
     let worst = ours.iter().zip(reference).map(|((_, a), (_, b))| (a[column] - b[column]).abs()).fold(0.0, f64::max);
     worst / peak

@@ -87,9 +87,9 @@ impl SampleRing {
 
     /// Forgets restarts whose columns have rows enough since for any degree.
     fn prune_restarts(&mut self) {
-        let full: Vec<bool> = self.restarted.iter().map(|&(_, t)| self.rows_since(t) >= 3).collect();
-        let mut keep = full.iter().map(|f| !f);
-        self.restarted.retain(|_| keep.next().unwrap_or(true));
+        let (times, newest, len) = (self.times, self.newest, self.len);
+        let rows_since = |t: f64| (0..len).take_while(|&k| times[(newest + 4 - k) & 3] >= t).count();
+        self.restarted.retain(|&(_, t)| rows_since(t) < 3);
     }
 
     /// The time of the newest row (0 before any).
@@ -175,7 +175,7 @@ impl SampleRing {
     /// The weights for `column`: `weights`, or fewer rows if the column restarted since its oldest.
     fn column_weights(&self, weights: &TaylorWeights, column: usize) -> Option<TaylorWeights> {
         let &(_, since) = self.restarted.iter().find(|(c, _)| *c == column)?;
-        let n = self.rows_since(since).min(weights.n);
+        let n = self.rows_since(since).clamp(1, weights.n.max(1));
         (n < weights.n).then(|| self.weights_of_rows(weights.t0, n))
     }
 

@@ -85,14 +85,15 @@ pub fn simulate(
     for k in 0..steps {
         let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
         let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };
+        // Discontinuities inside the step are communication points of their own (not observed).
         while now < t_next {
-            let inside = sim.discontinuity_in(now + snap, t_next - snap);
-            let t1 = inside.unwrap_or(t_next);
+            now = sim.pass_discontinuities(now, snap, past).map_err(at)?;
+            let t1 = sim.next_discontinuity().filter(|&d| d < t_next - snap).unwrap_or(t_next);
             let s = scheme.step(sim, now, t1).map_err(at)?;
             report.iterations += s.iterations;
             report.max_iterations = report.max_iterations.max(s.iterations);
             report.max_residual = report.max_residual.max(s.residual);
-            now = if inside.is_some() { sim.pass_discontinuity(t1, snap, past).map_err(at)? } else { t1 };
+            now = t1;
         }
         if let Some(c) = (0..sim.connections().len()).find(|&c| !sim.latest(c).is_finite()) {
             let output = sim.connections()[c].from.name.clone();
@@ -104,7 +105,9 @@ pub fn simulate(
         for o in observers.iter_mut() {
             o.observe(k + 1, t_next, sim).map_err(at)?;
         }
-        now = sim.pass_discontinuity(t_next, snap, past).map_err(at)?;
+        if k + 1 < steps {
+            now = sim.pass_discontinuities(t_next, snap, past).map_err(at)?;
+        }
         if k % 256 == 0 {
             progress(k, steps);
         }

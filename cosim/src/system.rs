@@ -55,6 +55,8 @@ pub struct System {
     derivatives: Vec<f64>,
     /// Where connected signals jump or kink, by time.
     discontinuities: Vec<Discontinuity>,
+    /// How many of them the run has passed.
+    passed: usize,
 }
 
 /// A time at which some connected signals jump or kink.
@@ -195,6 +197,7 @@ impl System {
             values: vec![],
             derivatives: vec![],
             discontinuities: vec![],
+            passed: 0,
         }
     }
 
@@ -213,40 +216,39 @@ impl System {
         }
         discontinuities.sort_by(|a, b| a.time.total_cmp(&b.time));
         self.discontinuities = discontinuities;
+        self.passed = 0;
         Ok(())
     }
 
-    /// The first declared discontinuity in the open interval (t0, t1).
-    pub fn discontinuity_in(&self, t0: f64, t1: f64) -> Option<f64> {
-        let first = self.discontinuities.partition_point(|d| d.time <= t0);
-        self.discontinuities.get(first).map(|d| d.time).filter(|&t| t < t1)
+    /// The time of the first declared discontinuity not passed yet.
+    pub fn next_discontinuity(&self) -> Option<f64> {
+        self.discontinuities.get(self.passed).map(|d| d.time)
     }
 
-    /// The connections that jump at the discontinuities within `snap` of t (all, if one says so);
-    /// `None` if there is none.
-    fn jumping_at(&self, t: f64, snap: f64) -> Option<Vec<usize>> {
-        let near: Vec<&Discontinuity> = self.discontinuities.iter().filter(|d| (d.time - t).abs() <= snap).collect();
-        if near.is_empty() {
-            return None;
+    /// At the communication point t, passes every discontinuity not passed yet that lies before
+    /// t + `snap` (one within a thousandth of a step of a point is taken to be at it: a shorter step
+    /// would make the divided differences of the samples noise): steps with held inputs to `past`
+    /// beyond the latest of them and restarts the histories of the connections that jump there.
+    /// Returns the time reached (t if there was none).
+    pub fn pass_discontinuities(&mut self, t: f64, snap: f64, past: f64) -> Result<f64> {
+        let first = self.passed;
+        while self.discontinuities.get(self.passed).is_some_and(|d| d.time <= t + snap) {
+            self.passed += 1;
         }
-        if near.iter().any(|d| d.connections.is_empty()) {
-            return Some(vec![]);
-        }
-        let mut all: Vec<usize> = near.iter().flat_map(|d| d.connections.iter().copied()).collect();
-        all.sort_unstable();
-        all.dedup();
-        Some(all)
-    }
-
-    /// At a communication point t: if a discontinuity lies within `snap` of it, steps `past` beyond
-    /// it with held inputs and restarts the histories that jump there; returns the time reached.
-    pub fn pass_discontinuity(&mut self, t: f64, snap: f64, past: f64) -> Result<f64> {
-        let Some(jumping) = self.jumping_at(t, snap) else {
+        let near = &self.discontinuities[first..self.passed];
+        let Some(latest) = near.iter().map(|d| d.time).reduce(f64::max) else {
             return Ok(t);
         };
-        self.step_held(t, past)?;
-        self.restart_histories(t + past, &jumping)?;
-        Ok(t + past)
+        let mut jumping: Vec<usize> = near.iter().flat_map(|d| d.connections.iter().copied()).collect();
+        if near.iter().any(|d| d.connections.is_empty()) {
+            jumping.clear();
+        }
+        jumping.sort_unstable();
+        jumping.dedup();
+        let to = latest.max(t) + past;
+        self.step_held(t, to - t)?;
+        self.restart_histories(to, &jumping)?;
+        Ok(to)
     }
 
     /// Steps every simulator from t by h with its inputs held at the newest samples (Jacobi of
@@ -356,6 +358,7 @@ impl System {
     /// not solved: the interface-Jacobian scheme closes it after), all exit, and the outputs at t0
     /// start the histories.
     pub fn initialize(&mut self, t0: f64, stop: Option<f64>) -> Result<()> {
+        self.passed = self.discontinuities.partition_point(|d| d.time <= t0);
         for s in &mut self.simulators {
             s.enter_initialization(t0, stop)?;
         }

@@ -58,7 +58,7 @@ pub trait Rider {
     fn internal_energy(&self, y: &[f64], yd: &[f64]) -> f64;
     /// Power dissipated by the dampers between the dofs, W.
     fn internal_dissipation(&self, y: &[f64], yd: &[f64]) -> f64;
-    /// An upper bound of its circular frequencies on rigid track, rad/s (for the first step size).
+    /// An estimate of its largest circular frequency on rigid track, rad/s (for the first step size).
     fn fastest_circular_frequency(&self) -> f64;
     /// Checks the parameters; `name` prefixes the parameter names in the error.
     fn validate(&self, name: &str) -> Result<(), ParameterError>;

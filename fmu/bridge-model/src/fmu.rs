@@ -30,7 +30,7 @@ pub struct BridgeFmu {
     beam: ModalBeam,
     contacts: usize,
     experiment: (f64, f64, f64),
-    /// Speed of the contacts when neither a derivative nor a previous position tells it, m/s.
+    /// Speed of the contacts when no input derivative gives it, m/s.
     train_speed: f64,
     /// Unsprung mass riding on the rail at each contact, kg (0 when the vehicle carries it).
     #[serde(default)]
@@ -330,6 +330,9 @@ impl Model for BridgeFmu {
         }
         if !(0.0..1.0).contains(&b.damping_ratio) {
             return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
+        }
+        if !self.train_speed.is_finite() {
+            return Err(format!("parameter `speed` must be a finite number, got {}", self.train_speed));
         }
         if let Some(i) = self.unsprung.iter().position(|m| !(*m >= 0.0 && m.is_finite())) {
             return Err(format!("parameter `contact[{}].unsprung_mass` must be >= 0, got {}", i + 1, self.unsprung[i]));

@@ -204,8 +204,10 @@ impl ModalBeam {
         qdd.resize(self.modes(), 0.0);
         self.instant_accelerations(&self.q, &self.qd, &mut qdd, s);
         out.clear();
+        // A contact that enters at τ = a may sit a rounding error left of the support.
+        let tolerance = 1e-12 * self.length;
         out.extend(s.instants.iter().map(|c| {
-            if c.mass > 0.0 && self.on_span(c.x) {
+            if c.mass > 0.0 && (-tolerance..=self.length).contains(&c.x) {
                 let mut phi_qdd = 0.0;
                 self.for_each_mode(c.x, |n, sh, _| phi_qdd += sh * qdd[n]);
                 phi_qdd + self.convective(c.x, c.speed, &self.q, &self.qd)

@@ -97,31 +97,3 @@ fn long_steps_stay_stable() {
         assert!((p / fine - 1.0).abs() < 1e-2, "h {h}: peak {p:e} vs {fine:e}");
     }
 }
-
-#[test]
-fn debug_virm() {
-    let offsets: Vec<f64> = (0..6).flat_map(|c| [26.6 * c as f64, 26.6 * c as f64 + 20.0]).collect();
-    for h in [1e-3, 2e-3] {
-        let mut beam = ModalBeam::new(25.0, 2.87e9 * 2.90, 2303.0, 0.0, 10);
-        let mut cache = StepCache::default();
-        let mut peak = 0.0f64;
-        for k in 0..(5.2 / h) as usize {
-            let t = k as f64 * h;
-            let cs: Vec<ContactLoad> = offsets
-                .iter()
-                .map(|d| ContactLoad {
-                    x: SPEED * t - d,
-                    speed: SPEED,
-                    force: [40_000.0 * GRAVITY, 0.0, 0.0],
-                    unsprung_mass: 11_020.0,
-                })
-                .collect();
-            beam.advance(t, h, &cs, &mut cache);
-            peak = peak.max(beam.deflection(12.5).abs());
-            if t > 4.2 && t < 4.5 && k % 3 == 0 {
-                eprintln!("h {h} t {t:.3}: {:e}", beam.deflection(12.5));
-            }
-        }
-        eprintln!("h {h}: peak {peak:e}");
-    }
-}

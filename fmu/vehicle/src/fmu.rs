@@ -18,7 +18,7 @@ struct Unit {
     #[serde(skip)]
     step: Option<(f64, UnitStep)>,
     /// The exact step of the last other step size (a step cut short at a discontinuity), so that
-    /// the regular one is not rebuilt after it; promoted when used twice in a row.
+    /// the regular one is not rebuilt after it; promoted when used three times in a row.
     #[serde(skip)]
     odd: Option<(f64, UnitStep, bool)>,
     /// Inputs of the step and scratch space (no allocation per step).
