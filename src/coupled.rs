@@ -144,7 +144,9 @@ impl ScenarioFmus {
                 Discontinuity { time, connections: names.iter().filter_map(|n| sim.connection_into(n)).collect() }
             })
             .collect();
-        sim.set_discontinuities(discontinuities)?;
+        if std::env::var("VBI_NO_EVENTS").is_err() {
+            sim.set_discontinuities(discontinuities)?;
+        }
         Ok(sim)
     }
 

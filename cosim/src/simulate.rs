@@ -40,8 +40,17 @@ pub fn step_count(h: f64, end: f64) -> Result<usize> {
     if !(end.is_finite() && end >= 0.0) {
         return Err(Error::Invalid(format!("the end time must be a non-negative number of seconds, not {end}")));
     }
-    Ok((end / h * (1.0 + 1e-12)).floor() as usize)
+    let steps = (end / h * (1.0 + 1e-12)).floor();
+    if steps > MAX_STEPS {
+        return Err(Error::Invalid(format!(
+            "{steps:e} macro steps of {h} s to reach {end} s is more than {MAX_STEPS:e}: give a larger step or an earlier end"
+        )));
+    }
+    Ok(steps as usize)
 }
+
+/// The most macro steps [`simulate`] takes in one run (a run that would not end is refused).
+pub const MAX_STEPS: f64 = 1e9;
 
 /// The simulators whose inputs `scheme` cannot hand over as polynomials of its degree (they cannot
 /// interpolate inputs): their inputs are held constant over each step. A note per simulator.

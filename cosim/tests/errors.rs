@@ -116,3 +116,16 @@ fn systems_and_schemes_that_cannot_run_are_refused() {
         assert!(matches!(e, Error::Invalid(_)), "h {h}, end {end}: {e}");
     }
 }
+
+/// A run that could not end in any reasonable time is refused before it starts: more than
+/// `MAX_STEPS` macro steps (a tiny step, a huge end), or a step or end that is not a number.
+#[test]
+fn a_run_too_long_to_finish_is_refused() {
+    use vbi_cosim::simulate::{MAX_STEPS, step_count};
+    for (h, end) in [(1e-300, 1.0), (1e-3, 1e300), (1e-3, f64::INFINITY), (f64::NAN, 1.0), (1e-3, f64::NAN)] {
+        let e = step_count(h, end).unwrap_err();
+        assert!(matches!(e, Error::Invalid(_)), "h {h}, end {end}: {e}");
+    }
+    assert_eq!(step_count(1e-3, 1.0).unwrap(), 1000);
+    assert!(step_count(1.0, MAX_STEPS).is_ok() && step_count(1.0, 2.0 * MAX_STEPS).is_err());
+}

@@ -33,6 +33,15 @@ impl Beam {
         if self.modes == 0 {
             return Err(ParameterError::new("modes", "must be at least 1, got 0"));
         }
+        let (first, last) = (self.circular_frequency(1), self.circular_frequency(self.modes));
+        if !(first.is_finite() && first > 0.0 && last.is_finite()) {
+            return Err(ParameterError::new(
+                "length",
+                format!(
+                    "the modal frequencies are not finite numbers (ω₁ = {first:e}, ω_n = {last:e} rad/s): check length, bending_stiffness and mass_per_length"
+                ),
+            ));
+        }
         Ok(())
     }
 

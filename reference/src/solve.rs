@@ -7,6 +7,9 @@ use crate::equations::{CrossingOde, StateLayout};
 use crate::error::{SolveError, non_negative, positive};
 use crate::solution::{BodyHistory, EnergyHistory, Solution};
 
+/// The most output samples a solution may have.
+pub const MAX_SAMPLES: f64 = 1e8;
+
 /// What to compute: the output grid and the integrator's tolerances.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveOptions {
@@ -29,6 +32,14 @@ impl SolveOptions {
         positive("end", self.end)?;
         positive("rtol", self.tolerances.rtol)?;
         non_negative("atol", self.tolerances.atol)?;
+        let samples = self.end / self.step;
+        if samples.is_nan() || samples > MAX_SAMPLES {
+            return Err(crate::error::ParameterError::new(
+                "step",
+                format!("{samples:e} samples of {:e} s up to {:e} s is more than {MAX_SAMPLES:e}", self.step, self.end),
+            )
+            .into());
+        }
         Ok(())
     }
 

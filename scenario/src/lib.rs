@@ -7,6 +7,8 @@ mod consist;
 mod file;
 mod validate;
 
+pub use validate::{MAX_MODES, MAX_STEPS};
+
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
     Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel, UnsprungSide,
@@ -59,6 +61,12 @@ impl Scenario {
             reason,
         })?;
         Ok(scenario)
+    }
+
+    /// Checks a scenario again (after keys were changed, e.g. by command-line overrides); `origin`
+    /// names it in the error.
+    pub fn check(&self, origin: &str) -> Result<(), ScenarioError> {
+        self.validate().map_err(|(key, reason)| ScenarioError::Invalid { origin: origin.to_string(), key, reason })
     }
 
     /// Reads, parses and validates a scenario file.

@@ -4,6 +4,13 @@ use crate::file::{BridgeModel, Scenario, TrainModel};
 
 type Check = Result<(), (String, String)>;
 
+/// The most macro steps a run may take (about 10 minutes at 5 µs per step).
+pub const MAX_STEPS: f64 = 1e8;
+
+/// The most beam modes a scenario may keep (the modal beam's expansion and the FMUs' memory are sized
+/// by it).
+pub const MAX_MODES: usize = 2000;
+
 fn fail(key: impl Into<String>, reason: impl Into<String>) -> Check {
     Err((key.into(), reason.into()))
 }
@@ -25,7 +32,48 @@ impl Scenario {
     pub(crate) fn validate(&self) -> Check {
         self.validate_bridge()?;
         self.validate_train()?;
-        self.validate_run()
+        self.validate_run()?;
+        self.validate_size()
+    }
+
+    /// What the keys imply: finite modal frequencies, and a run of a size that can finish (at most
+    /// [`MAX_STEPS`] macro steps, so that neither a tiny step, nor a creeping speed with no `end`,
+    /// nor a huge `end` makes a run that does not end or fills the disk).
+    fn validate_size(&self) -> Check {
+        let b = &self.bridge;
+        if let (BridgeModel::Beam, Some(length), Some(ei), Some(m)) = (b.model, b.length, b.ei(), b.mass_per_length) {
+            if !ei.is_finite() {
+                return fail("bridge.EI", format!("E · I is not a finite number ({ei})"));
+            }
+            let omega = |n: f64| (n * std::f64::consts::PI / length).powi(2) * (ei / m).sqrt();
+            let (first, last) = (omega(1.0), omega(b.modes as f64));
+            if !(first.is_finite() && first > 0.0 && last.is_finite()) {
+                return fail(
+                    "bridge.length",
+                    format!(
+                        "the beam's modal frequencies are not finite numbers (ω₁ = {first:e}, ω_{} = {last:e} rad/s): check length, EI and mass_per_length",
+                        b.modes
+                    ),
+                );
+            }
+        }
+        let end = self.end_time();
+        let steps = end / self.run.step;
+        if !end.is_finite() || steps.is_nan() || steps > MAX_STEPS {
+            let until = if self.run.end.is_some() {
+                "run.end".to_string()
+            } else {
+                format!("when the last wheel leaves the bridge at train.speed {:e} m/s", self.train.speed_ms())
+            };
+            return fail(
+                "run.step",
+                format!(
+                    "the run would take {steps:.3e} steps of {:e} s to reach t = {end:e} s ({until}), more than {MAX_STEPS:e}: give a larger run.step or an earlier run.end",
+                    self.run.step
+                ),
+            );
+        }
+        Ok(())
     }
 
     fn validate_bridge(&self) -> Check {
@@ -49,6 +97,9 @@ impl Scenario {
         }
         if b.modes == 0 {
             return fail("bridge.modes", "must be at least 1, got 0");
+        }
+        if b.modes > MAX_MODES {
+            return fail("bridge.modes", format!("must be at most {MAX_MODES}, got {}", b.modes));
         }
         non_negative("bridge.damping_ratio", b.damping_ratio)?;
         if b.damping_ratio >= 1.0 {

@@ -240,6 +240,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     let mut scenario = Scenario::load(args.scenario)?;
     scenario.run = overridden(&scenario.run, &args.overrides)
         .with_context(|| format!("{}: the command line's run settings", args.scenario.display()))?;
+    scenario.check(&format!("{} with the command line's run settings", args.scenario.display()))?;
     let fmus = ScenarioFmus::new(&scenario)?;
     let end = scenario.end_time();
     if let Some(path) = args.ssp {
