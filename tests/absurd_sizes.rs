@@ -50,7 +50,9 @@ fn absurd_runs_are_refused_before_they_start() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.csv");
     let out = out.to_str().unwrap();
-    let cases: Vec<(&str, Vec<(&str, &str)>, Vec<&str>, &str)> = vec![
+    // (case, scenario edits, command-line options, the key the message must name)
+    type Case<'a> = (&'a str, Vec<(&'a str, &'a str)>, Vec<&'a str>, &'a str);
+    let cases: Vec<Case> = vec![
         ("modes", vec![("MODES", "1000000000")], vec![], "bridge.modes"),
         ("modes-just-over", vec![("MODES", "2001")], vec![], "bridge.modes"),
         ("tiny-step", vec![], vec!["--step", "1e-300"], "run.step"),

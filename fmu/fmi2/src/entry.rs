@@ -137,7 +137,7 @@ pub unsafe fn instantiate<M: Model>(
             return Err(format!("GUID mismatch: the importer gave {given}, this FMU's configuration has {expected}"));
         }
         let model = M::from_config(&config).map_err(|e| format!("{}: {e}", Path::new(CONFIG_FILE).display()))?;
-        Ok(Instance::new(name.clone(), logger, logging_on != 0, model))
+        Ok(Instance::new(name.clone(), logger, logging_on != 0, model).with_guid(expected))
     }));
     match result {
         Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as Fmi2Component,
@@ -374,6 +374,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             return i.fail("fmi2DeSerializeFMUstate", "serializedState is NULL");
         };
         match Snapshot::<M>::from_bytes(data) {
+            Ok(snapshot) if i.foreign(&snapshot).is_some() => {
+                let why = i.foreign(&snapshot).unwrap_or_default();
+                i.fail("fmi2DeSerializeFMUstate", &why)
+            }
             Ok(snapshot) => {
                 // SAFETY: non-null out pointer to null or to a state of ours.
                 unsafe { store(state, snapshot) };

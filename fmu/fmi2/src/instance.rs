@@ -50,14 +50,22 @@ impl Logger {
     }
 }
 
-/// A saved FMU state: the model and the instance's lifecycle and time.
+/// A saved FMU state: the model and the instance's lifecycle and time, tied to the GUID of the
+/// configuration it was made with.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Snapshot<M> {
     identifier: String,
+    guid: String,
     model: M,
     lifecycle: Lifecycle,
     time: f64,
 }
+
+/// The first bytes of a serialized state.
+const STATE_MAGIC: &[u8; 8] = b"vbi-st01";
+
+/// Length of the SHA-256 digest that ends a serialized state.
+const DIGEST: usize = 32;
 
 /// One instance of a model.
 pub struct Instance<M: Model> {
@@ -70,6 +78,7 @@ pub struct Instance<M: Model> {
     pristine: M,
     model: M,
     variables: Vec<Variable>,
+    guid: String,
 }
 
 impl<M: Model> Instance<M> {
@@ -86,6 +95,7 @@ impl<M: Model> Instance<M> {
             pristine: model.clone(),
             model,
             variables,
+            guid: String::new(),
         }
     }
 
@@ -393,10 +403,27 @@ impl<M: Model> Instance<M> {
         self.time
     }
 
+    /// Ties the instance's states to the GUID of its configuration.
+    pub fn with_guid(mut self, guid: String) -> Self {
+        self.guid = guid;
+        self
+    }
+
+    /// Why a state cannot be this instance's (another model or another configuration), if so.
+    pub fn foreign(&self, snapshot: &Snapshot<M>) -> Option<String> {
+        if snapshot.identifier != M::IDENTIFIER {
+            return Some(format!("the state is of model `{}`, not `{}`", snapshot.identifier, M::IDENTIFIER));
+        }
+        (snapshot.guid != self.guid).then(|| {
+            format!("the state is of another configuration (GUID {}, this instance's is {})", snapshot.guid, self.guid)
+        })
+    }
+
     /// fmi2GetFMUstate.
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             identifier: M::IDENTIFIER.to_string(),
+            guid: self.guid.clone(),
             model: self.model.clone(),
             lifecycle: self.lifecycle,
             time: self.time,
@@ -405,8 +432,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetFMUstate.
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Fmi2Status {
-        if snapshot.identifier != M::IDENTIFIER {
-            let why = format!("the state is of model `{}`, not `{}`", snapshot.identifier, M::IDENTIFIER);
+        if let Some(why) = self.foreign(snapshot) {
             return self.fail("fmi2SetFMUstate", &why);
         }
         self.model = snapshot.model.clone();
@@ -417,13 +443,33 @@ impl<M: Model> Instance<M> {
 }
 
 impl<M: Model> Snapshot<M> {
-    /// The serialized bytes (postcard; f64 as their exact bits).
+    /// The serialized bytes: a magic tag, the state (postcard; f64 as their exact bits) and the
+    /// SHA-256 of both, so that a changed or cut byte is found.
     pub fn to_bytes(&self) -> Vec<u8> {
-        postcard::to_stdvec(self).expect("a snapshot always serializes")
+        use sha2::{Digest, Sha256};
+        let mut bytes = STATE_MAGIC.to_vec();
+        bytes.extend(postcard::to_stdvec(self).expect("a snapshot always serializes"));
+        let digest = Sha256::digest(&bytes);
+        bytes.extend_from_slice(&digest);
+        bytes
     }
 
-    /// From serialized bytes.
+    /// From serialized bytes: refused unless the tag, the digest and the length are right.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
-        postcard::from_bytes(bytes).map_err(|e| format!("not a serialized state of this FMU: {e}"))
+        use sha2::{Digest, Sha256};
+        let not = |why: &str| format!("not a serialized state of this FMU: {why}");
+        if bytes.len() < STATE_MAGIC.len() + DIGEST || &bytes[..STATE_MAGIC.len()] != STATE_MAGIC {
+            return Err(not("it does not start with this layer's tag"));
+        }
+        let (body, digest) = bytes.split_at(bytes.len() - DIGEST);
+        if Sha256::digest(body).as_slice() != digest {
+            return Err(not("its checksum does not match (a byte was changed, added or lost)"));
+        }
+        let (snapshot, rest) =
+            postcard::take_from_bytes::<Self>(&body[STATE_MAGIC.len()..]).map_err(|e| not(&e.to_string()))?;
+        if !rest.is_empty() {
+            return Err(not(&format!("{} bytes follow the state", rest.len())));
+        }
+        Ok(snapshot)
     }
 }

@@ -72,6 +72,11 @@ unsafe extern "C" fn logger(
 }
 
 fn toy() -> Fmi2Component {
+    toy_of("{toy-guid}")
+}
+
+/// A toy instance of the configuration with GUID `guid`.
+fn toy_of(guid: &str) -> Fmi2Component {
     let callbacks = Fmi2CallbackFunctions {
         // SAFETY: see `logger`.
         logger: Some(unsafe {
@@ -85,7 +90,8 @@ fn toy() -> Fmi2Component {
         step_finished: None,
         component_environment: std::ptr::null_mut(),
     };
-    let instance = Instance::new("toy".into(), Logger::new(&callbacks), false, Toy::from_config("").unwrap());
+    let instance = Instance::new("toy".into(), Logger::new(&callbacks), false, Toy::from_config("").unwrap())
+        .with_guid(guid.into());
     Box::into_raw(Box::new(instance)) as Fmi2Component
 }
 
@@ -201,4 +207,71 @@ fn calls_are_logged_in_their_category_when_switched_on() {
     let bad = [c"logNothing".as_ptr()];
     assert_eq!(unsafe { entry::set_debug_logging::<Toy>(c, 1, 1, bad.as_ptr()) }, Fmi2Status::Error);
     unsafe { entry::free_instance::<Toy>(c) };
+}
+
+/// The serialized state of an initialized toy after one step.
+fn serialized(c: Fmi2Component) -> Vec<c_char> {
+    entry::do_step::<Toy>(c, 0.0, 0.5);
+    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
+    unsafe {
+        assert_eq!(entry::get_fmu_state::<Toy>(c, &mut state), Fmi2Status::Ok);
+        assert_eq!(entry::serialized_fmu_state_size::<Toy>(c, state, &mut size), Fmi2Status::Ok);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(entry::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
+        entry::free_fmu_state::<Toy>(c, &mut state);
+        bytes
+    }
+}
+
+/// A state is tied to its configuration's GUID and checked whole: one from an instance of another
+/// configuration is refused (by fmi2DeSerializeFMUstate and by fmi2SetFMUstate), and so is every
+/// state with one bit flipped, bytes cut off or bytes added; its own state still restores it.
+#[test]
+fn foreign_or_damaged_states_are_refused() {
+    let (ours, theirs) = (initialized(), toy_of("{other-configuration}"));
+    assert_eq!(entry::setup_experiment::<Toy>(theirs, 0.0), Fmi2Status::Ok);
+    assert_eq!(entry::enter_initialization_mode::<Toy>(theirs), Fmi2Status::Ok);
+    assert_eq!(entry::exit_initialization_mode::<Toy>(theirs), Fmi2Status::Ok);
+    let (bytes, own) = (serialized(theirs), serialized(ours));
+    let deserialize = |data: &[c_char]| {
+        let mut restored = std::ptr::null_mut();
+        let status = unsafe { entry::deserialize_fmu_state::<Toy>(ours, data.as_ptr(), data.len(), &mut restored) };
+        if !restored.is_null() {
+            unsafe { entry::free_fmu_state::<Toy>(ours, &mut restored) };
+        }
+        status
+    };
+    assert_eq!(deserialize(&bytes), Fmi2Status::Error, "another configuration's state");
+    assert!(messages().contains("another configuration"));
+    // Its in-memory state is refused too.
+    let mut state = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(entry::get_fmu_state::<Toy>(theirs, &mut state), Fmi2Status::Ok);
+        assert_eq!(entry::set_fmu_state::<Toy>(ours, state), Fmi2Status::Error);
+        entry::free_fmu_state::<Toy>(theirs, &mut state);
+    }
+    assert_eq!(deserialize(&own), Fmi2Status::Ok);
+    let mut refused = 0;
+    for bit in 0..8 * own.len() {
+        let mut damaged = own.clone();
+        damaged[bit / 8] ^= 1 << (bit % 8);
+        refused += usize::from(deserialize(&damaged) == Fmi2Status::Error);
+    }
+    assert_eq!(refused, 8 * own.len(), "every flipped bit is found");
+    for damaged in [&own[..own.len() - 1], &own[1..], &[own.clone(), vec![0]].concat()[..], &[][..]] {
+        assert_eq!(deserialize(damaged), Fmi2Status::Error, "{} bytes", damaged.len());
+    }
+    // After an fmi2Error the instance waits for a state of its own (FMI 2.0 §4.2.4); its own
+    // serialized state restores it and it steps on from there.
+    let mut restored = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(entry::deserialize_fmu_state::<Toy>(ours, own.as_ptr(), own.len(), &mut restored), Fmi2Status::Ok);
+        assert_eq!(entry::set_fmu_state::<Toy>(ours, restored), Fmi2Status::Ok);
+        entry::free_fmu_state::<Toy>(ours, &mut restored);
+    }
+    assert_eq!(entry::do_step::<Toy>(ours, 0.5, 0.5), Fmi2Status::Ok);
+    unsafe {
+        entry::free_instance::<Toy>(ours);
+        entry::free_instance::<Toy>(theirs);
+    }
 }
