@@ -104,8 +104,8 @@ impl SystemBuilder {
         self
     }
 
-    /// Checks and joins: names unique, each connection from an output to an input of type Real, each
-    /// input fed once, scales positive.
+    /// Checks and joins: names unique, each connection from an output to an input of type Real of
+    /// another simulator, each input fed once, scales positive.
     pub fn build(self) -> Result<System> {
         let sims = self.simulators;
         if sims.is_empty() {
@@ -131,6 +131,12 @@ impl SystemBuilder {
         let mut connections: Vec<Connection> = Vec::new();
         for (from, to, scale) in &self.connections {
             let (from, to) = (port(from, "output")?, port(to, "input")?);
+            if from.instance == to.instance {
+                return Err(Error::Invalid(format!(
+                    "`{}` → `{}` joins a simulator to itself: its own output would be its input one step late, which no FMI 2.0 co-simulation of it means",
+                    from.name, to.name
+                )));
+            }
             if let Some(other) = connections.iter().find(|c| c.to == to) {
                 return Err(Error::Invalid(format!(
                     "`{}` is fed twice: from `{}` and `{}`",

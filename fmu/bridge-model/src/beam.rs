@@ -76,12 +76,19 @@ pub struct StepCache {
     /// Scratch space: the cut times of a step, and the wheelsets' collocation.
     pub(crate) cuts: Vec<f64>,
     pub(crate) wheelsets: StepScratch,
+    /// Forcing coefficients per mode (scratch).
+    pub(crate) coefficients: Vec<[f64; FORCE_TERMS]>,
     /// The last other step size's steps and half steps (a step cut short at a discontinuity), so
     /// that the regular ones are not rebuilt after it, and whether the last step used them.
     pub(crate) odd: Option<(f64, Vec<ModeStep>, Vec<ModeStep>, bool)>,
 }
 
 pub use vbi_fmi2::same_step;
+
+/// The largest phase β_N v h_part of the highest mode over one part of a step: the degree-5 expansion
+/// of a moving force is then in error by at most 1/720 of it, and in the deflection by far less
+/// (1e-7 of the midspan peak measured at 0.9, `fmu/bridge/tests/moving_force.rs`).
+pub const MAX_PHASE_PER_PART: f64 = 1.0;
 
 impl StepCache {
     /// Puts back the steps [`ModalBeam::cached_steps`] took out for a step of length h.
@@ -178,18 +185,30 @@ impl ModalBeam {
             return;
         }
         let mut cuts = std::mem::take(&mut cache.cuts);
-        self.cuts_into(h, contacts, &mut cuts);
-        if cuts.len() == 2 {
-            let steps = self.cached_steps(time, h, cache);
-            self.advance_part(0.0, h, contacts, &steps);
-            cache.put_back(h, time, steps);
-        } else {
-            for w in cuts.windows(2) {
-                let steps = self.mode_steps(w[1] - w[0]);
-                self.advance_part(w[0], w[1], contacts, &steps);
+        let uniform = self.cuts_into(h, contacts, &mut cuts);
+        let mut coefficients = std::mem::take(&mut cache.coefficients);
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            // Parts of the uniform length reuse their steps; parts an entry or exit cuts get their own.
+            if same_step(uniform, b - a, time + a) {
+                let steps = self.cached_steps(time + a, uniform, cache);
+                self.advance_part(a, b, contacts, &steps, &mut coefficients);
+                cache.put_back(uniform, time + a, steps);
+            } else {
+                let steps = self.mode_steps(b - a);
+                self.advance_part(a, b, contacts, &steps, &mut coefficients);
             }
         }
+        cache.coefficients = coefficients;
         cache.cuts = cuts;
+    }
+
+    /// The parts a step of length h is advanced in, so that the degree-5 expansion of each moving
+    /// force keeps its error bound: β_N v h_part ≤ [`MAX_PHASE_PER_PART`] (at most 10⁶ parts).
+    pub(crate) fn subdivisions(&self, h: f64, contacts: &[ContactLoad]) -> usize {
+        let speed = contacts.iter().map(|c| c.speed.abs()).fold(0.0, f64::max);
+        let phase = self.beta1() * self.modes() as f64 * speed * h;
+        if phase.is_finite() { (phase / MAX_PHASE_PER_PART).ceil().clamp(1.0, 1e6) as usize } else { 1 }
     }
 
     /// The mode steps of a full step of length h, from the cache or new (taken out of the cache; the
@@ -228,17 +247,20 @@ impl ModalBeam {
                 half_for: None,
                 cuts: std::mem::take(&mut cache.cuts),
                 wheelsets: std::mem::take(&mut cache.wheelsets),
+                coefficients: std::mem::take(&mut cache.coefficients),
                 odd: None,
             };
         }
         std::mem::take(&mut cache.steps)
     }
 
-    /// 0, the times inside (0, h) at which a contact enters or leaves the span, and h, ascending,
-    /// into `cuts`.
-    pub(crate) fn cuts_into(&self, h: f64, contacts: &[ContactLoad], cuts: &mut Vec<f64>) {
+    /// 0, the times inside (0, h) at which a contact enters or leaves the span, the ends of the
+    /// [`ModalBeam::subdivisions`], and h, ascending, into `cuts`; returns the subdivisions' length.
+    pub(crate) fn cuts_into(&self, h: f64, contacts: &[ContactLoad], cuts: &mut Vec<f64>) -> f64 {
         cuts.clear();
         cuts.extend([0.0, h]);
+        let n = self.subdivisions(h, contacts);
+        cuts.extend((1..n).map(|k| h * k as f64 / n as f64));
         for c in contacts {
             if c.speed != 0.0 {
                 for edge in [0.0, self.length] {
@@ -252,17 +274,26 @@ impl ModalBeam {
         }
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
+        h / n as f64
     }
 
     /// One part [a, b] of the step, where no contact enters or leaves.
-    fn advance_part(&mut self, a: f64, b: f64, contacts: &[ContactLoad], steps: &[ModeStep]) {
+    fn advance_part(
+        &mut self,
+        a: f64,
+        b: f64,
+        contacts: &[ContactLoad],
+        steps: &[ModeStep],
+        coefficients: &mut Vec<[f64; FORCE_TERMS]>,
+    ) {
         let mid = 0.5 * (a + b);
-        let mut coefficients = vec![[0.0; FORCE_TERMS]; self.modes()];
+        coefficients.clear();
+        coefficients.resize(self.modes(), [0.0; FORCE_TERMS]);
         for c in contacts.iter().filter(|c| self.on_span(c.x + c.speed * mid)) {
             // Position and force re-expanded about τ = a.
             let [f0, f1, f2] = c.force;
             let g = [f0 + f1 * a + f2 * a * a, f1 + 2.0 * f2 * a, f2];
-            self.add_modal_forcing(c.x + c.speed * a, c.speed, g, &mut coefficients);
+            self.add_modal_forcing(c.x + c.speed * a, c.speed, g, coefficients);
         }
         for (n, step) in steps.iter().enumerate() {
             step.apply(&mut self.q[n], &mut self.qd[n], &coefficients[n]);

@@ -11,7 +11,7 @@
 //!   so the collocation conditions are one linear system of two rows per wheelset on the span. The
 //!   quadratic is an interpolation, not an extrapolation, so the fast modes are not amplified.
 
-use crate::beam::{ContactLoad, ModalBeam, StepCache};
+use crate::beam::{ContactLoad, ModalBeam, StepCache, same_step};
 use crate::modal_step::{FORCE_TERMS, ModeStep};
 
 /// A contact at one instant.
@@ -227,16 +227,16 @@ impl ModalBeam {
         cache: &mut StepCache,
     ) {
         let mut cuts = std::mem::take(&mut cache.cuts);
-        self.cuts_into(h, contacts, &mut cuts);
+        let uniform = self.cuts_into(h, contacts, &mut cuts);
         let mut scratch = std::mem::take(&mut cache.wheelsets);
-        if cuts.len() == 2 {
-            let (steps, half) = self.cached_steps_and_halves(time, h, cache);
-            self.advance_part_with_wheelsets(0.0, h, contacts, &steps, &half, &mut scratch);
-            cache.put_back(h, time, steps);
-            cache.put_back_halves(h, time, half);
-        } else {
-            for w in cuts.windows(2) {
-                let (a, b) = (w[0], w[1]);
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if same_step(uniform, b - a, time + a) {
+                let (steps, half) = self.cached_steps_and_halves(time + a, uniform, cache);
+                self.advance_part_with_wheelsets(a, b, contacts, &steps, &half, &mut scratch);
+                cache.put_back(uniform, time + a, steps);
+                cache.put_back_halves(uniform, time + a, half);
+            } else {
                 let (steps, half) = (self.mode_steps(b - a), self.mode_steps(0.5 * (b - a)));
                 self.advance_part_with_wheelsets(a, b, contacts, &steps, &half, &mut scratch);
             }

@@ -6,10 +6,14 @@ use vbi_reference::fryba::{deflection, speed_for_parameter};
 use vbi_reference::{Beam, MovingForce};
 
 fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
+    run_with(alpha, zeta, h, 10)
+}
+
+fn run_with(alpha: f64, zeta: f64, h: f64, modes: usize) -> f64 {
     let reference =
-        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes: 10 };
+        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes };
     let speed = speed_for_parameter(&reference, alpha);
-    let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, zeta, 10);
+    let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, zeta, modes);
     let mut cache = StepCache::default();
     let load = MovingForce { offset: 1.3, force: 1.0e5 };
     let steps = ((25.0 + 1.3) / speed / h) as usize + 300;
@@ -46,4 +50,41 @@ fn matches_fryba_at_several_speeds_and_steps() {
 fn expansion_error_is_sixth_order() {
     let (coarse, fine) = (run(0.3, 0.01, 1e-2), run(0.3, 0.01, 5e-3));
     assert!(coarse / fine > 32.0, "{coarse:e} / {fine:e}");
+}
+
+/// Where one step would break the expansion's bound (β_N v h up to 17: many modes, or a long step),
+/// the beam advances in parts that keep it, so the deflection still matches the series: 1000 modes at
+/// 1 ms (β_N v h ≈ 2.9), and 10 modes at 0.1 s and 0.25 s (β₁₀ v h ≈ 10, 25). Before, these gave
+/// accelerations of thousands of m/s² with fmi2OK.
+#[test]
+fn long_steps_and_many_modes_keep_the_bound() {
+    for (modes, h, bound) in [(1000, 1e-3, 1e-6), (10, 0.1, 1e-6), (10, 0.25, 1e-6)] {
+        let e = run_with(0.3, 0.01, h, modes);
+        assert!(e < bound, "{modes} modes, h {h}: {e:e}");
+    }
+}
+
+/// Peak midspan acceleration of a force crossing the beam of `modes` modes at 100 km/h, stepped by h.
+fn peak_acceleration(modes: usize, h: f64) -> f64 {
+    use bridge::beam::RailScratch;
+    let speed = 100.0 / 3.6;
+    let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, 0.02, modes);
+    let (mut cache, mut scratch, mut rails) = (StepCache::default(), RailScratch::default(), vec![]);
+    let mut peak = 0.0f64;
+    for k in 0..(25.0 / speed / h) as usize {
+        let t = (k + 1) as f64 * h;
+        let load = |t: f64| ContactLoad { x: speed * t, speed, force: [1.0e5, 0.0, 0.0], unsprung_mass: 0.0 };
+        beam.advance(t - h, h, &[load(t - h)], &mut cache);
+        peak = peak.max(beam.rails_and_acceleration(&[load(t)], 12.5, &mut scratch, &mut rails).abs());
+    }
+    peak
+}
+
+/// The accelerations, which the high modes dominate, keep the bound too: with 1000 modes the peak
+/// midspan acceleration at 1 ms is within 1 % of the one at 0.1 ms (it was 2.2e3 m/s² before the
+/// beam advanced in parts).
+#[test]
+fn many_modes_give_the_converged_acceleration() {
+    let (coarse, fine) = (peak_acceleration(1000, 1e-3), peak_acceleration(1000, 1e-4));
+    assert!(fine.is_finite() && (coarse / fine - 1.0).abs() < 1e-2, "{coarse} at 1 ms, {fine} at 0.1 ms");
 }
