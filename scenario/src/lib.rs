@@ -7,7 +7,7 @@ mod consist;
 mod file;
 mod validate;
 
-pub use validate::{MAX_MODES, MAX_STEPS};
+pub use validate::{MAX_MODES, MAX_STEPS, number};
 
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{

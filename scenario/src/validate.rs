@@ -11,16 +11,30 @@ pub const MAX_STEPS: f64 = 1e8;
 /// by it).
 pub const MAX_MODES: usize = 2000;
 
+/// A number as a message shows it: positional where that is short, else with an exponent (1e-300,
+/// not three hundred zeros).
+pub fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+}
+
 fn fail(key: impl Into<String>, reason: impl Into<String>) -> Check {
     Err((key.into(), reason.into()))
 }
 
 fn positive(key: &str, value: f64) -> Check {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { fail(key, format!("must be a number > 0, got {value}")) }
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be a number > 0, got {}", number(value)))
+    }
 }
 
 fn non_negative(key: &str, value: f64) -> Check {
-    if value.is_finite() && value >= 0.0 { Ok(()) } else { fail(key, format!("must be a number >= 0, got {value}")) }
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be a number >= 0, got {}", number(value)))
+    }
 }
 
 fn required(key: &str, value: Option<f64>) -> Result<f64, (String, String)> {
@@ -103,7 +117,10 @@ impl Scenario {
         }
         non_negative("bridge.damping_ratio", b.damping_ratio)?;
         if b.damping_ratio >= 1.0 {
-            return fail("bridge.damping_ratio", format!("must be < 1 (underdamped modes), got {}", b.damping_ratio));
+            return fail(
+                "bridge.damping_ratio",
+                format!("must be < 1 (underdamped modes), got {}", number(b.damping_ratio)),
+            );
         }
         Ok(())
     }
@@ -154,7 +171,7 @@ impl Scenario {
             let key = |k: &str| format!("train.force[{}].{k}", i + 1);
             non_negative(&key("offset"), f.offset)?;
             if !f.force.is_finite() {
-                return fail(key("force"), format!("must be a finite number, got {}", f.force));
+                return fail(key("force"), format!("must be a finite number, got {}", number(f.force)));
             }
         }
         Ok(())
@@ -183,7 +200,7 @@ impl crate::file::Run {
         }
         positive("run.relaxation", r.relaxation)?;
         if r.relaxation > 1.0 {
-            return fail("run.relaxation", format!("must be in (0, 1], got {}", r.relaxation));
+            return fail("run.relaxation", format!("must be in (0, 1], got {}", number(r.relaxation)));
         }
         positive("run.tolerance", r.tolerance)?;
         if r.max_iterations == 0 {

@@ -75,7 +75,7 @@ fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
             bail!("--out and --ssp name the same file {}", a.display());
         }
     }
-    if args.scenario.extension().is_some_and(|e| e == "ssp") && args.ssp.is_some() {
+    if args.scenario.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp")) && args.ssp.is_some() {
         bail!("--ssp writes the system of a scenario; {} is a system already", args.scenario.display());
     }
     let key = |k: &str| args.overrides.contains_key(k);
@@ -231,7 +231,7 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
 /// The subcommand.
 pub fn run(args: RunArgs<'_>) -> Result<()> {
     check_outputs(&args)?;
-    if args.scenario.extension().is_some_and(|e| e == "ssp") {
+    if args.scenario.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp")) {
         return run_ssp(&args);
     }
     if args.settings.is_some() {
