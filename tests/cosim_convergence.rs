@@ -131,8 +131,9 @@ impl Observer for CouplingConditions {
 }
 
 /// At every communication point of the explicit schemes each input holds its source's output (the
-/// coupling conditions) to rounding (4 ulp: an output re-evaluated where the other FMU sets a position
-/// that differs in its last bit from the bridge's own), so that outputs with feedthrough are read
+/// coupling conditions) to rounding (8 ulp: the sweeps leave a change within 4 ulp unset, such as a
+/// position the other FMU computes in its last bit differently from the bridge's own, and an output
+/// re-evaluated there may differ by as much again), so that outputs with feedthrough are read
 /// consistent.
 #[test]
 fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
@@ -143,7 +144,7 @@ fn explicit_schemes_meet_the_coupling_conditions_at_communication_points() {
         let mut sim = fmus.system(false).unwrap();
         let mut check = CouplingConditions { worst: 0.0 };
         simulate(&mut sim, scheme.as_mut(), 1e-3, 0.3, &mut [&mut check], |_, _| {}).unwrap();
-        assert!(check.worst <= 4.0 * f64::EPSILON, "{}: {:e}", scheme.name(), check.worst);
+        assert!(check.worst <= 8.0 * f64::EPSILON, "{}: {:e}", scheme.name(), check.worst);
     }
 }
 

@@ -29,6 +29,11 @@ impl Feedthrough {
     pub fn reaches_outputs(&self, vr: u32) -> bool {
         self.0.iter().any(|(_, d)| d.contains(vr))
     }
+
+    /// Whether one of the outputs `outputs` depends directly on the input `vr`.
+    pub fn reaches_any(&self, vr: u32, mut outputs: impl Iterator<Item = u32>) -> bool {
+        outputs.any(|o| self.0.iter().any(|(out, d)| *out == o && d.contains(vr)))
+    }
 }
 
 impl System {
@@ -44,16 +49,23 @@ impl System {
         for sweep in 0..=n {
             let mut changed = false;
             for k in 0..n {
-                // An input whose change reaches no output is left for the next step to set.
-                let mut reaches = false;
+                // An input whose change reaches no output is left for the next step to set; a change
+                // within rounding (4 ulp: two FMUs computing one position) is none.
+                // Outputs that no other FMU reads are left to the observers, which read them after.
+                let (mut set, mut read) = (false, false);
                 for &c in &self.wiring.inputs[k] {
-                    if self.held[c] != self.point[c] {
-                        reaches |= self.reaches[c];
+                    let (held, point) = (self.held[c], self.point[c]);
+                    let rounding = 4.0 * f64::EPSILON * held.abs().max(point.abs());
+                    if held.is_nan() || (held - point).abs() > rounding {
+                        set |= self.reaches[c];
+                        read |= self.reaches_connected[c];
                         self.held[c] = self.point[c];
                     }
                 }
-                if reaches {
+                if set {
                     self.set_point_inputs(k)?;
+                }
+                if read {
                     self.read_point_outputs(k)?;
                     changed = true;
                 }

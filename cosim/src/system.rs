@@ -51,6 +51,8 @@ pub struct System {
     pub(crate) held: Vec<f64>,
     /// Per connection: whether its input reaches an output of its destination directly.
     pub(crate) reaches: Vec<bool>,
+    /// Per connection: whether its input reaches a connected output of its destination directly.
+    pub(crate) reaches_connected: Vec<bool>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
     /// Where connected signals jump or kink, by time.
@@ -188,6 +190,13 @@ impl System {
         let rings = wiring.outputs.iter().map(|cs| SampleRing::new(cs.len())).collect();
         let m = connections.len();
         let reaches = connections.iter().map(|c| feedthrough[c.to.instance].reaches_outputs(c.to.vr)).collect();
+        let reaches_connected = connections
+            .iter()
+            .map(|c| {
+                let outputs = connections.iter().filter(|o| o.from.instance == c.to.instance).map(|o| o.from.vr);
+                feedthrough[c.to.instance].reaches_any(c.to.vr, outputs)
+            })
+            .collect();
         System {
             names: simulators.iter().map(|s| s.name().to_string()).collect(),
             accepts_degree: simulators.iter().map(|s| s.max_input_derivative_order()).collect(),
@@ -200,6 +209,7 @@ impl System {
             point: vec![0.0; m],
             held: vec![f64::NAN; m],
             reaches,
+            reaches_connected,
             values: vec![],
             derivatives: vec![],
             discontinuities: vec![],
