@@ -170,6 +170,12 @@ pub enum Error {
         /// The loop's connections, as `<instance>.<variable>`.
         through: String,
     },
+    /// The run was asked to stop (a signal); it stopped at a communication point.
+    #[error("interrupted by {what}")]
+    Interrupted {
+        /// What asked.
+        what: String,
+    },
     /// A system or scheme that cannot be run as given (an unknown variable, an input connected
     /// twice, a Gauss–Seidel order that is not a permutation, …).
     #[error("{0}")]

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{EnergyMonitor, Observer, RangeGuard, Recorder, StabilityGuard};
+use vbi_cosim::observer::{EnergyMonitor, Interrupt, Observer, RangeGuard, Recorder, StabilityGuard};
 use vbi_cosim::simulate::held_inputs;
 use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System, simulate};
@@ -140,6 +140,13 @@ fn run_system(
     if let Some(r) = range {
         observers.push(r);
     }
+    // SIGINT and SIGTERM stop the run at the next communication point; the rows so far are written.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, stop.clone()).context("cannot watch for SIGINT and SIGTERM")?;
+    }
+    let mut interrupt = Interrupt::new(stop, "SIGINT or SIGTERM");
+    observers.push(&mut interrupt);
     let result = simulate(sim, scheme.as_mut(), run.step, end, &mut observers, |done, all| {
         if started.elapsed().as_secs_f64() > 1.0 {
             bar.set_length(all as u64);

@@ -3,11 +3,13 @@
 //! [`EnergyMonitor`] adds up the work done across power bonds.
 
 mod energy;
+mod interrupt;
 mod range;
 mod recorder;
 mod stability;
 
 pub use energy::{EnergyMonitor, InterfaceWork, PowerBond};
+pub use interrupt::Interrupt;
 pub use range::RangeGuard;
 pub use recorder::{Column, Peak, Recorder};
 pub use stability::StabilityGuard;
