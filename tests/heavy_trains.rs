@@ -28,18 +28,37 @@ fn vbi_run(scenario: &Path, csv: &Path, options: &[&str]) -> std::process::Outpu
         .unwrap()
 }
 
+/// A CSV: its header and its rows.
+struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    fn read(csv: &Path) -> Self {
+        let text = std::fs::read_to_string(csv).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+        Table { header, rows }
+    }
+
+    fn column(&self, name: &str) -> Vec<f64> {
+        let k = self.header.iter().position(|n| n == name).unwrap_or_else(|| panic!("no column {name}"));
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+
+    /// The compared columns: the midspan deflection and every body acceleration.
+    fn compared(&self) -> Vec<String> {
+        let chosen = |n: &&String| *n == "bridge.midspan.u" || (n.starts_with("vehicle.body") && n.ends_with(".a"));
+        self.header.iter().filter(chosen).cloned().collect()
+    }
+}
+
 /// Peak |value| of the midspan deflection and of every body acceleration.
 fn peaks(csv: &Path) -> Vec<(String, f64)> {
-    let text = std::fs::read_to_string(csv).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
-    header
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| *n == "bridge.midspan.u" || (n.starts_with("vehicle.body") && n.ends_with(".a")))
-        .map(|(i, n)| (n.clone(), rows.iter().map(|r| r[i].abs()).fold(0.0, f64::max)))
-        .collect()
+    let t = Table::read(csv);
+    t.compared().into_iter().map(|n| (n.clone(), t.column(&n).iter().fold(0.0f64, |m, v| m.max(v.abs())))).collect()
 }
 
 /// `vbi reference SCENARIO --quiet --out CSV`.
@@ -92,26 +111,13 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
 }
 
 /// max |ours − reference| / max |reference| of column `name`, on the reference's 1 ms rows.
-fn error_against(ours: &[(f64, Vec<f64>)], reference: &[(f64, Vec<f64>)], column: usize) -> f64 {
-    assert_eq!(ours.len(), reference.len(), "one row per millisecond in both");
-    assert!(ours.iter().zip(reference).all(|((a, _), (b, _))| (a - b).abs() < 1e-9), "the rows' times differ");
-    let peak = reference.iter().map(|(_, r)| r[column].abs()).fold(0.0, f64::max);
-    let worst = ours.iter().zip(reference).map(|((_, a), (_, b))| (a[column] - b[column]).abs()).fold(0.0, f64::max);
-    worst / peak
-}
-
-/// (header, rows as (time, values)) of a CSV.
-fn table(csv: &Path) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
-    let text = std::fs::read_to_string(csv).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (v[0], v)
-        })
-        .collect();
-    (header, rows)
+fn error_against(ours: &Table, reference: &Table, name: &str) -> f64 {
+    let (t, t_reference) = (ours.column("time"), reference.column("time"));
+    assert_eq!(t.len(), t_reference.len(), "one row per millisecond in both");
+    assert!(t.iter().zip(&t_reference).all(|(a, b)| (a - b).abs() < 1e-9), "the rows' times differ");
+    let (a, b) = (ours.column(name), reference.column(name));
+    let peak = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / peak
 }
 
 /// Least-squares slope of log(error) over log(H).
@@ -137,7 +143,8 @@ fn the_default_coupling_converges_with_its_order_on_the_virm() {
         let path = scenario(dir.path(), model);
         let reference_csv = dir.path().join(format!("{model}-ref.csv"));
         vbi_reference(&path, &reference_csv);
-        let (header, reference) = table(&reference_csv);
+        let reference = Table::read(&reference_csv);
+        let names = reference.compared();
         for degree in 0..=2usize {
             let mut errors = vec![];
             for h in steps {
@@ -146,27 +153,11 @@ fn the_default_coupling_converges_with_its_order_on_the_virm() {
                 let options = ["--extrapolation", &degree.to_string(), "--step", &h.to_string(), "--every", &every];
                 let out = vbi_run(&path, &csv, &options);
                 assert!(out.status.success(), "{model} {degree} {h}: {}", String::from_utf8_lossy(&out.stderr));
-                let (ours_header, ours) = table(&csv);
-                let columns: Vec<(String, usize, usize)> = header
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, n)| *n == "bridge.midspan.u" || (n.starts_with("vehicle.body") && n.ends_with(".a")))
-                    .map(|(k, n)| (n.clone(), k, ours_header.iter().position(|m| m == n).unwrap()))
-                    .collect();
-                errors.push(
-                    columns
-                        .iter()
-                        .map(|(n, r, o)| {
-                            let ours: Vec<(f64, Vec<f64>)> = ours.iter().map(|(t, v)| (*t, vec![v[*o]])).collect();
-                            let theirs: Vec<(f64, Vec<f64>)> =
-                                reference.iter().map(|(t, v)| (*t, vec![v[*r]])).collect();
-                            (n.clone(), error_against(&ours, &theirs, 0))
-                        })
-                        .collect::<Vec<_>>(),
-                );
+                let ours = Table::read(&csv);
+                errors.push(names.iter().map(|n| error_against(&ours, &reference, n)).collect::<Vec<_>>());
             }
-            for (c, (name, _)) in errors[0].iter().enumerate() {
-                let p = order(&steps, &errors.iter().map(|e| e[c].1).collect::<Vec<_>>());
+            for (c, name) in names.iter().enumerate() {
+                let p = order(&steps, &errors.iter().map(|e| e[c]).collect::<Vec<_>>());
                 let expected = degree as f64 + 1.0;
                 let lowest =
                     if degree == 2 && model != "1dof" && name != "bridge.midspan.u" { 2.65 } else { expected - 0.15 };

@@ -12,21 +12,13 @@ use std::time::Instant;
 use vbi_reference::{Beam, Crossing, GRAVITY, SolveOptions, SprungMass, Tolerances, solve};
 
 fn case(modes: usize) -> Crossing {
-    Crossing {
-        beam: Beam {
-            length: 25.0,
-            bending_stiffness: 2.87e9 * 2.90,
-            mass_per_length: 2303.0,
-            damping_ratio: 0.0,
-            modes,
-        },
-        speed: 27.78,
-        gravity: GRAVITY,
-        masses: vec![SprungMass::new(0.0, 5750.0, 1.595e6, 0.0)],
-        bogies: vec![],
-        coaches: vec![],
-        forces: vec![],
-    }
+    Crossing::of_masses(
+        Beam { length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio: 0.0, modes },
+        27.78,
+        GRAVITY,
+        vec![SprungMass::new(0.0, 5750.0, 1.595e6, 0.0)],
+        vec![],
+    )
 }
 
 fn median_ms(crossing: &Crossing, options: &SolveOptions, repeats: usize) -> (f64, usize) {

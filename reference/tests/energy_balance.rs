@@ -19,15 +19,13 @@ fn worst_residual(crossing: &Crossing, rtol: f64) -> (f64, f64) {
 }
 
 fn train(damping_ratio: f64, damper: f64) -> Crossing {
-    Crossing {
-        beam: beam_25m(10, damping_ratio),
-        speed: 33.0,
-        gravity: GRAVITY,
-        masses: vec![bogie(0.0, damper), bogie(8.0, damper), bogie(19.5, damper)],
-        bogies: vec![],
-        coaches: vec![],
-        forces: vec![MovingForce { offset: 4.0, force: 8.0e4 }],
-    }
+    Crossing::of_masses(
+        beam_25m(10, damping_ratio),
+        33.0,
+        GRAVITY,
+        vec![bogie(0.0, damper), bogie(8.0, damper), bogie(19.5, damper)],
+        vec![MovingForce { offset: 4.0, force: 8.0e4 }],
+    )
 }
 
 /// Undamped: the balance closes to the integrator's tolerance, and the horizontal-motion work is not

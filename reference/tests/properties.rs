@@ -77,7 +77,7 @@ proptest! {
     /// From rest, every response is caused by gravity: it is linear in g, to the tolerance.
     #[test]
     fn sprung_mass_response_is_linear_in_gravity(beam in beam(), masses in masses(), speed in 10.0..80.0f64, factor in 0.2..3.0f64) {
-        let base = Crossing { beam: beam.clone(), speed, gravity: 9.81, masses, bogies: vec![], coaches: vec![], forces: vec![] };
+        let base = Crossing::of_masses(beam.clone(), speed, 9.81, masses, vec![]);
         let heavier = Crossing { gravity: 9.81 * factor, ..base.clone() };
         let (a, b) = (run(&base, 1e-11), run(&heavier, 1e-11));
         let (displacement, acceleration) = allowed(&a, &beam, 1e-11);
@@ -95,7 +95,7 @@ proptest! {
     /// Without gravity nothing moves, exactly.
     #[test]
     fn no_response_without_gravity(beam in beam(), masses in masses(), speed in 10.0..80.0f64) {
-        let s = solve(&Crossing { beam, speed, gravity: 0.0, masses, bogies: vec![], coaches: vec![], forces: vec![] }, &SolveOptions::new(0.01, 1.0)).unwrap();
+        let s = solve(&Crossing::of_masses(beam, speed, 0.0, masses, vec![]), &SolveOptions::new(0.01, 1.0)).unwrap();
         prop_assert!(responses(&s).iter().all(|series| series.iter().all(|v| *v == 0.0)));
     }
 
@@ -103,7 +103,7 @@ proptest! {
     /// tolerance.
     #[test]
     fn moving_forces_are_linear_and_superpose(beam in beam(), first in forces(), second in forces(), speed in 10.0..80.0f64, factor in -3.0..3.0f64) {
-        let crossing = |forces: Vec<MovingForce>| Crossing { beam: beam.clone(), speed, gravity: 9.81, masses: vec![], bogies: vec![], coaches: vec![], forces };
+        let crossing = |forces: Vec<MovingForce>| Crossing::of_masses(beam.clone(), speed, 9.81, vec![], forces);
         let end = crossing([first.clone(), second.clone()].concat()).clearing_time().min(4.0);
         let solve_with = |forces: Vec<MovingForce>| {
             solve(&crossing(forces), &SolveOptions { step: end / 400.0, end, tolerances: Tolerances { rtol: 1e-12, atol: 1e-20 } }).unwrap()
@@ -125,7 +125,7 @@ proptest! {
     /// coarse tolerance allows over the run (see `allowed`).
     #[test]
     fn refining_the_tolerance_changes_little(beam in beam(), masses in masses(), speed in 10.0..80.0f64) {
-        let c = Crossing { beam: beam.clone(), speed, gravity: 9.81, masses, bogies: vec![], coaches: vec![], forces: vec![] };
+        let c = Crossing::of_masses(beam.clone(), speed, 9.81, masses, vec![]);
         let (coarse, fine) = (run(&c, 1e-8), run(&c, 1e-12));
         let (allowed, _) = allowed(&coarse, &beam, 1e-8);
         let mut d = relative_difference(&coarse.midspan_u, &fine.midspan_u);
@@ -138,7 +138,7 @@ proptest! {
     /// The same input gives the same numbers, bit for bit.
     #[test]
     fn reproducible_bit_for_bit(beam in beam(), masses in masses(), speed in 10.0..80.0f64) {
-        let c = Crossing { beam, speed, gravity: 9.81, masses, bogies: vec![], coaches: vec![], forces: vec![] };
+        let c = Crossing::of_masses(beam, speed, 9.81, masses, vec![]);
         prop_assert_eq!(run(&c, 1e-9), run(&c, 1e-9));
     }
 
@@ -146,7 +146,7 @@ proptest! {
     #[test]
     fn nothing_happens_before_arrival(beam in beam(), speed in 10.0..80.0f64) {
         let offset = 2.0 * beam.length;
-        let c = Crossing { beam, speed, gravity: 9.81, masses: vec![SprungMass::new(offset, 5000.0, 1e6, 1e3)], bogies: vec![], coaches: vec![], forces: vec![] };
+        let c = Crossing::of_masses(beam, speed, 9.81, vec![SprungMass::new(offset, 5000.0, 1e6, 1e3)], vec![]);
         let end = 0.99 * offset / speed;
         let s = solve(&c, &SolveOptions { step: end / 50.0, end, tolerances: Tolerances::default() }).unwrap();
         prop_assert!(responses(&s).iter().all(|series| series.iter().all(|v| *v == 0.0)));

@@ -142,27 +142,17 @@ pub fn script_bogie(offset: f64) -> SprungMass {
 
 /// App. E.1.1: one sprung mass at 100/3.6 m/s over the 25 m beam; the script's end time is 2L/v.
 pub fn single_mass_script(modes: usize) -> Crossing {
-    Crossing {
-        beam: script_beam_25m(modes),
-        speed: 100.0 / 3.6,
-        gravity: GRAVITY,
-        masses: vec![script_bogie(0.0)],
-        bogies: vec![],
-        coaches: vec![],
-        forces: vec![],
-    }
+    Crossing::of_masses(script_beam_25m(modes), 100.0 / 3.6, GRAVITY, vec![script_bogie(0.0)], vec![])
 }
 
 /// App. E.2.1: two sprung masses 8 m apart at 27.78 m/s over an L m beam with E = 8.67e10 N/m² (the
 /// value in the code behind Figs. K.4–K.6); the script's end time is 2(L + 8)/v.
 pub fn two_mass_script(length: f64, modes: usize) -> Crossing {
-    Crossing {
-        beam: Beam { length, bending_stiffness: 8.67e10 * script_inertia(), ..script_beam_25m(modes) },
-        speed: 27.78,
-        gravity: GRAVITY,
-        masses: vec![script_bogie(0.0), script_bogie(8.0)],
-        bogies: vec![],
-        coaches: vec![],
-        forces: vec![],
-    }
+    Crossing::of_masses(
+        Beam { length, bending_stiffness: 8.67e10 * script_inertia(), ..script_beam_25m(modes) },
+        27.78,
+        GRAVITY,
+        vec![script_bogie(0.0), script_bogie(8.0)],
+        vec![],
+    )
 }

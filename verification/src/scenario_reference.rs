@@ -27,21 +27,19 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         });
     }
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
-    let crossing = Crossing {
-        beam: Beam {
+    let crossing = Crossing::of_masses(
+        Beam {
             length: b.length.ok_or_else(|| missing("bridge.length"))?,
             bending_stiffness: b.ei().ok_or_else(|| missing("bridge.EI"))?,
             mass_per_length: b.mass_per_length.ok_or_else(|| missing("bridge.mass_per_length"))?,
             damping_ratio: b.damping_ratio,
             modes: b.modes,
         },
-        speed: scenario.train.speed_ms(),
-        gravity: scenario.run.gravity,
-        masses: vec![],
-        bogies: vec![],
-        coaches: vec![],
-        forces: scenario.train.force.iter().map(|f| MovingForce { offset: f.offset, force: f.force }).collect(),
-    };
+        scenario.train.speed_ms(),
+        scenario.run.gravity,
+        vec![],
+        scenario.train.force.iter().map(|f| MovingForce { offset: f.offset, force: f.force }).collect(),
+    );
     let crossing = match scenario.consist() {
         None => Crossing {
             masses: scenario

@@ -15,12 +15,12 @@ pub fn bogie(offset: f64, damping: f64) -> SprungMass {
 
 /// Sprung masses over a beam.
 pub fn with_masses(beam: Beam, speed: f64, masses: Vec<SprungMass>) -> Crossing {
-    Crossing { beam, speed, gravity: GRAVITY, masses, bogies: vec![], coaches: vec![], forces: vec![] }
+    Crossing::of_masses(beam, speed, GRAVITY, masses, vec![])
 }
 
 /// Moving forces over a beam.
 pub fn with_forces(beam: Beam, speed: f64, forces: Vec<MovingForce>) -> Crossing {
-    Crossing { beam, speed, gravity: GRAVITY, masses: vec![], bogies: vec![], coaches: vec![], forces }
+    Crossing::of_masses(beam, speed, GRAVITY, vec![], forces)
 }
 
 /// max |a − b| / max |b| (the plain max |a − b| where b is zero throughout).
