@@ -110,14 +110,18 @@ fn an_open_interface_on_the_virm_is_refused_with_its_growth_and_the_csv_kept() {
     assert!(rows > 10, "the rows until the stop are kept: {rows}");
 }
 
-/// max |ours − reference| / max |reference| of column `name`, on the reference's 1 ms rows.
-fn error_against(ours: &Table, reference: &Table, name: &str) -> f64 {
+/// The error of column `name` on the reference's 1 ms rows, relative: (max-norm, RMS-norm), that
+/// is max |ours − reference| / max |reference| and ‖ours − reference‖₂ / ‖reference‖₂.
+fn errors_against(ours: &Table, reference: &Table, name: &str) -> (f64, f64) {
     let (t, t_reference) = (ours.column("time"), reference.column("time"));
     assert_eq!(t.len(), t_reference.len(), "one row per millisecond in both");
     assert!(t.iter().zip(&t_reference).all(|(a, b)| (a - b).abs() < 1e-9), "the rows' times differ");
     let (a, b) = (ours.column(name), reference.column(name));
     let peak = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / peak
+    let max = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / peak;
+    let squares = |v: &mut dyn Iterator<Item = f64>| v.map(|e| e * e).sum::<f64>().sqrt();
+    let rms = squares(&mut a.iter().zip(&b).map(|(x, y)| x - y)) / squares(&mut b.iter().copied());
+    (max, rms)
 }
 
 /// Least-squares slope of log(error) over log(H).
@@ -127,20 +131,24 @@ fn order(steps: &[f64], errors: &[f64]) -> f64 {
     x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>() / x.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
 }
 
-/// The default coupling's orders on the VIRM-6 over H = 1, 0.5, 0.25, 0.125 ms against the reference
-/// (max error over the 1 ms rows of the whole crossing, 24 wheel entries and exits included), for the
-/// midspan deflection and every body acceleration: at least degree + 1 − 0.15, except the 2-DOF and
-/// coach bodies of degree 2, at least 2.65. Each entry restarts the entering wheel's histories, so
-/// its polynomials are of lower degree for two steps; those steps add errors of the same order with
-/// large constants, and the observed order rises toward 3 as H falls (pairwise 2.4–2.7, 2.6–2.9,
-/// 2.8–3.2 for the coach's bodies). Above: no more than degree + 1.6 (the 1-DOF bodies of degree 1
-/// fall faster than second order at the coarse steps, pairwise 2.8, 2.6, 2.2 for body 2).
+/// The default coupling's orders on the VIRM-6 for every train model and extrapolation degree,
+/// against the reference at rtol 1e-13 (at its default 1e-10 its own error, 1.7e-8 of the peaks, is
+/// as large as the coupling's at H = 0.125 ms and flattens the slopes), over the whole crossing (24
+/// wheel entries and exits), for the midspan deflection and every body acceleration: in the RMS norm
+/// over the 1 ms rows, degree + 1 ± 0.15; in the max norm, at least degree + 1 − 0.25 (the largest
+/// error jumps between peaks from one H to the next).
+///
+/// The steps are H = 0.25 to 0.03125 ms, the asymptotic range: the 10th mode (478 Hz) has ωH = 3.0
+/// at H = 1 ms, and degree 2's pairwise orders there are 2.5–2.6 (RMS) rising to 2.9–3.0 below
+/// 0.25 ms; the 1-DOF bodies fall faster than degree + 1 at the coarse steps (pairwise 3.5–4.0).
 #[test]
 fn the_default_coupling_converges_with_its_order_on_the_virm() {
     let dir = tempfile::tempdir().unwrap();
-    let steps = [1e-3, 5e-4, 2.5e-4, 1.25e-4];
+    let steps: [f64; 4] = [2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5];
     for model in ["coach", "2dof", "1dof"] {
         let path = scenario(dir.path(), model);
+        let tight = std::fs::read_to_string(&path).unwrap() + "\n[reference]\nrtol = 1e-13\natol = 1e-18\n";
+        std::fs::write(&path, tight).unwrap();
         let reference_csv = dir.path().join(format!("{model}-ref.csv"));
         vbi_reference(&path, &reference_csv);
         let reference = Table::read(&reference_csv);
@@ -149,19 +157,20 @@ fn the_default_coupling_converges_with_its_order_on_the_virm() {
             let mut errors = vec![];
             for h in steps {
                 let csv = dir.path().join(format!("{model}-{degree}-{h}.csv"));
-                let every = ((1e-3 / h) as usize).to_string();
+                let every = ((1e-3 / h).round() as usize).to_string();
                 let options = ["--extrapolation", &degree.to_string(), "--step", &h.to_string(), "--every", &every];
                 let out = vbi_run(&path, &csv, &options);
                 assert!(out.status.success(), "{model} {degree} {h}: {}", String::from_utf8_lossy(&out.stderr));
                 let ours = Table::read(&csv);
-                errors.push(names.iter().map(|n| error_against(&ours, &reference, n)).collect::<Vec<_>>());
+                errors.push(names.iter().map(|n| errors_against(&ours, &reference, n)).collect::<Vec<_>>());
             }
+            let expected = degree as f64 + 1.0;
             for (c, name) in names.iter().enumerate() {
-                let p = order(&steps, &errors.iter().map(|e| e[c]).collect::<Vec<_>>());
-                let expected = degree as f64 + 1.0;
-                let lowest =
-                    if degree == 2 && model != "1dof" && name != "bridge.midspan.u" { 2.65 } else { expected - 0.15 };
-                assert!(p >= lowest && p <= expected + 0.6, "{model}, degree {degree}, {name}: order {p:.2}");
+                let max = order(&steps, &errors.iter().map(|e| e[c].0).collect::<Vec<_>>());
+                let rms = order(&steps, &errors.iter().map(|e| e[c].1).collect::<Vec<_>>());
+                println!("{model}, degree {degree}, {name}: order {rms:.2} (RMS), {max:.2} (max)");
+                assert!((rms - expected).abs() <= 0.15, "{model}, degree {degree}, {name}: RMS order {rms:.2}");
+                assert!(max >= expected - 0.25, "{model}, degree {degree}, {name}: max-norm order {max:.2}");
             }
         }
     }

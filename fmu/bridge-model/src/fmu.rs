@@ -8,6 +8,11 @@ use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
 
 const PARAMETERS: usize = 5;
 const PER_CONTACT: usize = 5;
+/// How far a contact's position may stray over a step from the constant speed the bridge assumes,
+/// m: the master's second derivative of the positions, ½ |ẍ| h², is rounding noise below it (its
+/// divided differences of positions tens of metres large over sub-steps of microseconds give up to
+/// 0.1 m/s²), a real acceleration above it.
+const MAX_POSITION_CURVATURE: f64 = 1e-9;
 
 /// What a value reference means.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +45,7 @@ pub struct BridgeFmu {
     force: Vec<f64>,
     /// Input derivatives set for the next step (cleared after it).
     x_rate: Vec<Option<f64>>,
+    x_curvature: Vec<f64>,
     force_rate: Vec<[f64; 2]>,
     /// The speed each contact moved at over the last step: the speed of the outputs until the next
     /// step (a master that sets the positions again at the communication point does not change it).
@@ -151,6 +157,7 @@ impl Model for BridgeFmu {
             x: s.contact_offsets().iter().map(|d| -d).collect(),
             force: vec![0.0; n],
             x_rate: vec![None; n],
+            x_curvature: vec![0.0; n],
             force_rate: vec![[0.0; 2]; n],
             step_speed: vec![],
             cache: StepCache::default(),
@@ -305,15 +312,8 @@ impl Model for BridgeFmu {
         self.outputs.valid = false;
         match (self.slot(vr), order) {
             (Slot::X(i), 1) => self.x_rate[i] = Some(value),
-            // Contacts move at constant speed: a second derivative is taken as 0; one above
-            // rounding noise of extrapolated positions (1e-3 m/s²) is refused.
-            (Slot::X(i), _) if value.abs() > 1e-3 => {
-                return Err(format!(
-                    "contact[{}].x: contacts move at constant speed; a second derivative must be 0, got {value}",
-                    i + 1
-                ));
-            }
-            (Slot::X(_), _) => {}
+            // Contacts move at constant speed: a second derivative is checked at the step.
+            (Slot::X(i), _) => self.x_curvature[i] = value,
             (Slot::Force(i), k) => self.force_rate[i][k - 1] = value,
             _ => unreachable!("the layer accepts derivatives of inputs only"),
         }
@@ -342,6 +342,14 @@ impl Model for BridgeFmu {
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         self.outputs.valid = false;
+        if let Some(i) = self.x_curvature.iter().position(|a| 0.5 * a.abs() * step * step > MAX_POSITION_CURVATURE) {
+            let a = self.x_curvature[i];
+            return Err(format!(
+                "contact[{}].x: contacts move at constant speed, but its second derivative {a} m/s² moves it by {:e} m over the step of {step} s (more than {MAX_POSITION_CURVATURE:e} m)",
+                i + 1,
+                0.5 * a.abs() * step * step
+            ));
+        }
         let mut loads = std::mem::take(&mut self.outputs.loads);
         self.loads_into(&mut loads, true);
         self.beam.advance(time, step, &loads, &mut self.cache);
@@ -357,6 +365,7 @@ impl Model for BridgeFmu {
             self.force[i] = f0 + f1 * step + f2 * step * step;
         }
         self.x_rate.iter_mut().for_each(|r| *r = None);
+        self.x_curvature.iter_mut().for_each(|a| *a = 0.0);
         self.force_rate.iter_mut().for_each(|r| *r = [0.0; 2]);
         self.outputs.loads = loads;
         Ok(())

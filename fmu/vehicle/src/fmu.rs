@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variable};
 use vbi_scenario::{Scenario, UnsprungSide};
 
-use crate::step::UnitStep;
+use crate::step::{UnitGenerator, UnitStep};
 use crate::train::{UnitSpec, units};
 use crate::unit::{LinearUnit, Matrices};
 
@@ -17,10 +17,13 @@ struct Unit {
     z: Vec<f64>,
     #[serde(skip)]
     step: Option<(f64, UnitStep)>,
-    /// The exact step of the last other step size (a step cut short at a discontinuity), so that
-    /// the regular one is not rebuilt after it; promoted when used three times in a row.
+    /// The last other step size (a step cut short at a discontinuity) and how many times in a row
+    /// it was taken: such steps go by the generator, so that the regular step's matrices are kept;
+    /// taken three times in a row, it becomes the regular step.
     #[serde(skip)]
-    odd: Option<(f64, UnitStep, bool)>,
+    odd: Option<(f64, usize)>,
+    #[serde(skip)]
+    generator: Option<UnitGenerator>,
     /// Inputs of the step and scratch space (no allocation per step).
     #[serde(skip)]
     inputs: Vec<f64>,
@@ -158,7 +161,7 @@ impl Model for VehicleFmu {
                 }
                 let built = spec.build(g);
                 let z = vec![0.0; 2 * built.dofs()];
-                Unit { spec, built, z, step: None, odd: None, inputs: vec![], scratch: vec![] }
+                Unit { spec, built, z, step: None, odd: None, generator: None, inputs: vec![], scratch: vec![] }
             })
             .collect();
         let n = offsets.len();
@@ -355,6 +358,7 @@ impl Model for VehicleFmu {
             self.units[k].built = self.build(&self.units[k].spec);
             self.units[k].step = None;
             self.units[k].odd = None;
+            self.units[k].generator = None;
         }
         Ok(())
     }
@@ -368,23 +372,23 @@ impl Model for VehicleFmu {
             }
             // Step sizes equal up to rounding (a master's t_{k+1} − t_k) reuse the exact step.
             let regular = unit.step.as_ref().is_some_and(|(step, _)| vbi_fmi2::same_step(*step, h, time));
-            if !regular {
-                let odd = unit.odd.as_ref().is_some_and(|(step, _, _)| vbi_fmi2::same_step(*step, h, time));
-                if !odd {
-                    let m: Matrices = unit.built.matrices();
-                    unit.odd = Some((h, UnitStep::new(&m, h), false));
-                } else if let Some((_, _, true)) = unit.odd {
-                    // Used twice in a row: the new regular step size.
-                    let (h_odd, step, _) = unit.odd.take().expect("present");
-                    unit.step = Some((h_odd, step));
-                } else if let Some(o) = unit.odd.as_mut() {
-                    o.2 = true;
+            let mut by_generator = false;
+            if regular {
+                unit.odd = None;
+            } else {
+                let taken = match unit.odd {
+                    Some((step, taken)) if vbi_fmi2::same_step(step, h, time) => taken + 1,
+                    _ => 1,
+                };
+                if taken >= 3 || unit.step.is_none() {
+                    unit.step = Some((h, UnitStep::new(&unit.built.matrices(), h)));
+                    unit.odd = None;
+                } else {
+                    unit.odd = Some((h, taken));
+                    by_generator = true;
                 }
-            } else if let Some(o) = unit.odd.as_mut() {
-                o.2 = false;
             }
             unit.inputs.resize(6 * unit.spec.contacts.len(), 0.0);
-            unit.scratch.resize(unit.z.len(), 0.0);
             // [r, ṙ] and their first and second derivatives as the master gave them (0 if not given:
             // the inputs are then held over the step).
             let nc = unit.spec.contacts.len();
@@ -395,12 +399,14 @@ impl Model for VehicleFmu {
                 (w[j], w[nc + j], w[2 * nc + j], w[3 * nc + j], w[4 * nc + j], w[5 * nc + j]) =
                     (u0, v0, u1, v1, u2, v2);
             }
-            let step = match (&unit.step, &unit.odd) {
-                (Some((hs, step)), _) if vbi_fmi2::same_step(*hs, h, time) => step,
-                (_, Some((_, step, _))) => step,
-                _ => unreachable!("a step of this size was just built"),
-            };
-            step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);
+            if by_generator {
+                let built = &unit.built;
+                let generator = unit.generator.get_or_insert_with(|| UnitGenerator::new(&built.matrices()));
+                generator.advance(&mut unit.z, &unit.inputs, h, &mut unit.scratch);
+            } else if let Some((_, step)) = &unit.step {
+                unit.scratch.resize(unit.z.len(), 0.0);
+                step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);
+            }
             if unit.z.iter().any(|v| !v.is_finite()) {
                 return Err(format!("the state of unit {} is no longer finite", k + 1));
             }

@@ -1,10 +1,39 @@
 //! The exact step of a linear unit over one communication step, for rail inputs that are polynomials
 //! of degree 2 in time (value, first and second derivative at the step's start): one exponential of
 //! the system augmented by the chain that generates the inputs, so the step is exact whatever its size.
+//! A step of a length met once (cut short at a discontinuity) is not worth the matrix: for it, the
+//! exponential's action on the state alone ([`UnitGenerator`]).
 
 use nalgebra::DMatrix;
 
 use crate::unit::Matrices;
+
+/// The generator of the augmented system y = (x, ẋ, w, w', w''), w = (r, ṙ) per contact:
+/// ẋ, M⁻¹(−K x − C ẋ + K_r r + C_r ṙ), and the chain w' = w', (w')' = w'', (w'')' = 0.
+fn augmented(m: &Matrices) -> DMatrix<f64> {
+    let n = m.inverse_mass.len();
+    let nc = m.rail_stiffness.ncols();
+    let (states, inputs) = (2 * n, 2 * nc);
+    let size = states + 3 * inputs;
+    let mut a = DMatrix::<f64>::zeros(size, size);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -m.inverse_mass[i] * m.stiffness[(i, j)];
+            a[(n + i, n + j)] = -m.inverse_mass[i] * m.damping[(i, j)];
+        }
+        for j in 0..nc {
+            a[(n + i, states + j)] = m.inverse_mass[i] * m.rail_stiffness[(i, j)];
+            a[(n + i, states + nc + j)] = m.inverse_mass[i] * m.rail_damping[(i, j)];
+        }
+    }
+    for k in 0..2 {
+        for j in 0..inputs {
+            a[(states + k * inputs + j, states + (k + 1) * inputs + j)] = 1.0;
+        }
+    }
+    a
+}
 
 /// Φ (state) and Ψ (inputs and their derivatives) of one unit for one step length.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,28 +49,8 @@ pub struct UnitStep {
 impl UnitStep {
     /// For first-order state z = (x, ẋ) and inputs w = (r, ṙ) per contact.
     pub fn new(m: &Matrices, h: f64) -> Self {
-        let n = m.inverse_mass.len();
-        let nc = m.rail_stiffness.ncols();
-        let (states, inputs) = (2 * n, 2 * nc);
-        let size = states + 3 * inputs;
-        let mut a = DMatrix::<f64>::zeros(size, size);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -m.inverse_mass[i] * m.stiffness[(i, j)];
-                a[(n + i, n + j)] = -m.inverse_mass[i] * m.damping[(i, j)];
-            }
-            for j in 0..nc {
-                a[(n + i, states + j)] = m.inverse_mass[i] * m.rail_stiffness[(i, j)];
-                a[(n + i, states + nc + j)] = m.inverse_mass[i] * m.rail_damping[(i, j)];
-            }
-        }
-        for k in 0..2 {
-            for j in 0..inputs {
-                a[(states + k * inputs + j, states + (k + 1) * inputs + j)] = 1.0;
-            }
-        }
-        let e = (a * h).exp();
+        let (states, inputs) = (2 * m.inverse_mass.len(), 2 * m.rail_stiffness.ncols());
+        let e = (augmented(m) * h).exp();
         let phi = (0..states).flat_map(|i| (0..states).map(move |j| (i, j))).map(|(i, j)| e[(i, j)]).collect();
         let psi =
             (0..states).flat_map(|i| (0..3 * inputs).map(move |j| (i, j))).map(|(i, j)| e[(i, states + j)]).collect();
@@ -67,6 +76,109 @@ impl UnitStep {
             let row = &self.psi[i * 3 * m..i * 3 * m + used];
             v += row.iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
             *zi = v;
+        }
+    }
+}
+
+/// The step of any length as the action of the augmented system's exponential on (z, w), by its
+/// Taylor series in s sub-steps (the truncated-Taylor method of Al-Mohy & Higham, SIAM J. Sci.
+/// Comput. 33 (2011) 488–511, with s from d₄ = ‖A⁴‖₁^¼ so that each sub-step has h d₄ / s ≤ ½):
+/// the same exact step as [`UnitStep`] to rounding, at the cost of a few products with A.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnitGenerator {
+    size: usize,
+    states: usize,
+    /// Row-major size × size.
+    a: Vec<f64>,
+    /// ‖A⁴‖₁^¼, 1/s.
+    d4: f64,
+}
+
+/// Taylor terms at most per sub-step (with h d₄ / s ≤ ½ the terms fall below rounding after ~20).
+const MAX_TERMS: usize = 60;
+
+impl UnitGenerator {
+    /// The generator of a unit.
+    pub fn new(m: &Matrices) -> Self {
+        let a = augmented(m);
+        let a2 = &a * &a;
+        let a4 = &a2 * &a2;
+        let d4 = a4.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max).powf(0.25);
+        let size = a.nrows();
+        let rows = (0..size).flat_map(|i| (0..size).map(move |j| (i, j))).map(|(i, j)| a[(i, j)]).collect();
+        UnitGenerator { size, states: 2 * m.inverse_mass.len(), a: rows, d4 }
+    }
+
+    /// z ← the state at t + h from z and inputs `w` = [w, w', w''] at t, with `scratch` of 3 × the
+    /// augmented size (resized here once).
+    pub fn advance(&self, z: &mut [f64], w: &[f64], h: f64, scratch: &mut Vec<f64>) {
+        debug_assert_eq!(z.len() + w.len(), self.size);
+        let n = self.size;
+        scratch.resize(3 * n, 0.0);
+        let (y, rest) = scratch.split_at_mut(n);
+        let (term, next) = rest.split_at_mut(n);
+        y[..self.states].copy_from_slice(z);
+        y[self.states..].copy_from_slice(w);
+        let parts = (h.abs() * self.d4 / 0.5).ceil().max(1.0);
+        let tau = h / parts;
+        for _ in 0..parts as usize {
+            term.copy_from_slice(y);
+            let mut previous = f64::INFINITY;
+            for k in 1..=MAX_TERMS {
+                let scale = tau / k as f64;
+                for (i, t) in next.iter_mut().enumerate() {
+                    let row = &self.a[i * n..(i + 1) * n];
+                    *t = scale * row.iter().zip(term.iter()).map(|(a, b)| a * b).sum::<f64>();
+                }
+                term.copy_from_slice(next);
+                y.iter_mut().zip(term.iter()).for_each(|(s, t)| *s += t);
+                // Converged when two terms in a row are below rounding of the state (the inputs'
+                // chain ends after three terms by itself).
+                let largest = |v: &[f64]| v[..self.states].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let (size, total) = (largest(term), largest(y));
+                if size + previous <= f64::EPSILON * total {
+                    break;
+                }
+                previous = size;
+            }
+        }
+        z.copy_from_slice(&y[..self.states]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::train::units;
+    use vbi_scenario::Scenario;
+
+    fn unit_matrices(model: &str) -> Vec<Matrices> {
+        let text = format!(
+            "[bridge]\nlength = 25.0\nEI = 1e10\nmass_per_length = 1e4\n[train]\nspeed = 34.7\nmodel = \"{model}\"\npreset = \"virm6\"\n"
+        );
+        let specs = units(&Scenario::parse(&text, "t").unwrap()).unwrap().0;
+        specs.iter().map(|u| u.build(9.81).matrices()).collect()
+    }
+
+    /// The action agrees with Φ z + Ψ w (Padé exponential of the same augmented matrix) to rounding,
+    /// for every VIRM-6 unit, from steps of a nanosecond to a tenth of a second (s > 1 there).
+    #[test]
+    fn the_action_equals_the_matrix_step() {
+        for model in ["1dof", "2dof", "coach"] {
+            for m in unit_matrices(model) {
+                let generator = UnitGenerator::new(&m);
+                let (states, inputs) = (2 * m.inverse_mass.len(), 6 * m.rail_stiffness.ncols());
+                let z0: Vec<f64> = (0..states).map(|i| 1e-3 * ((i as f64 * 1.7).sin() + 0.3)).collect();
+                let w: Vec<f64> = (0..inputs).map(|i| 1e-3 * (i as f64 * 0.9).cos() * (1.0 + i as f64)).collect();
+                for h in [1e-9, 3.7e-5, 1e-3, 2e-3, 0.1] {
+                    let (mut by_matrix, mut by_action, mut scratch) = (z0.clone(), z0.clone(), vec![0.0; states]);
+                    UnitStep::new(&m, h).apply(&mut by_matrix, &w, &mut scratch);
+                    generator.advance(&mut by_action, &w, h, &mut Vec::new());
+                    let scale = by_matrix.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let gap = by_matrix.iter().zip(&by_action).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                    assert!(gap <= 1e-13 * scale, "{model}, h = {h}: {gap:e} of {scale:e}");
+                }
+            }
         }
     }
 }
