@@ -60,7 +60,7 @@ fn absurd_runs_are_refused_before_they_start() {
         ("creeping", vec![("SPEED", "1e-6")], vec![], "train.speed"),
         ("tiny-length", vec![("LENGTH", "1e-200")], vec![], "bridge.length"),
         ("huge-length", vec![("LENGTH", "1e200")], vec![], "bridge.length"),
-        ("ei-overflows", vec![("YOUNG", "1e308")], vec![], "bridge.EI"),
+        ("ei-overflows", vec![("YOUNG", "1e308")], vec![], "bridge.E:"),
     ];
     for (name, edits, options, key) in cases {
         let path = scenario(dir.path(), name, &edits);

@@ -14,7 +14,7 @@ pub const MAX_MODES: usize = 2000;
 /// A number as a message shows it: positional where that is short, else with an exponent (1e-300,
 /// not three hundred zeros).
 pub fn number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
 
 fn fail(key: impl Into<String>, reason: impl Into<String>) -> Check {
@@ -34,6 +34,60 @@ fn non_negative(key: &str, value: f64) -> Check {
         Ok(())
     } else {
         fail(key, format!("must be a number >= 0, got {}", number(value)))
+    }
+}
+
+/// Plausible ranges of the physical inputs, SI: wide enough for any railway bridge and vehicle and
+/// for laboratory models, narrow enough that the products, squares and ratios the models form stay
+/// far from overflow and underflow. (low, high, unit, what the ends stand for.)
+mod range {
+    pub type Range = (f64, f64, &'static str, &'static str);
+    pub const LENGTH: Range = (0.1, 1e4, "m", "a laboratory beam to ten times the longest span built");
+    pub const YOUNG: Range = (1e3, 1e13, "N/m²", "a soft foam to fifty times steel");
+    pub const SECOND_MOMENT: Range = (1e-12, 1e4, "m⁴", "a wire to a hundred times the largest box girder");
+    pub const BENDING: Range = (1e-6, 1e18, "N m²", "a wire to a hundred times the stiffest girder");
+    pub const MASS_PER_LENGTH: Range = (1e-3, 1e7, "kg/m", "a thread to a hundred times the heaviest deck");
+    pub const SPEED: Range = (1e-9, 1e3, "m/s", "creeping to three times the fastest rail vehicle");
+    pub const SPEED_KMH: Range = (3.6e-9, 3.6e3, "km/h", SPEED.3);
+    pub const MASS: Range = (1e-6, 1e7, "kg", "a milligram to a hundred times the heaviest rail car");
+    pub const UNSPRUNG: Range = (0.0, 1e7, "kg", "none to a hundred times the heaviest rail car");
+    pub const STIFFNESS: Range = (1e-6, 1e12, "N/m", "a hair spring to a thousand times a primary spring");
+    pub const DAMPING: Range = (0.0, 1e10, "N s/m", "none to ten thousand times a primary damper");
+    pub const FORCE: Range = (-1e9, 1e9, "N", "a million tonnes-force either way");
+    pub const OFFSET: Range = (0.0, 1e5, "m", "on the bridge to a hundred kilometres behind it");
+    pub const GRAVITY: Range = (0.0, 1e3, "m/s²", "none to a hundred times the Earth's");
+}
+
+fn within(key: &str, value: f64, (low, high, unit, ends): range::Range) -> Check {
+    if value.is_finite() && (low..=high).contains(&value) {
+        Ok(())
+    } else {
+        fail(
+            key,
+            format!(
+                "must lie in [{}, {}]{}{unit} ({ends}), got {}",
+                number(low),
+                number(high),
+                if unit.is_empty() { "" } else { " " },
+                number(value)
+            ),
+        )
+    }
+}
+
+/// The train's static weight, N: every mass on it times g, and the moving forces' magnitudes.
+fn weight(s: &Scenario) -> f64 {
+    let g = s.run.gravity;
+    match s.consist() {
+        Some(c) => {
+            let coaches: f64 = c.coaches.iter().map(|k| k.body_mass).sum();
+            let bogies: f64 = c.bogies().map(|b| b.frame_mass + b.wheelset_mass).sum();
+            g * (coaches + bogies)
+        }
+        None => {
+            let vehicles: f64 = s.train.vehicle.iter().map(|v| g * (v.mass + v.unsprung_mass)).sum();
+            vehicles + s.train.force.iter().map(|f| f.force.abs()).sum::<f64>()
+        }
     }
 }
 
@@ -58,6 +112,19 @@ impl Scenario {
         if let (BridgeModel::Beam, Some(length), Some(ei), Some(m)) = (b.model, b.length, b.ei(), b.mass_per_length) {
             if !ei.is_finite() {
                 return fail("bridge.EI", format!("E · I is not a finite number ({ei})"));
+            }
+            // The whole train's weight at midspan, W L³ / (48 EI): past a tenth of the span the small
+            // deflections of Euler–Bernoulli theory (thesis eq. D.1) do not hold.
+            let sag = weight(self) * length.powi(3) / (48.0 * ei);
+            if sag.is_nan() || sag > 0.1 * length {
+                return fail(
+                    "bridge.EI",
+                    format!(
+                        "the train's weight ({:.3e} N) at midspan would bend the beam by {sag:.3e} m, more than a tenth of its {} m span: linear beam theory does not hold there; check EI and the masses",
+                        weight(self),
+                        number(length)
+                    ),
+                );
             }
             let omega = |n: f64| (n * std::f64::consts::PI / length).powi(2) * (ei / m).sqrt();
             let (first, last) = (omega(1.0), omega(b.modes as f64));
@@ -101,13 +168,18 @@ impl Scenario {
         }
         if b.model == BridgeModel::Beam {
             positive("bridge.length", required("bridge.length", b.length)?)?;
+            within("bridge.length", b.length.unwrap_or(0.0), range::LENGTH)?;
             if let (Some(e), Some(i)) = (b.youngs_modulus, b.second_moment) {
                 positive("bridge.E", e)?;
                 positive("bridge.I", i)?;
+                within("bridge.E", e, range::YOUNG)?;
+                within("bridge.I", i, range::SECOND_MOMENT)?;
             } else {
                 positive("bridge.EI", required("bridge.EI", b.bending_stiffness)?)?;
             }
+            within("bridge.EI", b.ei().unwrap_or(0.0), range::BENDING)?;
             positive("bridge.mass_per_length", required("bridge.mass_per_length", b.mass_per_length)?)?;
+            within("bridge.mass_per_length", b.mass_per_length.unwrap_or(0.0), range::MASS_PER_LENGTH)?;
         }
         if b.modes == 0 {
             return fail("bridge.modes", "must be at least 1, got 0");
@@ -135,6 +207,9 @@ impl Scenario {
             (Some(v), None) => positive("train.speed", v)?,
             (None, Some(v)) => positive("train.speed_kmh", v)?,
         }
+        let key = if t.speed.is_some() { "train.speed" } else { "train.speed_kmh" };
+        let speed = if t.speed.is_some() { range::SPEED } else { range::SPEED_KMH };
+        within(key, t.speed.or(t.speed_kmh).unwrap_or(0.0), speed)?;
         if let Some(preset) = &t.preset {
             if !crate::consist::PRESETS.contains(&preset.as_str()) {
                 return fail(
@@ -166,6 +241,11 @@ impl Scenario {
             positive(&key("stiffness"), v.stiffness)?;
             non_negative(&key("damping"), v.damping)?;
             non_negative(&key("unsprung_mass"), v.unsprung_mass)?;
+            within(&key("offset"), v.offset, range::OFFSET)?;
+            within(&key("mass"), v.mass, range::MASS)?;
+            within(&key("stiffness"), v.stiffness, range::STIFFNESS)?;
+            within(&key("damping"), v.damping, range::DAMPING)?;
+            within(&key("unsprung_mass"), v.unsprung_mass, range::UNSPRUNG)?;
         }
         for (i, f) in t.force.iter().enumerate() {
             let key = |k: &str| format!("train.force[{}].{k}", i + 1);
@@ -173,6 +253,8 @@ impl Scenario {
             if !f.force.is_finite() {
                 return fail(key("force"), format!("must be a finite number, got {}", number(f.force)));
             }
+            within(&key("offset"), f.offset, range::OFFSET)?;
+            within(&key("force"), f.force, range::FORCE)?;
         }
         Ok(())
     }
@@ -180,7 +262,9 @@ impl Scenario {
     fn validate_run(&self) -> Check {
         self.run.validate()?;
         positive("reference.rtol", self.reference.rtol)?;
-        positive("reference.atol", self.reference.atol)
+        within("reference.rtol", self.reference.rtol, (1e-14, 0.1, "", "the rounding of double precision to a tenth"))?;
+        positive("reference.atol", self.reference.atol)?;
+        within("reference.atol", self.reference.atol, (1e-30, 1.0, "", "far below any displacement to one"))
     }
 }
 
@@ -211,7 +295,8 @@ impl crate::file::Run {
                 return fail(format!("run.order[{}]", k + 1), format!("names `{name}` twice"));
             }
         }
-        non_negative("run.gravity", r.gravity)
+        non_negative("run.gravity", r.gravity)?;
+        within("run.gravity", r.gravity, range::GRAVITY)
     }
 }
 

@@ -90,6 +90,9 @@ pub use vbi_fmi2::same_step;
 /// (1e-7 of the midspan peak measured at 0.9, `fmu/bridge/tests/moving_force.rs`).
 pub const MAX_PHASE_PER_PART: f64 = 1.0;
 
+/// The most parts one step is cut into.
+pub const MAX_PARTS: f64 = 1e6;
+
 impl StepCache {
     /// Puts back the steps [`ModalBeam::cached_steps`] took out for a step of length h.
     pub(crate) fn put_back(&mut self, h: f64, time: f64, steps: Vec<ModeStep>) {
@@ -178,14 +181,22 @@ impl ModalBeam {
     }
 
     /// Advances the beam by `h` under the contacts, from time `time` (for recognising a step size
-    /// that differs from the last only by the rounding of a master's t_{k+1} − t_k).
-    pub fn advance(&mut self, time: f64, h: f64, contacts: &[ContactLoad], cache: &mut StepCache) {
+    /// that differs from the last only by the rounding of a master's t_{k+1} − t_k); refuses a step
+    /// that would need more than [`MAX_PARTS`] parts, and leaves the beam as it was.
+    pub fn advance(
+        &mut self,
+        time: f64,
+        h: f64,
+        contacts: &[ContactLoad],
+        cache: &mut StepCache,
+    ) -> Result<(), String> {
+        let parts = self.subdivisions(h, contacts)?;
         if contacts.iter().any(|c| c.unsprung_mass > 0.0) {
-            self.advance_with_wheelsets(time, h, contacts, cache);
-            return;
+            self.advance_with_wheelsets(time, h, parts, contacts, cache);
+            return Ok(());
         }
         let mut cuts = std::mem::take(&mut cache.cuts);
-        let uniform = self.cuts_into(h, contacts, &mut cuts);
+        let uniform = self.cuts_into(h, parts, contacts, &mut cuts);
         let mut coefficients = std::mem::take(&mut cache.coefficients);
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
@@ -201,14 +212,25 @@ impl ModalBeam {
         }
         cache.coefficients = coefficients;
         cache.cuts = cuts;
+        Ok(())
     }
 
     /// The parts a step of length h is advanced in, so that the degree-5 expansion of each moving
-    /// force keeps its error bound: β_N v h_part ≤ [`MAX_PHASE_PER_PART`] (at most 10⁶ parts).
-    pub(crate) fn subdivisions(&self, h: f64, contacts: &[ContactLoad]) -> usize {
+    /// force keeps its error bound: β_N v h_part ≤ [`MAX_PHASE_PER_PART`]; a step that would need more
+    /// than [`MAX_PARTS`] is refused (the promise is kept or the step is not taken).
+    pub(crate) fn subdivisions(&self, h: f64, contacts: &[ContactLoad]) -> Result<usize, String> {
         let speed = contacts.iter().map(|c| c.speed.abs()).fold(0.0, f64::max);
         let phase = self.beta1() * self.modes() as f64 * speed * h;
-        if phase.is_finite() { (phase / MAX_PHASE_PER_PART).ceil().clamp(1.0, 1e6) as usize } else { 1 }
+        let parts = (phase / MAX_PHASE_PER_PART).ceil().max(1.0);
+        if parts.is_nan() || parts > MAX_PARTS {
+            return Err(format!(
+                "a step of {} s at {} m/s moves the loads through a phase β_N v h = {phase:.3e} of the highest mode: \
+                 more than {MAX_PARTS:e} parts of {MAX_PHASE_PER_PART} would be needed; take a smaller step or fewer modes",
+                vbi_scenario::number(h),
+                vbi_scenario::number(speed)
+            ));
+        }
+        Ok(parts as usize)
     }
 
     /// The mode steps of a full step of length h, from the cache or new (taken out of the cache; the
@@ -254,12 +276,11 @@ impl ModalBeam {
         std::mem::take(&mut cache.steps)
     }
 
-    /// 0, the times inside (0, h) at which a contact enters or leaves the span, the ends of the
+    /// 0, the times inside (0, h) at which a contact enters or leaves the span, the ends of the `n`
     /// [`ModalBeam::subdivisions`], and h, ascending, into `cuts`; returns the subdivisions' length.
-    pub(crate) fn cuts_into(&self, h: f64, contacts: &[ContactLoad], cuts: &mut Vec<f64>) -> f64 {
+    pub(crate) fn cuts_into(&self, h: f64, n: usize, contacts: &[ContactLoad], cuts: &mut Vec<f64>) -> f64 {
         cuts.clear();
         cuts.extend([0.0, h]);
-        let n = self.subdivisions(h, contacts);
         cuts.extend((1..n).map(|k| h * k as f64 / n as f64));
         for c in contacts {
             if c.speed != 0.0 {

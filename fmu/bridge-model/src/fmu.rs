@@ -352,7 +352,10 @@ impl Model for BridgeFmu {
         }
         let mut loads = std::mem::take(&mut self.outputs.loads);
         self.loads_into(&mut loads, true);
-        self.beam.advance(time, step, &loads, &mut self.cache);
+        if let Err(e) = self.beam.advance(time, step, &loads, &mut self.cache) {
+            self.outputs.loads = loads;
+            return Err(e);
+        }
         if self.beam.q.iter().chain(&self.beam.qd).any(|v| !v.is_finite()) {
             return Err("the modal state is no longer finite".into());
         }

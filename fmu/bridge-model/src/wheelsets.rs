@@ -223,11 +223,12 @@ impl ModalBeam {
         &mut self,
         time: f64,
         h: f64,
+        parts: usize,
         contacts: &[ContactLoad],
         cache: &mut StepCache,
     ) {
         let mut cuts = std::mem::take(&mut cache.cuts);
-        let uniform = self.cuts_into(h, contacts, &mut cuts);
+        let uniform = self.cuts_into(h, parts, contacts, &mut cuts);
         let mut scratch = std::mem::take(&mut cache.wheelsets);
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);

@@ -22,7 +22,7 @@ fn run_with(alpha: f64, zeta: f64, h: f64, modes: usize) -> f64 {
         let t = k as f64 * h;
         let contact =
             ContactLoad { x: speed * t - load.offset, speed, force: [load.force, 0.0, 0.0], unsprung_mass: 0.0 };
-        beam.advance(0.0, h, &[contact], &mut cache);
+        beam.advance(0.0, h, &[contact], &mut cache).unwrap();
         let ours = beam.deflection(12.5);
         let exact = deflection(&reference, speed, std::slice::from_ref(&load), 12.5, t + h);
         worst = worst.max((ours - exact).abs());
@@ -74,7 +74,7 @@ fn peak_acceleration(modes: usize, h: f64) -> f64 {
     for k in 0..(25.0 / speed / h) as usize {
         let t = (k + 1) as f64 * h;
         let load = |t: f64| ContactLoad { x: speed * t, speed, force: [1.0e5, 0.0, 0.0], unsprung_mass: 0.0 };
-        beam.advance(t - h, h, &[load(t - h)], &mut cache);
+        beam.advance(t - h, h, &[load(t - h)], &mut cache).unwrap();
         peak = peak.max(beam.rails_and_acceleration(&[load(t)], 12.5, &mut scratch, &mut rails).abs());
     }
     peak
@@ -87,4 +87,20 @@ fn peak_acceleration(modes: usize, h: f64) -> f64 {
 fn many_modes_give_the_converged_acceleration() {
     let (coarse, fine) = (peak_acceleration(1000, 1e-3), peak_acceleration(1000, 1e-4));
     assert!(fine.is_finite() && (coarse / fine - 1.0).abs() < 1e-2, "{coarse} at 1 ms, {fine} at 0.1 ms");
+}
+
+/// A step whose loads sweep the highest mode through more phase than a million parts of 1 can keep
+/// within the expansion's bound is refused, and the beam is left as it was.
+#[test]
+fn a_step_beyond_the_expansion_is_refused_not_taken() {
+    let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, 0.0, 1000);
+    let mut cache = StepCache::default();
+    let contact = |speed: f64| ContactLoad { x: 3.0, speed, force: [1.0e5, 0.0, 0.0], unsprung_mass: 0.0 };
+    // β_1000 = 125.7 /m: at 1e5 m/s over 0.1 s the phase is 1.3e6.
+    let e = beam.advance(0.0, 0.1, &[contact(1e5)], &mut cache).unwrap_err();
+    assert!(e.contains("phase") && e.contains("smaller step"), "{e}");
+    assert!(beam.q.iter().chain(&beam.qd).all(|v| *v == 0.0), "the beam did not move");
+    // Within the limit (phase 1.3e5, as many parts) the step is taken.
+    beam.advance(0.0, 0.01, &[contact(1e5)], &mut cache).unwrap();
+    assert!(beam.deflection(12.5).is_finite() && beam.deflection(12.5) != 0.0);
 }

@@ -43,7 +43,7 @@ fn stepped(h: f64, end: f64) -> Vec<f64> {
                 unsprung_mass: m,
             })
             .collect();
-        beam.advance(t, h, &contacts, &mut cache);
+        beam.advance(t, h, &contacts, &mut cache).unwrap();
         if (k + 1) % per_sample == 0 {
             out.push(beam.deflection(12.5));
         }
@@ -86,7 +86,7 @@ fn long_steps_stay_stable() {
                 force: [11_020.0 * GRAVITY, 0.0, 0.0],
                 unsprung_mass: 11_020.0,
             };
-            beam.advance(t, h, &[c], &mut cache);
+            beam.advance(t, h, &[c], &mut cache).unwrap();
             peak = peak.max(beam.deflection(12.5).abs());
         }
         peak

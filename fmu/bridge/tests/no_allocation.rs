@@ -45,7 +45,7 @@ fn steps_with_wheelsets_allocate_nothing() {
             force: [2.0e5, 10.0, 0.0],
             unsprung_mass: 2400.0,
         }));
-        beam.advance(t, h, contacts, &mut cache);
+        beam.advance(t, h, contacts, &mut cache).unwrap();
         beam.rails_and_acceleration(contacts, 12.5, &mut scratch, &mut rails)
     };
     // Warm up over the first two coaches' entries (the scratch space grows to its largest).

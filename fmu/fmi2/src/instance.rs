@@ -218,11 +218,21 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2GetReal.
+    /// fmi2GetReal. A value that is not a finite number is never handed over with fmi2OK: the model
+    /// has left its range (a state grown without bound), and the call fails naming the variable.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Fmi2Status {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             match self.variable(*vr) {
-                Ok(i) => *value = self.model.get_real(i),
+                Ok(i) => {
+                    *value = self.model.get_real(i);
+                    if !value.is_finite() {
+                        let why = format!(
+                            "`{}` is {value}, not a finite number: the model has left the range where it holds",
+                            self.variables[i].name
+                        );
+                        return self.fail("fmi2GetReal", &why);
+                    }
+                }
                 Err(e) => return self.fail("fmi2GetReal", &e),
             }
         }

@@ -145,6 +145,10 @@ fn the_state_machine_refuses_calls_out_of_order() {
     unsafe { entry::free_instance::<Toy>(c) };
 }
 
+fn set_on(c: Fmi2Component, vr: u32, v: f64) -> Fmi2Status {
+    unsafe { entry::set_real::<Toy>(c, [vr].as_ptr(), 1, [v].as_ptr()) }
+}
+
 #[test]
 fn values_are_checked() {
     let c = initialized();
@@ -161,6 +165,21 @@ fn values_are_checked() {
     assert!(messages().contains("`u` must be a finite number"));
     let c = initialized();
     assert_eq!(unsafe { entry::get_real::<Toy>(c, std::ptr::null(), 1, std::ptr::null_mut()) }, Fmi2Status::Error);
+    // x grows by 1e307 a step: past f64::MAX it is infinite, and fmi2GetReal says so instead of fmi2OK.
+    let c = initialized();
+    assert_eq!(set_on(c, 1, 1e308), Fmi2Status::Ok);
+    let get = || {
+        let mut x = 0.0;
+        (unsafe { entry::get_real::<Toy>(c, [2].as_ptr(), 1, &mut x) }, x)
+    };
+    let mut t = 0.0;
+    while get().0 == Fmi2Status::Ok {
+        assert!(get().1.is_finite() && t < 10.0, "only finite values come with fmi2OK");
+        assert_eq!(entry::do_step::<Toy>(c, t, 0.1), Fmi2Status::Ok);
+        t += 0.1;
+    }
+    assert_eq!(get().0, Fmi2Status::Error);
+    assert!(messages().contains("`x` is inf, not a finite number"), "{}", messages());
     assert_eq!(entry::do_step::<Toy>(std::ptr::null_mut(), 0.0, 0.1), Fmi2Status::Error, "a null instance");
 }
 

@@ -8,6 +8,10 @@ use crate::step::{UnitGenerator, UnitStep};
 use crate::train::{UnitSpec, units};
 use crate::unit::{LinearUnit, Matrices};
 
+/// The most sub-steps an odd step goes by the generator (a stiffer unit or a longer step builds its
+/// matrix exponential instead, whose cost grows only with the logarithm).
+const MAX_GENERATOR_PARTS: f64 = 64.0;
+
 /// A unit with its state.
 #[derive(Clone, Serialize, Deserialize)]
 struct Unit {
@@ -402,7 +406,12 @@ impl Model for VehicleFmu {
             if by_generator {
                 let built = &unit.built;
                 let generator = unit.generator.get_or_insert_with(|| UnitGenerator::new(&built.matrices()));
-                generator.advance(&mut unit.z, &unit.inputs, h, &mut unit.scratch);
+                if generator.parts(h) <= MAX_GENERATOR_PARTS {
+                    generator.advance(&mut unit.z, &unit.inputs, h, &mut unit.scratch);
+                } else {
+                    unit.scratch.resize(unit.z.len(), 0.0);
+                    UnitStep::new(&built.matrices(), h).apply(&mut unit.z, &unit.inputs, &mut unit.scratch);
+                }
             } else if let Some((_, step)) = &unit.step {
                 unit.scratch.resize(unit.z.len(), 0.0);
                 step.apply(&mut unit.z, &unit.inputs, &mut unit.scratch);

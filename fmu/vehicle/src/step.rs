@@ -109,6 +109,12 @@ impl UnitGenerator {
         UnitGenerator { size, states: 2 * m.inverse_mass.len(), a: rows, d4 }
     }
 
+    /// The sub-steps a step of length h takes (h d₄ / ½, at least 1): the work grows with it, so that
+    /// a stiff unit over a long step is better served by the matrix exponential's squarings.
+    pub fn parts(&self, h: f64) -> f64 {
+        (h.abs() * self.d4 / 0.5).ceil().max(1.0)
+    }
+
     /// z ← the state at t + h from z and inputs `w` = [w, w', w''] at t, with `scratch` of 3 × the
     /// augmented size (resized here once).
     pub fn advance(&self, z: &mut [f64], w: &[f64], h: f64, scratch: &mut Vec<f64>) {
@@ -119,7 +125,7 @@ impl UnitGenerator {
         let (term, next) = rest.split_at_mut(n);
         y[..self.states].copy_from_slice(z);
         y[self.states..].copy_from_slice(w);
-        let parts = (h.abs() * self.d4 / 0.5).ceil().max(1.0);
+        let parts = self.parts(h);
         let tau = h / parts;
         for _ in 0..parts as usize {
             term.copy_from_slice(y);
