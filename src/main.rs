@@ -33,8 +33,8 @@ enum Command {
         /// Write the CSV here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Record every k-th macro step.
-        #[arg(long, default_value_t = 1)]
+        /// Record every k-th macro step (and the last).
+        #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
         every: usize,
         /// Variables to record, e.g. `bridge.midspan.u,vehicle.body[1].a` (default: the contract set).
         #[arg(long, value_delimiter = ',')]

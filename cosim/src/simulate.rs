@@ -22,6 +22,8 @@ pub struct RunReport {
     pub max_residual: f64,
     /// Wall time.
     pub elapsed: Duration,
+    /// The time reached, s.
+    pub end: f64,
 }
 
 impl RunReport {
@@ -31,9 +33,20 @@ impl RunReport {
     }
 }
 
-/// The number of macro steps of size h in [0, end] (t_k = k h; a last step that would end past `end`
-/// by more than rounding is not taken).
+/// The number of macro steps to reach `end` with steps of h: t_k = k h, and, when `end` is not a
+/// multiple of h (beyond rounding), a last shorter step to `end` itself.
 pub fn step_count(h: f64, end: f64) -> Result<usize> {
+    Ok(full_steps(h, end)? + usize::from(has_tail(h, end)?))
+}
+
+/// Whether the run ends with a step shorter than h (end − ⌊end/h⌋ h above a millionth of h).
+fn has_tail(h: f64, end: f64) -> Result<bool> {
+    Ok(end - full_steps(h, end)? as f64 * h > 1e-6 * h)
+}
+
+/// The macro steps of size h in [0, end] (a step that would end past `end` by more than rounding is
+/// not among them).
+fn full_steps(h: f64, end: f64) -> Result<usize> {
     if !(h.is_finite() && h > 0.0) {
         return Err(Error::Invalid(format!("the macro step must be a positive number of seconds, not {h}")));
     }
@@ -43,7 +56,7 @@ pub fn step_count(h: f64, end: f64) -> Result<usize> {
     let steps = (end / h * (1.0 + 1e-12)).floor();
     if steps > MAX_STEPS {
         return Err(Error::Invalid(format!(
-            "{steps:e} macro steps of {h} s to reach {end} s is more than {MAX_STEPS:e}: give a larger step or an earlier end"
+            "{steps:e} macro steps of {h:e} s to reach {end:e} s is more than {MAX_STEPS:e}: give a larger step or an earlier end"
         )));
     }
     Ok(steps as usize)
@@ -66,7 +79,8 @@ pub fn held_inputs(sim: &System, scheme: &dyn CouplingScheme) -> Vec<String> {
         .collect()
 }
 
-/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h, with extra
+/// Initializes the system at t = 0 and steps it to `end` with macro step `h` (t_k = k h, a last shorter
+/// step to `end` if it is not a multiple of h, with extra
 /// communication points at and just past each of the system's discontinuities, see
 /// [`System::set_discontinuities`]), calling the observers after initialization and after each step; `progress` is told the steps done and the
 /// steps in all. A connected output that is no longer finite stops the run ([`Error::NonFinite`]).
@@ -80,10 +94,13 @@ pub fn simulate(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<RunReport> {
     let started = Instant::now();
-    let steps = step_count(h, end)?;
-    sim.initialize(0.0, Some(steps as f64 * h))?;
+    let (steps, tail) = (step_count(h, end)?, has_tail(h, end)?);
+    // t_k = k h, and the end itself after a last shorter step.
+    let time = |k: usize| if tail && k == steps { end } else { k as f64 * h };
+    sim.initialize(0.0, Some(time(steps)))?;
     scheme.prepare(sim)?;
     for o in observers.iter_mut() {
+        o.run_length(steps);
         o.observe(0, 0.0, sim)?;
     }
     let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
@@ -92,7 +109,7 @@ pub fn simulate(
     let (past, snap) = (1e-6 * h, 1e-3 * h);
     let mut now = 0.0;
     for k in 0..steps {
-        let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
+        let (t, t_next) = (time(k), time(k + 1));
         let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };
         // Discontinuities inside the step are communication points of their own (not observed).
         while now < t_next {
@@ -123,5 +140,6 @@ pub fn simulate(
     }
     progress(steps, steps);
     report.elapsed = started.elapsed();
+    report.end = time(steps);
     Ok(report)
 }

@@ -13,7 +13,8 @@ pub const MAX_SAMPLES: f64 = 1e8;
 /// What to compute: the output grid and the integrator's tolerances.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveOptions {
-    /// Output interval, s: samples at t_k = k · step, k = 0, 1, … while t_k ≤ end.
+    /// Output interval, s: samples at t_k = k · step, k = 0, 1, … while t_k ≤ end, and at `end` when it
+    /// is not one of them (as the co-simulation's last row).
     pub step: f64,
     /// End time, s.
     pub end: f64,
@@ -43,10 +44,15 @@ impl SolveOptions {
         Ok(())
     }
 
-    /// The sample times k · step ≤ end (computed by multiplication, so they do not drift).
+    /// The sample times k · step ≤ end (computed by multiplication, so they do not drift), and `end`
+    /// if it lies more than a millionth of a step past the last.
     pub fn sample_times(&self) -> Vec<f64> {
         let count = (self.end / self.step * (1.0 + 1e-12)).floor() as usize;
-        (0..=count).map(|k| k as f64 * self.step).collect()
+        let mut times: Vec<f64> = (0..=count).map(|k| k as f64 * self.step).collect();
+        if self.end - count as f64 * self.step > 1e-6 * self.step {
+            times.push(self.end);
+        }
+        times
     }
 }
 

@@ -167,7 +167,7 @@ fn summary(report: &RunReport, h: f64, recorder: &Recorder, energy: Option<&Ener
         report.scheme,
         report.steps,
         h,
-        report.steps as f64 * h,
+        report.end,
         report.elapsed.as_secs_f64() * 1e3
     );
     for (name, peak) in recorder.peaks() {
@@ -221,11 +221,27 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
         None => Run::default(),
     };
     let run = overridden(&file_run, &args.overrides)?;
-    let end = (args.overrides.get("end").and(run.end))
-        .or(file_run.end)
-        .or(system.structure.stop_time)
-        .context("the .ssp has no DefaultExperiment stopTime: give --end")?;
-    let mut sim = system.system(args.log)?;
+    let (end, source) = match (args.overrides.get("end").and(run.end), file_run.end, system.structure.stop_time) {
+        (Some(end), _, _) => (end, "--end".to_string()),
+        (None, Some(end), _) => {
+            (end, format!("run.end of {}", args.settings.map_or(String::new(), |p| p.display().to_string())))
+        }
+        (None, None, Some(end)) => (end, "the DefaultExperiment's stopTime".to_string()),
+        (None, None, None) => {
+            bail!("{}: the .ssp has no DefaultExperiment stopTime: give --end", args.scenario.display())
+        }
+    };
+    let steps = end / run.step;
+    if !(end.is_finite() && end > 0.0) || steps > vbi_scenario::MAX_STEPS {
+        bail!(
+            "{}: {source} is {} s: a run needs an end time > 0 that {} s steps reach in at most {:e} steps",
+            args.scenario.display(),
+            vbi_scenario::number(end),
+            vbi_scenario::number(run.step),
+            vbi_scenario::MAX_STEPS
+        );
+    }
+    let mut sim = system.system(args.log).with_context(|| format!("{}", args.scenario.display()))?;
     let names = if args.variables.is_empty() { system.output_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names)?;
     let scheme = scheme_of(&run, sim.names())?;

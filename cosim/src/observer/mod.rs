@@ -25,6 +25,8 @@ pub trait Observer {
     fn looks_at(&self, _step: usize) -> bool {
         true
     }
+    /// Told before step 0 how many steps the run takes (its last is at the end time).
+    fn run_length(&mut self, _steps: usize) {}
     /// Whether what it reads needs every input set to its source's output at the point (the master
     /// then makes the interface consistent before calling it; see [`crate::communication`]).
     fn needs_consistent_interface(&self) -> bool {

@@ -53,6 +53,8 @@ struct Stream {
 pub struct Recorder {
     columns: Vec<Column>,
     every: usize,
+    /// The run's last step (recorded whatever `every` says).
+    last: usize,
     by_instance: Vec<(Vec<u32>, Vec<usize>)>,
     row: Vec<f64>,
     batch: Vec<f64>,
@@ -115,6 +117,7 @@ impl Recorder {
             peaks: vec![Peak::default(); columns.len()],
             columns,
             every: every.max(1),
+            last: usize::MAX,
             by_instance,
             row: vec![0.0; width],
             batch: Vec::new(),
@@ -203,8 +206,13 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    /// Every `every`-th step, and the last: the final row is at the end time.
     fn looks_at(&self, step: usize) -> bool {
-        step % self.every == 0
+        step % self.every == 0 || step == self.last
+    }
+
+    fn run_length(&mut self, steps: usize) {
+        self.last = steps;
     }
 
     fn observe(&mut self, step: usize, t: f64, sim: &mut System) -> Result<()> {

@@ -1,0 +1,133 @@
+//! SSP systems that are not what they say (issue 13, classes 3 and 7): two components of one name, a
+//! component whose FMU lies outside the archive (`../…` or an absolute path, even one that exists),
+//! a component joined to itself, an input fed twice, a connection to an unknown element, no
+//! components. Each is refused with a message that names the archive and the fault; none panics, and
+//! the archive they were made from runs.
+
+mod common;
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn vbi(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi")).args(args).env("RUST_BACKTRACE", "0").output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The .ssp of the App. E.1.3 case, as `vbi run --ssp` writes it.
+fn base_ssp(dir: &Path) -> PathBuf {
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml");
+    let (ssp, csv) = (dir.join("base.ssp"), dir.join("base.csv"));
+    let (ok, err) = vbi(&["run", scenario, "--quiet", "--out", csv.to_str().unwrap(), "--ssp", ssp.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    ssp
+}
+
+/// A copy of `ssp` whose SystemStructure.ssd is `edit`ed.
+fn edited(ssp: &Path, out: &Path, edit: impl Fn(String) -> String) {
+    common::with_entry_edited(ssp, out, "SystemStructure.ssd", edit);
+}
+
+/// The text between the first `<tag` and its closing `</tag>` (inclusive), removed.
+fn without(ssd: &str, tag: &str) -> String {
+    let (open, close) = (format!("<{tag}"), format!("</{tag}>"));
+    let start = ssd.find(&open).unwrap();
+    let end = ssd[start..].find(&close).unwrap() + start + close.len();
+    format!("{}{}", &ssd[..start], &ssd[end..])
+}
+
+fn connection(from: &str, output: &str, to: &str, input: &str) -> String {
+    format!(
+        "<ssd:Connection startElement=\"{from}\" startConnector=\"{output}\" endElement=\"{to}\" endConnector=\"{input}\"/>"
+    )
+}
+
+/// A connection added before the closing tag of the connections.
+fn with_connection(ssd: String, extra: &str) -> String {
+    ssd.replacen("</ssd:Connections>", &format!("{extra}\n</ssd:Connections>"), 1)
+}
+
+#[test]
+fn systems_that_are_not_what_they_say_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = base_ssp(dir.path());
+    let csv = dir.path().join("out.csv");
+    let csv = csv.to_str().unwrap();
+    let (ok, err) = vbi(&["run", base.to_str().unwrap(), "--quiet", "--out", csv]);
+    assert!(ok, "the archive the cases are made from runs: {err}");
+
+    // An FMU that exists, outside the archive: still not loaded.
+    let outside = dir.path().join("Bridge.fmu");
+    {
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&base).unwrap()).unwrap();
+        let mut bytes = Vec::new();
+        archive.by_name("resources/Bridge.fmu").unwrap().read_to_end(&mut bytes).unwrap();
+        std::fs::write(&outside, bytes).unwrap();
+    }
+    let absolute = outside.display().to_string();
+    type Edit = Box<dyn Fn(String) -> String>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
+        (
+            "duplicate",
+            Box::new(|s: String| s.replace("name=\"bridge\"", "name=\"vehicle\"")),
+            "two components are called `vehicle`",
+        ),
+        ("parent", Box::new(|s: String| s.replace("resources/Bridge.fmu", "../Bridge.fmu")), "outside the archive"),
+        (
+            "parent-inside",
+            Box::new(|s: String| s.replace("resources/Bridge.fmu", "resources/../../Bridge.fmu")),
+            "outside the archive",
+        ),
+        ("absolute", Box::new(move |s: String| s.replace("resources/Bridge.fmu", &absolute)), "outside the archive"),
+        (
+            "itself",
+            Box::new(|s| with_connection(s, &connection("bridge", "contact[1].u", "bridge", "contact[1].force"))),
+            "joins a simulator to itself",
+        ),
+        (
+            "twice",
+            Box::new(|s| with_connection(s, &connection("bridge", "midspan.u", "vehicle", "contact[1].u"))),
+            "is fed twice",
+        ),
+        (
+            "unknown",
+            Box::new(|s| with_connection(s, &connection("wagon", "x", "vehicle", "contact[1].u"))),
+            "unknown element `wagon`",
+        ),
+        (
+            "none",
+            Box::new(|s: String| without(&without(&without(&s, "ssd:Component"), "ssd:Component"), "ssd:Connections")),
+            "no components",
+        ),
+    ];
+    for (name, edit, expected) in cases {
+        let ssp = dir.path().join(format!("{name}.ssp"));
+        edited(&base, &ssp, edit);
+        let (ok, err) = vbi(&["run", ssp.to_str().unwrap(), "--quiet", "--out", csv]);
+        assert!(!ok, "{name}: accepted");
+        assert!(err.contains(expected), "{name}: {err}");
+        assert!(err.contains(&format!("{name}.ssp")), "{name}: the message names the archive: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}
+
+/// A system of one component (the bridge alone, its inputs at their start values) runs: a system
+/// need not be coupled to be run.
+#[test]
+fn a_system_of_one_component_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = base_ssp(dir.path());
+    let ssp = dir.path().join("alone.ssp");
+    edited(&base, &ssp, |s| without(&without(&s, "ssd:Component"), "ssd:Connections"));
+    let csv = dir.path().join("alone.csv");
+    let (ok, err) = vbi(&["run", ssp.to_str().unwrap(), "--quiet", "--out", csv.to_str().unwrap(), "--end", "0.1"]);
+    assert!(ok, "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.starts_with("0.1"), "the run reaches its end: {last}");
+    assert!(
+        last.split(',').skip(1).all(|v| v.parse::<f64>().unwrap() == 0.0),
+        "an unloaded bridge stays at rest: {last}"
+    );
+}
