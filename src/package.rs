@@ -140,6 +140,13 @@ pub fn describe(library: &Path, config: &str) -> Result<(String, String)> {
 /// Writes `<out_dir>/<identifier>.fmu` for the scenario text, returning its path.
 pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path) -> Result<PathBuf> {
     let (xml, html) = describe(library, scenario).with_context(|| format!("describing the {identifier} FMU"))?;
+    let declared = vbi_cosim::ModelDescription::parse(&xml, &library.display().to_string())?.model_identifier;
+    if declared != identifier {
+        bail!(
+            "{} is the `{declared}` model, not `{identifier}`: the FMU libraries are swapped or misnamed; rebuild them with `cargo build --workspace` or fix VBI_FMU_LIB_DIR",
+            library.display()
+        );
+    }
     let binary = std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
     std::fs::create_dir_all(out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{identifier}.fmu"));

@@ -321,23 +321,32 @@ impl Model for BridgeFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let b = &self.beam;
-        for (name, value) in [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)]
-        {
-            if value <= 0.0 {
-                return Err(format!("parameter `{name}` must be > 0, got {value}"));
-            }
+        self.check_parameters()
+    }
+
+    fn fits(&self, saved: &Self) -> Result<(), String> {
+        let n = self.contacts;
+        let sizes = [
+            ("contacts", saved.contacts, n),
+            ("modal coordinates", saved.beam.q.len(), self.beam.q.len()),
+            ("modal rates", saved.beam.qd.len(), self.beam.q.len()),
+            ("positions", saved.x.len(), n),
+            ("forces", saved.force.len(), n),
+            ("position rates", saved.x_rate.len(), n),
+            ("position curvatures", saved.x_curvature.len(), n),
+            ("force rates", saved.force_rate.len(), n),
+            ("unsprung masses", saved.unsprung.len(), n),
+            ("step speeds", if saved.step_speed.is_empty() { n } else { saved.step_speed.len() }, n),
+        ];
+        if let Some((what, have, want)) = sizes.iter().find(|(_, have, want)| have != want) {
+            return Err(format!("it has {have} {what}, this bridge {want}"));
         }
-        if !(0.0..1.0).contains(&b.damping_ratio) {
-            return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
+        let values = saved.beam.q.iter().chain(&saved.beam.qd).chain(&saved.x).chain(&saved.force);
+        let values = values.chain(saved.x_rate.iter().flatten()).chain(&saved.x_curvature).chain(&saved.step_speed);
+        if values.chain(saved.force_rate.iter().flatten()).any(|v| !v.is_finite()) {
+            return Err("a value in it is not a finite number".into());
         }
-        if !self.train_speed.is_finite() {
-            return Err(format!("parameter `speed` must be a finite number, got {}", self.train_speed));
-        }
-        if let Some(i) = self.unsprung.iter().position(|m| !(*m >= 0.0 && m.is_finite())) {
-            return Err(format!("parameter `contact[{}].unsprung_mass` must be >= 0, got {}", i + 1, self.unsprung[i]));
-        }
-        Ok(())
+        saved.check_parameters()
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
@@ -371,6 +380,29 @@ impl Model for BridgeFmu {
         self.x_curvature.iter_mut().for_each(|a| *a = 0.0);
         self.force_rate.iter_mut().for_each(|r| *r = [0.0; 2]);
         self.outputs.loads = loads;
+        Ok(())
+    }
+}
+
+impl BridgeFmu {
+    /// The parameters' ranges (at the end of initialization, and in a restored state).
+    fn check_parameters(&self) -> Result<(), String> {
+        let b = &self.beam;
+        for (name, value) in [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)]
+        {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(format!("parameter `{name}` must be > 0, got {value}"));
+            }
+        }
+        if !(0.0..1.0).contains(&b.damping_ratio) {
+            return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
+        }
+        if !self.train_speed.is_finite() {
+            return Err(format!("parameter `speed` must be a finite number, got {}", self.train_speed));
+        }
+        if let Some(i) = self.unsprung.iter().position(|m| !(*m >= 0.0 && m.is_finite())) {
+            return Err(format!("parameter `contact[{}].unsprung_mass` must be >= 0, got {}", i + 1, self.unsprung[i]));
+        }
         Ok(())
     }
 }

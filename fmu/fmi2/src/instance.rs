@@ -419,14 +419,22 @@ impl<M: Model> Instance<M> {
         self
     }
 
-    /// Why a state cannot be this instance's (another model or another configuration), if so.
+    /// Why a state cannot be this instance's (another model or another configuration, or one that
+    /// does not fit it, [`Model::fits`]), if so.
     pub fn foreign(&self, snapshot: &Snapshot<M>) -> Option<String> {
         if snapshot.identifier != M::IDENTIFIER {
             return Some(format!("the state is of model `{}`, not `{}`", snapshot.identifier, M::IDENTIFIER));
         }
-        (snapshot.guid != self.guid).then(|| {
-            format!("the state is of another configuration (GUID {}, this instance's is {})", snapshot.guid, self.guid)
-        })
+        if snapshot.guid != self.guid {
+            return Some(format!(
+                "the state is of another configuration (GUID {}, this instance's is {})",
+                snapshot.guid, self.guid
+            ));
+        }
+        if !snapshot.time.is_finite() {
+            return Some(format!("the state's time {} is not a finite number", snapshot.time));
+        }
+        self.model.fits(&snapshot.model).err().map(|why| format!("the state does not fit this instance: {why}"))
     }
 
     /// fmi2GetFMUstate.

@@ -54,6 +54,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+    /// Whether `saved`, a state of this configuration (its GUID checked), fits this instance: every
+    /// size its configuration fixes, values finite and parameters valid. A state's bytes are sealed
+    /// by a checksum, which finds damage but not a forgery; this keeps a forged state from reaching
+    /// the physics. The default accepts every state.
+    fn fits(&self, _saved: &Self) -> Result<(), String> {
+        Ok(())
+    }
 
     /// Whether the FMU answers fmi2GetDirectionalDerivative (providesDirectionalDerivative).
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;

@@ -349,6 +349,43 @@ impl Model for VehicleFmu {
         Ok(())
     }
 
+    fn fits(&self, saved: &Self) -> Result<(), String> {
+        if saved.slots != self.slots || saved.owner != self.owner || saved.coaches != self.coaches {
+            return Err("its variables, contacts or coaches are not this train's".into());
+        }
+        let n = self.offsets.len();
+        let sizes = [saved.offsets.len(), saved.rail.len(), saved.rail_rates.len(), saved.acceleration_rates.len()];
+        if sizes.iter().any(|&s| s != n) || saved.units.len() != self.units.len() {
+            return Err(format!(
+                "its contacts or units are not this train's {n} contacts and {} units",
+                self.units.len()
+            ));
+        }
+        for (k, (ours, theirs)) in self.units.iter().zip(&saved.units).enumerate() {
+            let same = theirs.spec.kind == ours.spec.kind
+                && theirs.spec.contacts == ours.spec.contacts
+                && theirs.spec.parameters.len() == ours.spec.parameters.len()
+                && theirs.z.len() == ours.z.len();
+            if !same {
+                return Err(format!("unit {} is not this train's", k + 1));
+            }
+            theirs.spec.validate().map_err(|e| format!("unit {}: {e}", k + 1))?;
+            if theirs.built != saved.build(&theirs.spec) {
+                return Err(format!("unit {}'s equations are not those of its parameters", k + 1));
+            }
+        }
+        let values = saved.offsets.iter().chain(saved.rail.iter().flatten()).chain(saved.rail_rates.iter().flatten());
+        let values =
+            values.chain(saved.acceleration_rates.iter().flatten()).chain(saved.units.iter().flat_map(|u| &u.z));
+        if values.chain([&saved.speed, &saved.gravity, &saved.time]).any(|v| !v.is_finite()) {
+            return Err("a value in it is not a finite number".into());
+        }
+        if saved.speed < 0.0 || saved.gravity < 0.0 {
+            return Err("its speed or gravity is negative".into());
+        }
+        Ok(())
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.outputs.valid = false;
         if self.speed < 0.0 {

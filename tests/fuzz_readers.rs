@@ -1,0 +1,311 @@
+//! Fuzz targets (issue 13): the scenario parser, the modelDescription reader, the SSP reader and the
+//! FMU states' deserialization, fed random bytes and random mutations of valid inputs (flipped,
+//! inserted and deleted bytes, numbers replaced by extremes) by proptest, 256 cases each (more with
+//! PROPTEST_CASES). Each input is accepted or refused with a message; nothing panics, no FMU call ends
+//! in fmi2Fatal, and what is accepted keeps the reader's promises (a scenario that validates has a
+//! finite run of bounded size; a system's connections name its components; a restored state steps
+//! and answers finite values, or the FMU refuses).
+
+use std::ffi::{c_char, c_void};
+use std::io::Write;
+
+use proptest::prelude::*;
+use vbi_fmi2::Model;
+use vbi_fmi2::entry;
+use vbi_fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
+use vbi_fmi2::instance::{Instance, Logger};
+
+/// One change to a byte string, at a position taken modulo its length.
+#[derive(Clone, Debug)]
+enum Mutation {
+    Flip(usize, u8),
+    Insert(usize, Vec<u8>),
+    Delete(usize, usize),
+    /// The number (digits, signs, dots, exponents) around the position replaced by an extreme.
+    Extreme(usize, &'static str),
+}
+
+const EXTREMES: &[&str] = &[
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "0",
+    "-0",
+    "nan",
+    "inf",
+    "-inf",
+    "NaN",
+    "1e999",
+    "99999999999999999999999",
+    "-1",
+    "",
+];
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        (any::<usize>(), 1u8..=255).prop_map(|(p, b)| Mutation::Flip(p, b)),
+        (
+            any::<usize>(),
+            prop::collection::vec(prop::sample::select(b"[]=.,\"'<>/ \n-+e0123456789abxyz\\{}#&;".to_vec()), 1..6)
+        )
+            .prop_map(|(p, b)| Mutation::Insert(p, b)),
+        (any::<usize>(), 1usize..40).prop_map(|(p, n)| Mutation::Delete(p, n)),
+        (any::<usize>(), prop::sample::select(EXTREMES)).prop_map(|(p, e)| Mutation::Extreme(p, e)),
+    ]
+}
+
+fn mutated(original: &[u8], mutations: &[Mutation]) -> Vec<u8> {
+    let mut b = original.to_vec();
+    for m in mutations {
+        let n = b.len().max(1);
+        match m {
+            Mutation::Flip(p, x) => {
+                if !b.is_empty() {
+                    b[p % n] ^= x;
+                }
+            }
+            Mutation::Insert(p, bytes) => {
+                let at = p % (b.len() + 1);
+                b.splice(at..at, bytes.iter().copied());
+            }
+            Mutation::Delete(p, k) => {
+                let at = p % n;
+                let end = (at + k).min(b.len());
+                b.drain(at.min(b.len())..end);
+            }
+            Mutation::Extreme(p, e) => {
+                let number = |c: u8| c.is_ascii_digit() || b"+-.eE".contains(&c);
+                let mut at = p % n;
+                while at < b.len() && !b[at].is_ascii_digit() {
+                    at += 1;
+                }
+                if at < b.len() {
+                    let (mut start, mut end) = (at, at);
+                    while start > 0 && number(b[start - 1]) {
+                        start -= 1;
+                    }
+                    while end < b.len() && number(b[end]) {
+                        end += 1;
+                    }
+                    b.splice(start..end, e.bytes());
+                }
+            }
+        }
+    }
+    b
+}
+
+fn scenario_texts() -> Vec<String> {
+    let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
+    let mut texts: Vec<String> = std::fs::read_dir(folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    texts.sort();
+    texts
+}
+
+fn config() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")).unwrap()
+}
+
+fn cases() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(256);
+    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+}
+
+proptest! {
+    #![proptest_config(cases())]
+
+    #[test]
+    fn the_scenario_parser_accepts_only_runnable_scenarios(which in 0usize..64, edits in prop::collection::vec(mutation(), 1..8)) {
+        let texts = scenario_texts();
+        let text = String::from_utf8_lossy(&mutated(texts[which % texts.len()].as_bytes(), &edits)).into_owned();
+        if let Ok(s) = vbi_scenario::Scenario::parse(&text, "fuzz") {
+            let (end, step) = (s.end_time(), s.run.step);
+            prop_assert!(end.is_finite() && end > 0.0 && step > 0.0 && end / step <= vbi_scenario::MAX_STEPS, "{text}");
+            prop_assert!(s.bridge.modes >= 1 && s.bridge.modes <= vbi_scenario::MAX_MODES);
+        }
+    }
+
+    #[test]
+    fn the_scenario_parser_survives_random_bytes(bytes in prop::collection::vec(any::<u8>(), 0..2000)) {
+        let _ = vbi_scenario::Scenario::parse(&String::from_utf8_lossy(&bytes), "fuzz");
+    }
+
+    #[test]
+    fn the_model_description_reader_refuses_or_reads(vehicle in any::<bool>(), edits in prop::collection::vec(mutation(), 1..8)) {
+        let config = config();
+        let xml = if vehicle {
+            vbi_fmi2::description::model_description(&vehicle::VehicleFmu::from_config(&config).unwrap(), &config)
+        } else {
+            vbi_fmi2::description::model_description(&vbi_bridge_model::BridgeFmu::from_config(&config).unwrap(), &config)
+        };
+        let text = String::from_utf8_lossy(&mutated(xml.as_bytes(), &edits)).into_owned();
+        if let Ok(d) = vbi_cosim::ModelDescription::parse(&text, "fuzz") {
+            for v in &d.variables {
+                prop_assert!(d.variable(&v.name).is_ok());
+            }
+        }
+    }
+
+    #[test]
+    fn the_ssp_reader_refuses_or_reads(edits in prop::collection::vec(mutation(), 1..8), whole in any::<bool>()) {
+        let ssd = system_structure().to_ssd();
+        let text = mutated(ssd.as_bytes(), &edits);
+        if whole {
+            // The archive itself mutated (its zip structure, not only the text in it).
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("fuzz.ssp");
+            std::fs::write(&path, mutated(&zipped(ssd.as_bytes()), &edits)).unwrap();
+            let _ = vbi_cosim::ssp::SystemStructure::read_ssp(&path);
+        } else if let Ok(s) = vbi_cosim::ssp::SystemStructure::from_ssd(&String::from_utf8_lossy(&text), "fuzz") {
+            for c in &s.connections {
+                for (element, connector) in [&c.from, &c.to] {
+                    let component = s.components.iter().find(|k| &k.name == element);
+                    prop_assert!(component.is_some_and(|k| k.connectors.iter().any(|(n, _)| n == connector)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn damaged_bridge_states_are_refused(edits in prop::collection::vec(mutation(), 1..6), reseal in any::<bool>()) {
+        damaged_states_are_refused::<vbi_bridge_model::BridgeFmu>(&edits, reseal)?;
+    }
+
+    #[test]
+    fn damaged_vehicle_states_are_refused(edits in prop::collection::vec(mutation(), 1..6), reseal in any::<bool>()) {
+        damaged_states_are_refused::<vehicle::VehicleFmu>(&edits, reseal)?;
+    }
+}
+
+fn system_structure() -> vbi_cosim::ssp::SystemStructure {
+    use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
+    let component = |name: &str, connectors: &[(&str, &str)]| Component {
+        name: name.into(),
+        source: format!("resources/{name}.fmu"),
+        connectors: connectors.iter().map(|(n, k)| (n.to_string(), k.to_string())).collect(),
+        parameters: vec![("speed".into(), 27.78)],
+    };
+    SystemStructure {
+        name: "fuzz".into(),
+        components: vec![
+            component("vehicle", &[("contact[1].force", "output"), ("contact[1].u", "input")]),
+            component("bridge", &[("contact[1].force", "input"), ("contact[1].u", "output")]),
+        ],
+        connections: vec![
+            SspConnection {
+                from: ("vehicle".into(), "contact[1].force".into()),
+                to: ("bridge".into(), "contact[1].force".into()),
+            },
+            SspConnection {
+                from: ("bridge".into(), "contact[1].u".into()),
+                to: ("vehicle".into(), "contact[1].u".into()),
+            },
+        ],
+        stop_time: Some(1.0),
+    }
+}
+
+fn zipped(ssd: &[u8]) -> Vec<u8> {
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    zip.start_file("SystemStructure.ssd", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.write_all(ssd).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: Fmi2Status, _: *const c_char, _: *const c_char) {}
+
+/// An initialized instance of M for the VIRM-6 configuration, stepped 20 ms with loads on.
+fn stepped<M: Model>() -> Fmi2Component {
+    let callbacks = Fmi2CallbackFunctions {
+        // SAFETY: the layer calls the logger with the fixed arguments only (no variadic ones).
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
+                vbi_fmi2::ffi::Fmi2CallbackLogger,
+            >(quiet)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let config = config();
+    let model = M::from_config(&config).unwrap();
+    let guid = vbi_fmi2::guid::guid(M::IDENTIFIER, &config);
+    let c = Box::into_raw(Box::new(Instance::new("fuzz".into(), Logger::new(&callbacks), false, model).with_guid(guid)))
+        as Fmi2Component;
+    assert_eq!(entry::setup_experiment::<M>(c, 0.0), Fmi2Status::Ok);
+    assert_eq!(entry::enter_initialization_mode::<M>(c), Fmi2Status::Ok);
+    assert_eq!(entry::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
+    for k in 0..20 {
+        assert_eq!(entry::do_step::<M>(c, k as f64 * 1e-3, 1e-3), Fmi2Status::Ok);
+    }
+    c
+}
+
+fn serialized<M: Model>(c: Fmi2Component) -> Vec<u8> {
+    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
+    unsafe {
+        assert_eq!(entry::get_fmu_state::<M>(c, &mut state), Fmi2Status::Ok);
+        assert_eq!(entry::serialized_fmu_state_size::<M>(c, state, &mut size), Fmi2Status::Ok);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(entry::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
+        entry::free_fmu_state::<M>(c, &mut state);
+        bytes.into_iter().map(|b| b as u8).collect()
+    }
+}
+
+/// A serialized state of M mutated, and, if `reseal`, given a matching checksum again (a forged
+/// state, past the integrity check, that tests the decoding and what the FMU does with its values):
+/// deserializing it is refused (fmi2Error) or, if accepted, the instance set to it steps and answers
+/// every variable with finite values or refuses; no call ends in fmi2Fatal.
+fn damaged_states_are_refused<M: Model>(edits: &[Mutation], reseal: bool) -> Result<(), TestCaseError> {
+    use sha2::{Digest, Sha256};
+    let c = stepped::<M>();
+    let good = serialized::<M>(c);
+    let (tag, digest) = (8, 32);
+    let bytes = if reseal {
+        let mut body = good[..tag].to_vec();
+        body.extend(mutated(&good[tag..good.len() - digest], edits));
+        let sum = Sha256::digest(&body);
+        body.extend_from_slice(&sum);
+        body
+    } else {
+        mutated(&good, edits)
+    };
+    let data: Vec<c_char> = bytes.iter().map(|&b| b as c_char).collect();
+    let mut state = std::ptr::null_mut();
+    let status = unsafe { entry::deserialize_fmu_state::<M>(c, data.as_ptr(), data.len(), &mut state) };
+    prop_assert_ne!(status, Fmi2Status::Fatal);
+    if status == Fmi2Status::Ok && bytes != good {
+        prop_assert!(reseal, "a damaged state passed the integrity check");
+        let restored = unsafe { entry::set_fmu_state::<M>(c, state) };
+        prop_assert_ne!(restored, Fmi2Status::Fatal);
+        if restored == Fmi2Status::Ok {
+            let n = M::from_config(&config()).unwrap().variables().len() as u32;
+            let vrs: Vec<u32> = (0..n).collect();
+            let mut values = vec![0.0; vrs.len()];
+            for t in [0.02, 0.021] {
+                let stepped = entry::do_step::<M>(c, t, 1e-3);
+                prop_assert_ne!(stepped, Fmi2Status::Fatal);
+                let got = unsafe { entry::get_real::<M>(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+                prop_assert_ne!(got, Fmi2Status::Fatal);
+                if got == Fmi2Status::Ok {
+                    prop_assert!(values.iter().all(|v| v.is_finite()));
+                }
+            }
+        }
+    }
+    unsafe {
+        if !state.is_null() {
+            entry::free_fmu_state::<M>(c, &mut state);
+        }
+        entry::free_instance::<M>(c);
+    }
+    Ok(())
+}
