@@ -1,6 +1,8 @@
 //! vbi: vehicle–bridge interaction by FMI co-simulation. This crate holds the command line and what
 //! it shares: results tables and the presentation of the reference solution.
 
+pub mod accelerations;
+pub mod comfort_report;
 pub mod coupled;
 pub mod package;
 pub mod reference_table;

@@ -74,6 +74,22 @@ enum Command {
         #[arg(long)]
         out_dir: PathBuf,
     },
+    /// Passenger comfort per acceleration column of results (CSV of `vbi run` or `vbi reference`) or
+    /// measurements (`time;acceleration`, decimal commas): EN 1990 A2, ISO 2631, EN 12299.
+    Comfort {
+        /// Results or measurement files; several are set side by side.
+        #[arg(required = true)]
+        results: Vec<PathBuf>,
+        /// Columns to assess (default: every `vehicle.body[i].a`).
+        #[arg(long, value_delimiter = ',')]
+        column: Vec<String>,
+        /// Print JSON keyed by column.
+        #[arg(long)]
+        json: bool,
+        /// Also write an HTML page with plots into this folder.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// The bridge's lowest natural frequencies, Hz, ascending.
     Modes {
         /// The scenario file (TOML).
@@ -132,6 +148,9 @@ fn main() -> ExitCode {
         }
         Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
         Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
+        Command::Comfort { results, column, json, report } => {
+            commands::comfort::run(&results, &column, json, report.as_deref())
+        }
         Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),
         Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),
         Command::Verify { study, scenario } => commands::verify::run(

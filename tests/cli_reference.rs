@@ -123,7 +123,12 @@ fn demo_runs_with_nothing_prepared() {
     assert_eq!(cosim.len(), reference.len());
     let worst = cosim.iter().zip(&reference).map(|(a, b)| (a[k] - b[1]).abs()).fold(0.0, f64::max);
     assert!(worst < 1e-6, "co-simulation vs reference: {worst:e}");
-    assert!(String::from_utf8_lossy(&run.stdout).contains("co-simulation through the FMUs"));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(stdout.contains("co-simulation through the FMUs"));
+    // The main job: the VIRM-6's comfort per coach, and its report.
+    assert_eq!(stdout.matches("not uncomfortable").count(), 6, "a verdict per coach: {stdout}");
+    let page = std::fs::read_to_string(dir.join("comfort/index.html")).unwrap();
+    assert_eq!(page.matches("<svg").count(), 24, "two plots for each of the 12 body points");
 }
 
 #[test]

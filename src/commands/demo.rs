@@ -1,5 +1,6 @@
 //! `vbi demo`: the built-in default scenario, with nothing to prepare: the reference solution, the two
-//! FMUs, and their co-simulation compared with the reference.
+//! FMUs, and their co-simulation compared with the reference; then the main job, the thesis's VIRM-6
+//! at 125 km/h over the beam, with the comfort verdict per coach and the HTML report.
 
 use std::path::Path;
 
@@ -16,6 +17,10 @@ use super::reference::{solve_scenario, write_results};
 
 /// The default scenario, built into the binary.
 pub const DEMO_SCENARIO: &str = include_str!("../../scenarios/demo.toml");
+
+/// The main job's scenario: the VIRM-6 coach model at 125 km/h over the 25 m beam (the 2D arch of
+/// the thesis is not modelled yet).
+pub const VIRM6_SCENARIO: &str = include_str!("../../scenarios/virm6-coach-25m.toml");
 
 /// The subcommand.
 pub fn run(out_dir: &Path) -> Result<()> {
@@ -84,5 +89,49 @@ co-simulation through the FMUs ({}, {} steps of {} s) in {:.1} ms:",
     let (residual, scale) = energy.residual();
     println!("  interface energy residual {residual:.3e} J (of {scale:.3e} J)");
     println!("wrote {}", cosim_csv.display());
+    comfort_of_the_virm6(out_dir)
+}
+
+/// The VIRM-6 run, its comfort per coach (the worse of its two body points over the bogies), and
+/// the report.
+fn comfort_of_the_virm6(out_dir: &Path) -> Result<()> {
+    let scenario = Scenario::parse(VIRM6_SCENARIO, "built-in VIRM-6 scenario")?;
+    let fmus = ScenarioFmus::new(&scenario)?;
+    let mut sim = fmus.system(false)?;
+    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names())?;
+    let csv = out_dir.join("virm6.csv");
+    let sink = Box::new(std::fs::File::create(&csv).with_context(|| format!("cannot create {}", csv.display()))?);
+    let mut recorder = Recorder::to_csv(columns, 1, sink)?;
+    let mut scheme = scheme_of(&scenario.run, sim.names())?;
+    let h = scenario.run.step;
+    let report = simulate(&mut sim, scheme.as_mut(), h, scenario.end_time(), &mut [&mut recorder], |_, _| {});
+    let finished = recorder.finish();
+    let report = report?;
+    finished?;
+    println!(
+        "\nthe VIRM-6 (6 coaches, full coach model) at 125 km/h over the 25 m beam: {}, {} steps in {:.1} ms",
+        report.scheme,
+        report.steps,
+        report.elapsed.as_secs_f64() * 1e3
+    );
+    let records = vbi::accelerations::read(&csv, &[])?;
+    let mut assessed = vec![];
+    for record in records {
+        let verdict = vbi_comfort::assess(&record.values, record.dt).map_err(anyhow::Error::msg)?;
+        assessed.push((record, verdict));
+    }
+    println!("  coach  peak body acc.  Wb RMS     EN 1990 A2 (Table A2.9)  ISO 2631-1 (C.2.3)");
+    for (k, pair) in assessed.chunks(2).enumerate() {
+        let worst = |f: fn(&vbi_comfort::Assessment) -> f64| pair.iter().map(|(_, a)| f(a)).fold(0.0, f64::max);
+        let (peak, wb) = (worst(|a| a.peak), worst(|a| a.wb_rms));
+        println!(
+            "  {:>5}  {peak:>9.3} m/s²  {wb:.3} m/s²  {:<23}  {}",
+            k + 1,
+            vbi_comfort::scales::eurocode_level(peak),
+            vbi_comfort::scales::iso2631_perception(wb)
+        );
+    }
+    let page = vbi::comfort_report::write(&out_dir.join("comfort"), std::slice::from_ref(&csv), &assessed)?;
+    println!("wrote {} and {} (open it in a browser)", csv.display(), page.display());
     Ok(())
 }

@@ -1,0 +1,92 @@
+//! `vbi comfort RESULTS… [--column NAME] [--json] [--report DIR]`: comfort measures per acceleration
+//! column of results CSVs or measurements, side by side.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+use vbi::accelerations::{Record, read};
+use vbi_comfort::{Assessment, assess};
+
+/// The subcommand.
+pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Path>) -> Result<()> {
+    if let Some(dir) = report {
+        if let Some(p) = paths.iter().find(|p| p.canonicalize().ok() == dir.join("index.html").canonicalize().ok()) {
+            bail!("--report {} would overwrite the input {}", dir.display(), p.display());
+        }
+    }
+    let mut records: Vec<(Record, Assessment)> = vec![];
+    for path in paths {
+        for mut record in read(path, columns)? {
+            if paths.len() > 1 {
+                let stem = path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+                if record.name != stem {
+                    record.name = format!("{stem}: {}", record.name);
+                }
+            }
+            let verdict = assess(&record.values, record.dt)
+                .map_err(|e| anyhow::anyhow!("{}: `{}`: {e}", path.display(), record.name))?;
+            if record.resampled && !json {
+                eprintln!(
+                    "note: {}: `{}` was sampled unevenly; resampled every {:.4} ms",
+                    path.display(),
+                    record.name,
+                    record.dt * 1e3
+                );
+            }
+            records.push((record, verdict));
+        }
+    }
+    if json {
+        let by_name: BTreeMap<&str, &Assessment> = records.iter().map(|(r, a)| (r.name.as_str(), a)).collect();
+        println!("{}", serde_json::to_string_pretty(&by_name)?);
+    } else {
+        print!("{}", table(&records));
+    }
+    if let Some(dir) = report {
+        let sources: Vec<PathBuf> = paths.to_vec();
+        let page = vbi::comfort_report::write(dir, &sources, &records)?;
+        if !json {
+            println!("wrote {}", page.display());
+        }
+    }
+    Ok(())
+}
+
+/// The table printed for a person: one row per column, SI units.
+fn table(records: &[(Record, Assessment)]) -> String {
+    let width = records.iter().map(|(r, _)| r.name.len()).max().unwrap_or(6).max(6);
+    let mut s = format!(
+        "{:width$}  {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>6} {:>7} {:>5}  {}\n",
+        "column",
+        "peak",
+        "rms",
+        "Wb rms",
+        "Wk rms",
+        "VDV",
+        "MTVV",
+        "crest",
+        "a_ZP95",
+        "N_MV",
+        "EN 1990 A2 / ISO 2631-1 / EN 12299"
+    );
+    for (r, a) in records {
+        s += &format!(
+            "{:width$}  {:>7.4} {:>7.4} {:>7.4} {:>7.4} {:>7.4} {:>7.4} {:>6.2} {:>7.4} {:>5.2}  {} / {} / {}\n",
+            r.name,
+            a.peak,
+            a.rms,
+            a.wb_rms,
+            a.wk_rms,
+            a.vdv,
+            a.mtvv,
+            a.crest_factor,
+            a.en12299_p95,
+            a.en12299_n_mv,
+            a.eurocode_level,
+            a.iso2631_perception,
+            a.en12299_comfort
+        );
+    }
+    s + "m/s² (VDV m/s^1.75); Wb of ISO 2631-4; a_ZP95 and N_MV,z = 6 a_ZP95 of EN 12299 (Wb provisional)\n"
+}
