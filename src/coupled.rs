@@ -9,7 +9,7 @@ use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
 use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, RangeGuard};
 use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, InterfaceJacobian, Jacobi};
 use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
-use vbi_cosim::{Discontinuity, Fmu, Instance, System};
+use vbi_cosim::{Discontinuity, Fmu, Instance, Simulator, System};
 use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario, UnsprungSide};
 
 use crate::package::{fmu_libraries, prepared};
@@ -123,16 +123,32 @@ impl ScenarioFmus {
 
     /// Fresh instances joined by the connections; `echo` prints every FMU log message.
     pub fn system(&self, echo: bool) -> Result<System> {
+        self.system_with(echo, &self.events, None)
+    }
+
+    /// Fresh instances for `scenario`, which differs from the FMUs' own at most in the train's speed
+    /// (a study over speeds): the speed reaches both FMUs as their `speed` parameter, and the wheels'
+    /// entries and exits are those of that speed.
+    pub fn system_for(&self, scenario: &Scenario, echo: bool) -> Result<System> {
+        self.system_with(echo, &wheel_events(scenario), Some(scenario.train.speed_ms()))
+    }
+
+    fn system_with(&self, echo: bool, events: &[(usize, f64)], speed: Option<f64>) -> Result<System> {
         let mut builder = System::builder();
-        builder.add(Instance::new(&self.vehicle, NAMES[0], echo)?);
-        builder.add(Instance::new(&self.bridge, NAMES[1], echo)?);
+        for (fmu, name) in [(&self.vehicle, NAMES[0]), (&self.bridge, NAMES[1])] {
+            let mut instance = Instance::new(fmu, name, echo)?;
+            if let Some(v) = speed {
+                let vr = fmu.description.variable("speed")?.value_reference;
+                instance.set_real(&[vr], &[v])?;
+            }
+            builder.add(instance);
+        }
         for (from, to) in self.connection_names() {
             builder.connect(&from, &to);
         }
         let mut sim = builder.build()?;
         // At a wheel's entry or exit its load and the rail under it jump; the other signals do not.
-        let discontinuities = self
-            .events
+        let discontinuities = events
             .iter()
             .map(|&(i, time)| {
                 let names = [

@@ -7,4 +7,5 @@ pub mod coupled;
 pub mod package;
 pub mod reference_table;
 pub mod summary;
+pub mod sweep;
 pub mod table;

@@ -90,6 +90,9 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// A parameter study over speeds or suspension damping, on all cores, in shards for many
+    /// machines; `vbi sweep merge DIR` joins the shards' cases.
+    Sweep(SweepCli),
     /// The bridge's lowest natural frequencies, Hz, ascending.
     Modes {
         /// The scenario file (TOML).
@@ -110,6 +113,76 @@ enum Command {
         #[arg(long, default_value = "scenarios/thesis-e1-single-25m.toml")]
         scenario: PathBuf,
     },
+}
+
+/// `vbi sweep`.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+struct SweepCli {
+    #[command(subcommand)]
+    merge: Option<SweepCommand>,
+    /// The scenario file (TOML).
+    scenario: Option<PathBuf>,
+    /// Train speeds, km/h, as A:B:STEP (e.g. 50:300:1; thesis Fig. 3.18).
+    #[arg(long)]
+    speeds: Option<String>,
+    /// Primary suspension damping ratios (of critical) A:B:STEP (e.g. 0:0.25:0.05; Fig. 3.20).
+    #[arg(long)]
+    primary_damping: Option<String>,
+    /// Secondary suspension damping ratios A:B:STEP.
+    #[arg(long)]
+    secondary_damping: Option<String>,
+    /// Primary and secondary damping ratios together, A:B:STEP.
+    #[arg(long)]
+    damping: Option<String>,
+    /// The folder of the case files, `sweep.csv` and `sweep.svg`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run only shard K of N (K from 1), for many machines; merge afterwards.
+    #[arg(long)]
+    shard: Option<String>,
+    /// No progress bar and no summary.
+    #[arg(long, global = true)]
+    quiet: bool,
+}
+
+#[derive(clap::Subcommand)]
+enum SweepCommand {
+    /// Joins the case files of a study's folder into its table and plot.
+    Merge {
+        /// The folder the shards wrote into.
+        dir: PathBuf,
+    },
+}
+
+fn sweep(cli: SweepCli) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use vbi::sweep::Parameter;
+    if let Some(SweepCommand::Merge { dir }) = cli.merge {
+        return commands::sweep::merge(&dir, cli.quiet);
+    }
+    let scenario = cli.scenario.context("give a scenario file (or `vbi sweep merge DIR`)")?;
+    let out = cli.out.context("give --out DIR, the folder of the study's files")?;
+    let given: Vec<(Parameter, String)> = [
+        (Parameter::SpeedKmh, cli.speeds),
+        (Parameter::PrimaryDamping, cli.primary_damping),
+        (Parameter::SecondaryDamping, cli.secondary_damping),
+        (Parameter::Damping, cli.damping),
+    ]
+    .into_iter()
+    .filter_map(|(p, r)| r.map(|r| (p, r)))
+    .collect();
+    let [(parameter, range)] = &given[..] else {
+        anyhow::bail!("give one of --speeds, --primary-damping, --secondary-damping or --damping, as A:B:STEP");
+    };
+    commands::sweep::run(commands::sweep::SweepArgs {
+        scenario: &scenario,
+        parameter: *parameter,
+        range,
+        out: &out,
+        shard: cli.shard.as_deref(),
+        quiet: cli.quiet,
+    })
 }
 
 /// Parts of the verification report.
@@ -151,6 +224,7 @@ fn main() -> ExitCode {
         Command::Comfort { results, column, json, report } => {
             commands::comfort::run(&results, &column, json, report.as_deref())
         }
+        Command::Sweep(cli) => sweep(cli),
         Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),
         Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),
         Command::Verify { study, scenario } => commands::verify::run(

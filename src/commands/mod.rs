@@ -6,4 +6,5 @@ pub mod fmu;
 pub mod modes;
 pub mod reference;
 pub mod run;
+pub mod sweep;
 pub mod verify;

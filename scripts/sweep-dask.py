@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Runs the shards of a `vbi sweep` as processes on a Dask cluster, then merges them.
+
+Each shard is one `vbi sweep SCENARIO --<parameter> A:B:STEP --shard K/N --out DIR` process on a Dask
+worker (a local cluster of processes by default, or the scheduler at --scheduler); every shard writes
+its own case files into DIR, a shared folder, so a failed shard is simply submitted again (the cases it
+wrote are skipped). `vbi sweep merge DIR` then joins them.
+
+Usage: scripts/sweep-dask.py [--vbi VBI] [--scheduler ADDRESS] [--workers W] SCENARIO PARAMETER RANGE DIR SHARDS
+  PARAMETER is speeds, primary-damping, secondary-damping or damping (vbi sweep's option without --),
+  e.g. scripts/sweep-dask.py scenarios/virm6-coach-25m.toml speeds 50:300:1 study 8
+"""
+import argparse
+import subprocess
+import sys
+
+from dask.distributed import Client, LocalCluster
+
+
+def shard(vbi, scenario, option, values, out, k, n):
+    """One shard as a process; its error output becomes the task's error."""
+    command = [vbi, "sweep", scenario, f"--{option}", values, "--shard", f"{k}/{n}", "--out", out, "--quiet"]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"shard {k}/{n}: {result.stderr.strip()}")
+    return k
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--vbi", default="target/release/vbi")
+    p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, default=2, help="processes of the local cluster")
+    p.add_argument("scenario")
+    p.add_argument("option", choices=["speeds", "primary-damping", "secondary-damping", "damping"])
+    p.add_argument("values", help="A:B:STEP")
+    p.add_argument("out")
+    p.add_argument("shards", type=int)
+    a = p.parse_args()
+    if a.shards < 1:
+        sys.exit("shards must be at least 1")
+    if a.scheduler:
+        client = Client(a.scheduler)
+    else:
+        client = Client(LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None))
+    with client:
+        futures = client.map(shard, *zip(*[(a.vbi, a.scenario, a.option, a.values, a.out, k, a.shards)
+                                          for k in range(1, a.shards + 1)]), pure=False)
+        done = client.gather(futures)
+        print(f"{len(done)} shards done on {len(client.scheduler_info()['workers'])} Dask workers")
+    merged = subprocess.run([a.vbi, "sweep", "merge", a.out])
+    sys.exit(merged.returncode)
+
+
+if __name__ == "__main__":
+    main()

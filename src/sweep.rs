@@ -1,0 +1,329 @@
+//! Parameter studies: one scenario run over a range of train speeds (thesis Fig. 3.18) or suspension
+//! damping ratios (Fig. 3.20), each case through the FMUs, its comfort measures kept per body point.
+//! A study is split into deterministic shards for many machines: each case is written as its own JSON
+//! file (to a temporary name, then renamed, so a killed shard leaves no half file), a case already
+//! written is skipped, and [`merge`] joins the files into one table, the same bytes however the cases
+//! were spread.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+use vbi_cosim::observer::{Column, Recorder};
+use vbi_cosim::simulate;
+use vbi_scenario::Scenario;
+
+use crate::coupled::{ScenarioFmus, scheme_of};
+
+/// What a study varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Parameter {
+    /// The train's speed, km/h.
+    SpeedKmh,
+    /// The primary suspensions' damping ratio (of critical; the preset's is 0.25, thesis C.8–C.9).
+    PrimaryDamping,
+    /// The secondary suspensions' damping ratio (C.10–C.11).
+    SecondaryDamping,
+    /// Both at the same ratio.
+    Damping,
+}
+
+impl Parameter {
+    /// The column name and unit for tables and plots.
+    pub fn label(self) -> &'static str {
+        match self {
+            Parameter::SpeedKmh => "speed [km/h]",
+            Parameter::PrimaryDamping => "primary damping ratio",
+            Parameter::SecondaryDamping => "secondary damping ratio",
+            Parameter::Damping => "primary and secondary damping ratio",
+        }
+    }
+}
+
+/// The damping ratio of the preset's suspensions (25 % of critical, thesis C.2).
+pub const PRESET_DAMPING_RATIO: f64 = 0.25;
+
+/// The values A, A + S, … up to B (inclusive within rounding) of `A:B:S`.
+pub fn range(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let numbers: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| anyhow::anyhow!("`{text}` is not a range A:B:STEP of numbers (e.g. 50:300:1)"))?;
+    let [a, b, step] = numbers[..] else { bail!("`{text}` is not a range A:B:STEP (three numbers)") };
+    if !(a.is_finite() && b.is_finite() && step.is_finite() && step > 0.0 && b >= a) {
+        bail!("the range {text} needs finite A ≤ B and a STEP > 0");
+    }
+    let count = ((b - a) / step * (1.0 + 1e-12)).floor() + 1.0;
+    if count > 1e5 {
+        bail!("the range {text} has {count:e} cases, more than 1e5");
+    }
+    Ok((0..count as usize).map(|k| a + k as f64 * step).collect())
+}
+
+/// Shard K of N (K from 1): the cases whose index is K − 1 modulo N (slow and fast cases spread
+/// evenly). `K/N` as text.
+pub fn shard(text: &str) -> Result<(usize, usize)> {
+    let parsed = text.split_once('/').and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((k, n)) if n >= 1 && (1..=n).contains(&k) => Ok((k, n)),
+        _ => bail!("--shard {text}: give K/N with 1 ≤ K ≤ N (e.g. 2/8)"),
+    }
+}
+
+/// One case's measures per body point (peak and ISO 2631-4 Wb RMS of its vertical acceleration).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyPoint {
+    /// The column, `vehicle.body[i].a`.
+    pub name: String,
+    /// Peak |a|, m/s².
+    pub peak: f64,
+    /// Wb RMS, m/s².
+    pub wb_rms: f64,
+}
+
+/// The result of one case, as its JSON file holds it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Index in the study, from 0.
+    pub index: usize,
+    /// Cases in the study.
+    pub cases: usize,
+    /// What was varied, and its value.
+    pub parameter: Parameter,
+    /// The value.
+    pub value: f64,
+    /// Peak |midspan deflection|, m.
+    pub midspan_peak: f64,
+    /// Per body point, in the order of the contacts.
+    pub bodies: Vec<BodyPoint>,
+    /// The largest peak body acceleration and where.
+    pub peak: f64,
+    /// The body point of the largest peak (the governing bogie).
+    pub governing: String,
+    /// The largest Wb RMS.
+    pub wb_rms: f64,
+}
+
+/// A study: the scenario, what is varied, its values.
+pub struct Study {
+    /// The base scenario.
+    pub scenario: Scenario,
+    /// What is varied.
+    pub parameter: Parameter,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+impl Study {
+    /// The scenario of case k (the speed is the scenario's; damping is set on the FMUs).
+    fn case_scenario(&self, value: f64) -> Scenario {
+        let mut s = self.scenario.clone();
+        if self.parameter == Parameter::SpeedKmh {
+            s.train.speed = None;
+            s.train.speed_kmh = Some(value);
+        }
+        s
+    }
+
+    /// Checks every case's scenario before anything runs.
+    pub fn check(&self, origin: &str) -> Result<()> {
+        if self.parameter != Parameter::SpeedKmh && self.scenario.train.preset.is_none() {
+            bail!("{origin}: a damping study needs a preset train (its suspensions' damping is 25 % of critical)");
+        }
+        for &v in &self.values {
+            if self.parameter != Parameter::SpeedKmh && !(0.0..=2.0).contains(&v) {
+                bail!("{origin}: a damping ratio of {v} is outside [0, 2]");
+            }
+            self.case_scenario(v).check(&format!("{origin} at {} = {v}", self.parameter.label()))?;
+        }
+        Ok(())
+    }
+
+    /// Runs case `index` through `fmus` (the FMUs of the base scenario: the speed and the damping
+    /// reach them as parameters, so one pair of FMUs serves every case).
+    pub fn run_case(&self, fmus: &ScenarioFmus, index: usize) -> Result<CaseResult> {
+        let value = self.values[index];
+        let scenario = self.case_scenario(value);
+        let mut sim = fmus.system_for(&scenario, false)?;
+        if self.parameter != Parameter::SpeedKmh {
+            let scale = value / PRESET_DAMPING_RATIO;
+            let suffixes: &[&str] = match self.parameter {
+                Parameter::PrimaryDamping => &[".primary_damping"],
+                Parameter::SecondaryDamping => &[".secondary_damping"],
+                _ => &[".primary_damping", ".secondary_damping"],
+            };
+            let vehicle = sim.simulator_mut(0);
+            let chosen: Vec<(u32, f64)> = vehicle
+                .description()
+                .variables
+                .iter()
+                .filter(|v| suffixes.iter().any(|s| v.name.ends_with(s)))
+                .map(|v| (v.value_reference, v.start.unwrap_or(0.0) * scale))
+                .collect();
+            let (vrs, values): (Vec<u32>, Vec<f64>) = chosen.into_iter().unzip();
+            vehicle.set_real(&vrs, &values)?;
+        }
+        let names: Vec<String> = fmus
+            .default_column_names()
+            .into_iter()
+            .filter(|n| n.ends_with(".a") && n.starts_with("vehicle.body"))
+            .collect();
+        let mut columns = vec![Column::of(&sim, "bridge.midspan.u")?];
+        columns.extend(names.iter().map(|n| Column::of(&sim, n)).collect::<vbi_cosim::Result<Vec<_>>>()?);
+        let mut recorder = Recorder::in_memory(columns, 1);
+        let mut range = fmus.range_guard(&sim)?;
+        let mut scheme = scheme_of(&scenario.run, sim.names())?;
+        let h = scenario.run.step;
+        simulate(&mut sim, scheme.as_mut(), h, scenario.end_time(), &mut [&mut recorder, &mut range], |_, _| {})
+            .with_context(|| format!("{} = {value}", self.parameter.label()))?;
+        let midspan = recorder.column("bridge.midspan.u").unwrap_or_default();
+        // The samples on the grid k h (a last shorter step's sample is left out, as `vbi comfort` does).
+        let on_grid = (scenario.end_time() / h * (1.0 + 1e-12)).floor() as usize + 1;
+        let mut bodies = vec![];
+        for name in &names {
+            let mut a = recorder.column(name).unwrap_or_default();
+            a.truncate(on_grid);
+            let verdict = vbi_comfort::assess(&a, h).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+            bodies.push(BodyPoint { name: name.clone(), peak: verdict.peak, wb_rms: verdict.wb_rms });
+        }
+        let (governing, top) = bodies
+            .iter()
+            .max_by(|a, b| a.peak.total_cmp(&b.peak))
+            .map(|b| (b.name.clone(), b.peak))
+            .unwrap_or_default();
+        let wb_rms = bodies.iter().map(|b| b.wb_rms).fold(0.0, f64::max);
+        Ok(CaseResult {
+            index,
+            cases: self.values.len(),
+            parameter: self.parameter,
+            value,
+            midspan_peak: vbi_reference::peak(&midspan),
+            bodies,
+            peak: top,
+            governing,
+            wb_rms,
+        })
+    }
+}
+
+/// The file of case `index` in `dir`.
+pub fn case_file(dir: &Path, index: usize) -> PathBuf {
+    dir.join(format!("case-{index:06}.json"))
+}
+
+/// Writes a case's JSON to a temporary name beside its file and renames it into place.
+pub fn write_case(dir: &Path, result: &CaseResult) -> Result<()> {
+    let path = case_file(dir, result.index);
+    let temporary = dir.join(format!(".case-{:06}.json.{}", result.index, std::process::id()));
+    std::fs::write(&temporary, serde_json::to_string_pretty(result)?)
+        .with_context(|| format!("cannot write {}", temporary.display()))?;
+    std::fs::rename(&temporary, &path)
+        .with_context(|| format!("cannot rename {} to {}", temporary.display(), path.display()))
+}
+
+/// Reads every case file of `dir`, checks that they form one whole study, and returns them by index.
+pub fn read_cases(dir: &Path) -> Result<Vec<CaseResult>> {
+    let mut cases = vec![];
+    let entries = std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
+    for entry in entries {
+        let path = entry?.path();
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        if name.starts_with("case-") && name.ends_with(".json") {
+            let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+            let case: CaseResult =
+                serde_json::from_str(&text).with_context(|| format!("{} is not a case of a study", path.display()))?;
+            cases.push(case);
+        }
+    }
+    cases.sort_by_key(|c| c.index);
+    let Some(first) = cases.first() else { bail!("{} holds no case files (case-*.json)", dir.display()) };
+    let (total, parameter) = (first.cases, first.parameter);
+    if let Some(c) = cases.iter().find(|c| c.cases != total || c.parameter != parameter) {
+        bail!(
+            "{}: case {} is of another study ({} cases of {:?}, not {total} of {parameter:?})",
+            dir.display(),
+            c.index,
+            c.cases,
+            c.parameter
+        );
+    }
+    let missing: Vec<usize> = (0..total).filter(|k| cases.binary_search_by_key(k, |c| c.index).is_err()).collect();
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(10).map(|k| k.to_string()).collect();
+        bail!(
+            "{}: {} of {total} cases are missing (e.g. {}): run their shards again",
+            dir.display(),
+            missing.len(),
+            shown.join(", ")
+        );
+    }
+    Ok(cases)
+}
+
+/// The table of a study: one row per case, `value,peak,wb_rms,governing,midspan_peak` and each body
+/// point's peak and Wb RMS, numbers in their shortest exact form.
+pub fn table(cases: &[CaseResult]) -> String {
+    let mut s = String::from("value,peak,wb_rms,governing,midspan_peak");
+    for b in cases.first().map_or(&[][..], |c| &c.bodies[..]) {
+        s += &format!(",{0}.peak,{0}.wb_rms", b.name);
+    }
+    s.push('\n');
+    for c in cases {
+        s += &format!("{:?},{:?},{:?},{},{:?}", c.value, c.peak, c.wb_rms, c.governing, c.midspan_peak);
+        for b in &c.bodies {
+            s += &format!(",{:?},{:?}", b.peak, b.wb_rms);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The speeds at which a train's loads repeat at a bridge frequency, v = f d / i (km/h) for the
+/// frequencies `f` (Hz), the distances `d` (m) and i = 1, 2, 3, within [low, high] km/h: (speed,
+/// what it is).
+pub fn resonance_speeds(frequencies: &[f64], distances: &[(f64, String)], low: f64, high: f64) -> Vec<(f64, String)> {
+    let mut out = vec![];
+    for (n, f) in frequencies.iter().enumerate() {
+        for (d, what) in distances {
+            for i in 1..=3 {
+                let v = 3.6 * f * d / i as f64;
+                if (low..=high).contains(&v) {
+                    out.push((v, format!("f{} = {f:.2} Hz, {what} {d} m, i = {i}", n + 1)));
+                }
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_and_shards_parse_or_are_refused() {
+        assert_eq!(range("50:53:1").unwrap(), vec![50.0, 51.0, 52.0, 53.0]);
+        assert_eq!(range("0:0.25:0.05").unwrap().len(), 6, "0.25 is reached despite rounding");
+        assert_eq!(range("125:125:1").unwrap(), vec![125.0]);
+        for bad in ["50:300", "a:b:c", "300:50:1", "0:1:0", "0:1:-1", "0:1e9:1e-3", "nan:1:1"] {
+            assert!(range(bad).is_err(), "{bad}");
+        }
+        assert_eq!(shard("2/8").unwrap(), (2, 8));
+        for bad in ["0/3", "4/3", "1/0", "x", "1-3"] {
+            assert!(shard(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// v = f d / i: 4.78 Hz over a 26.6 m coach is 457.7 km/h, its halves and thirds 228.9 and 152.6.
+    #[test]
+    fn resonance_speeds_are_frequency_times_distance() {
+        let found = resonance_speeds(&[4.78], &[(26.6, "coach length".into())], 100.0, 300.0);
+        let speeds: Vec<f64> = found.iter().map(|(v, _)| (v * 10.0).round() / 10.0).collect();
+        assert_eq!(speeds, vec![152.6, 228.9]);
+        assert!(found[0].1.contains("i = 3"));
+    }
+}
