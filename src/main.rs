@@ -54,6 +54,10 @@ enum Command {
         /// A TOML file whose [run] table says how to run a .ssp (same keys as a scenario's).
         #[arg(long)]
         settings: Option<PathBuf>,
+        /// For a .ssp: load components whose FMU lies outside the archive (`../x.fmu`, an absolute
+        /// path); refused without it, as an archive should carry what it runs.
+        #[arg(long)]
+        allow_outside_fmus: bool,
     },
     /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
     Reference {
@@ -204,7 +208,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Run { scenario, out, every, variables, quiet, log, ssp, options, settings } => {
+        Command::Run { scenario, out, every, variables, quiet, log, ssp, options, settings, allow_outside_fmus } => {
             options.overrides().and_then(|overrides| {
                 commands::run::run(commands::run::RunArgs {
                     scenario: &scenario,
@@ -216,6 +220,7 @@ fn main() -> ExitCode {
                     ssp: ssp.as_deref(),
                     settings: settings.as_deref(),
                     overrides,
+                    allow_outside_fmus,
                 })
             })
         }

@@ -2,7 +2,8 @@
 //! component whose FMU lies outside the archive (`../…` or an absolute path, even one that exists),
 //! a component joined to itself, an input fed twice, a connection to an unknown element, no
 //! components. Each is refused with a message that names the archive and the fault; none panics, and
-//! the archive they were made from runs.
+//! the archive they were made from runs. With --allow-outside-fmus a component outside the archive is
+//! loaded, with a note naming it, and runs as the archive's own.
 
 mod common;
 
@@ -130,4 +131,34 @@ fn a_system_of_one_component_runs() {
         last.split(',').skip(1).all(|v| v.parse::<f64>().unwrap() == 0.0),
         "an unloaded bridge stays at rest: {last}"
     );
+}
+
+/// The user may allow an FMU outside the archive: `../Bridge.fmu` beside the .ssp, or an absolute
+/// path; the run then says so and gives the same numbers as the archive's own FMU.
+#[test]
+fn an_fmu_outside_the_archive_runs_when_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = base_ssp(dir.path());
+    let nested = dir.path().join("nested");
+    std::fs::create_dir(&nested).unwrap();
+    let outside = dir.path().join("Bridge.fmu");
+    {
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&base).unwrap()).unwrap();
+        let mut bytes = Vec::new();
+        archive.by_name("resources/Bridge.fmu").unwrap().read_to_end(&mut bytes).unwrap();
+        std::fs::write(&outside, bytes).unwrap();
+    }
+    let reference = dir.path().join("inside.csv");
+    let (ok, err) = vbi(&["run", base.to_str().unwrap(), "--quiet", "--out", reference.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let absolute = outside.display().to_string();
+    for (name, source) in [("parent", "../Bridge.fmu".to_string()), ("absolute", absolute)] {
+        let ssp = nested.join(format!("{name}.ssp"));
+        edited(&base, &ssp, |s| s.replace("resources/Bridge.fmu", &source));
+        let csv = dir.path().join(format!("{name}.csv"));
+        let (ok, err) = vbi(&["run", ssp.to_str().unwrap(), "--out", csv.to_str().unwrap(), "--allow-outside-fmus"]);
+        assert!(ok, "{name}: {err}");
+        assert!(err.contains("outside the archive") && err.contains(&source), "{name}: the run says so: {err}");
+        assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&reference).unwrap(), "{name}: the same numbers");
+    }
 }

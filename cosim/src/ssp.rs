@@ -219,8 +219,15 @@ pub struct SspSystem {
 }
 
 impl SspSystem {
-    /// Opens the .ssp: reads SystemStructure.ssd and opens each component's FMU.
+    /// Opens the .ssp: reads SystemStructure.ssd and opens each component's FMU, which must lie in
+    /// the archive (an archive carries what it runs).
     pub fn open(path: &Path) -> Result<Self> {
+        Self::open_with(path, false)
+    }
+
+    /// [`SspSystem::open`], and with `outside` also components whose `source` leaves the archive
+    /// (`../x.fmu`, taken from the .ssp's folder, or an absolute path), as the user allowed.
+    pub fn open_with(path: &Path, outside: bool) -> Result<Self> {
         let structure = SystemStructure::read_ssp(path)?;
         let at = path.display().to_string();
         if structure.components.is_empty() {
@@ -233,10 +240,20 @@ impl SspSystem {
         crate::import::unpack(path, folder.path())?;
         let mut fmus = Vec::new();
         for c in &structure.components {
-            let source = folder.path().join(&c.source);
-            if !source.starts_with(folder.path()) || c.source.contains("..") {
-                return Err(bad(&at, format!("component `{}`: source `{}` is outside the archive", c.name, c.source)));
-            }
+            let inside = folder.path().join(&c.source);
+            let source = if inside.starts_with(folder.path()) && !c.source.contains("..") {
+                inside
+            } else if outside {
+                path.parent().unwrap_or(Path::new(".")).join(&c.source)
+            } else {
+                return Err(bad(
+                    &at,
+                    format!(
+                        "component `{}`: source `{}` is outside the archive (allow it with --allow-outside-fmus)",
+                        c.name, c.source
+                    ),
+                ));
+            };
             fmus.push(Fmu::open(&source)?);
         }
         Ok(SspSystem { fmus, structure, _folder: folder })

@@ -32,6 +32,8 @@ pub struct RunArgs<'a> {
     pub settings: Option<&'a Path>,
     /// `[run]` keys given on the command line, as TOML values; they override the file's.
     pub overrides: toml::Table,
+    /// For a .ssp: load components whose FMU lies outside the archive.
+    pub allow_outside_fmus: bool,
 }
 
 /// A path made absolute with its folder resolved (the file itself need not exist yet).
@@ -206,7 +208,12 @@ fn print_summary(args: &RunArgs<'_>, text: String) {
 /// `--settings` and the command line say (by default Gauss–Seidel of degree 1 in the order of the
 /// components), every output connector recorded.
 fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
-    let system = SspSystem::open(args.scenario)?;
+    let system = SspSystem::open_with(args.scenario, args.allow_outside_fmus)?;
+    if !args.quiet {
+        for c in system.structure.components.iter().filter(|c| c.source.starts_with('/') || c.source.contains("..")) {
+            eprintln!("note: component `{}` is loaded from outside the archive: {}", c.name, c.source);
+        }
+    }
     let file_run = match args.settings {
         Some(path) => {
             #[derive(serde::Deserialize)]
@@ -259,6 +266,9 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     }
     if args.settings.is_some() {
         bail!("--settings is for a .ssp; a scenario has its own [run] table");
+    }
+    if args.allow_outside_fmus {
+        bail!("--allow-outside-fmus is for a .ssp; a scenario's FMUs are made for it");
     }
     let mut scenario = Scenario::load(args.scenario)?;
     scenario.run = overridden(&scenario.run, &args.overrides)
