@@ -23,19 +23,7 @@ fn bridge_fmu(dir: &Path) -> PathBuf {
 
 /// A copy of `fmu` with some entries replaced.
 fn rewrite(fmu: &Path, out: &Path, replace: &[(&str, Vec<u8>)]) {
-    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
-    let mut writer = zip::ZipWriter::new(std::fs::File::create(out).unwrap());
-    let options = zip::write::SimpleFileOptions::default();
-    for i in 0..archive.len() {
-        let mut entry = archive.by_index(i).unwrap();
-        let name = entry.name().to_string();
-        let mut data = Vec::new();
-        std::io::Read::read_to_end(&mut entry, &mut data).unwrap();
-        let data = replace.iter().find(|(n, _)| *n == name).map(|(_, d)| d.clone()).unwrap_or(data);
-        writer.start_file(name.as_str(), options).unwrap();
-        writer.write_all(&data).unwrap();
-    }
-    writer.finish().unwrap();
+    common::rewritten(fmu, out, |name, data| replace.iter().find(|(n, _)| *n == name).map_or(data, |(_, d)| d.clone()));
 }
 
 fn model_description(fmu: &Path) -> String {

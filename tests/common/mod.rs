@@ -35,22 +35,30 @@ pub fn example_of_workspace(name: &str) -> PathBuf {
     exe.parent().and_then(|p| p.parent()).expect("target/<profile>").join("examples").join(name)
 }
 
-/// A copy of the zip archive `from` (an .fmu or .ssp) at `to`, with entry `name`'s text `edit`ed.
-pub fn with_entry_edited(from: &std::path::Path, to: &std::path::Path, name: &str, edit: impl Fn(String) -> String) {
+/// A copy of the zip archive `from` (an .fmu or .ssp) at `to`, each entry's bytes passed through
+/// `edit(name, bytes)`.
+pub fn rewritten(from: &std::path::Path, to: &std::path::Path, edit: impl Fn(&str, Vec<u8>) -> Vec<u8>) {
     use std::io::{Read, Write};
     let mut archive = zip::ZipArchive::new(std::fs::File::open(from).unwrap()).unwrap();
     let mut writer = zip::ZipWriter::new(std::fs::File::create(to).unwrap());
     let options = zip::write::SimpleFileOptions::default();
     for i in 0..archive.len() {
         let mut entry = archive.by_index(i).unwrap();
-        let entry_name = entry.name().to_string();
+        let name = entry.name().to_string();
         let mut data = Vec::new();
         entry.read_to_end(&mut data).unwrap();
-        if entry_name == name {
-            data = edit(String::from_utf8(data).unwrap()).into_bytes();
-        }
-        writer.start_file(entry_name.as_str(), options).unwrap();
+        let data = edit(&name, data);
+        writer.start_file(name.as_str(), options).unwrap();
         writer.write_all(&data).unwrap();
     }
     writer.finish().unwrap();
+}
+
+/// A copy of the zip archive `from` at `to` with entry `name`'s text `edit`ed.
+pub fn with_entry_edited(from: &std::path::Path, to: &std::path::Path, name: &str, edit: impl Fn(String) -> String) {
+    rewritten(
+        from,
+        to,
+        |entry, data| if entry == name { edit(String::from_utf8(data).unwrap()).into_bytes() } else { data },
+    );
 }
