@@ -4,13 +4,14 @@
 Each shard is one `vbi sweep SCENARIO --<parameter> A:B:STEP --shard K/N --out DIR` process on a Dask
 worker (a local cluster of processes by default, or the scheduler at --scheduler); every shard writes
 its own case files into DIR, a shared folder, so a failed shard is simply submitted again (the cases it
-wrote are skipped). `vbi sweep merge DIR` then joins them.
+wrote are skipped; the script retries a failed shard twice). `vbi sweep merge DIR` then joins them.
 
 Usage: scripts/sweep-dask.py [--vbi VBI] [--scheduler ADDRESS] [--workers W] SCENARIO PARAMETER RANGE DIR SHARDS
   PARAMETER is speeds, primary-damping, secondary-damping or damping (vbi sweep's option without --),
   e.g. scripts/sweep-dask.py scenarios/virm6-coach-25m.toml speeds 50:300:1 study 8
 """
 import argparse
+import os
 import subprocess
 import sys
 
@@ -39,13 +40,15 @@ def main():
     a = p.parse_args()
     if a.shards < 1:
         sys.exit("shards must be at least 1")
+    # Workers may start elsewhere: every path absolute (DIR on a folder all workers share).
+    a.vbi, a.scenario, a.out = (os.path.abspath(p) for p in (a.vbi, a.scenario, a.out))
     if a.scheduler:
         client = Client(a.scheduler)
     else:
         client = Client(LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None))
     with client:
         futures = client.map(shard, *zip(*[(a.vbi, a.scenario, a.option, a.values, a.out, k, a.shards)
-                                          for k in range(1, a.shards + 1)]), pure=False)
+                                          for k in range(1, a.shards + 1)]), pure=False, retries=2)
         done = client.gather(futures)
         print(f"{len(done)} shards done on {len(client.scheduler_info()['workers'])} Dask workers")
     merged = subprocess.run([a.vbi, "sweep", "merge", a.out])

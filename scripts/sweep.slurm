@@ -2,7 +2,8 @@
 # A vbi sweep as a Slurm job array: one shard per array task, into a shared folder; merge afterwards
 # with `vbi sweep merge study` (or submit that as a job depending on this one: --dependency=afterok).
 #   sbatch --array=1-16 scripts/sweep.slurm scenarios/virm6-coach-25m.toml speeds 50:300:1 study
-# A shard that fails or is killed is simply resubmitted: the cases it wrote are skipped.
+# A shard that fails or is killed is simply resubmitted: the cases it wrote are skipped. The array's
+# indices must be 1..N without gaps (the shard is TASK_ID/TASK_COUNT).
 #SBATCH --job-name=vbi-sweep
 #SBATCH --cpus-per-task=2
 #SBATCH --time=00:30:00

@@ -30,6 +30,11 @@ pub fn read(path: &Path, columns: &[String]) -> Result<Vec<Record>> {
     let origin = path.display().to_string();
     let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or_default();
     let (names, times, series) = if first.contains(';') {
+        if !columns.is_empty() {
+            bail!(
+                "{origin} is a measurement (`time;acceleration`): it has one signal, no columns to name with --column"
+            );
+        }
         let stem = path.file_stem().map_or("measurement".into(), |s| s.to_string_lossy().into_owned());
         let (t, a) = measurement(&text, &origin)?;
         (vec![stem], t, vec![a])
@@ -111,13 +116,14 @@ fn even(name: String, t: &[f64], values: Vec<f64>, origin: &str) -> Result<Recor
     let mean = (t[t.len() - 1] - t[0]) / steps.len() as f64;
     let uneven = steps.iter().any(|d| (d - mean).abs() > 1e-6 * mean);
     // A run's last step may be shorter (an end that is no multiple of the step): drop its row.
-    let last_short = uneven && steps[..steps.len() - 1].iter().all(|d| (d - steps[0]).abs() <= 1e-9 * steps[0]);
+    let last_short = uneven && steps[..steps.len() - 1].iter().all(|d| (d - steps[0]).abs() <= 1e-6 * steps[0]);
     if last_short {
         let n = values.len() - 1;
         return Ok(Record { name, start: t[0], dt: steps[0], values: values[..n].to_vec(), resampled: false });
     }
+    // Even: the first interval is the step (t₁ − t₀ = h exactly for a run's CSV, as the run used).
     if !uneven {
-        return Ok(Record { name, start: t[0], dt: mean, values, resampled: false });
+        return Ok(Record { name, start: t[0], dt: steps[0], values, resampled: false });
     }
     let (dt, resampled) = resample(t, &values, None).map_err(|e| anyhow::anyhow!("{origin}: `{name}`: {e}"))?;
     Ok(Record { name, start: t[0], dt, values: resampled, resampled: true })

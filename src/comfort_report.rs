@@ -59,6 +59,11 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Line<'_>],
     Ok(svg)
 }
 
+/// Text as HTML.
+fn escaped(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
 fn section(record: &Record, verdict: &Assessment) -> Result<String> {
     let t = |k: usize| record.start + k as f64 * record.dt;
     let weighted = WB_ISO.apply(&record.values, record.dt);
@@ -107,8 +112,10 @@ fn section(record: &Record, verdict: &Assessment) -> Result<String> {
             verdict.en12299_comfort.to_string(),
         ),
     ];
-    let mut html =
-        format!("<h2>{}</h2>\n<table>\n<tr><th>measure</th><th>value</th><th>verdict</th></tr>\n", record.name);
+    let mut html = format!(
+        "<h2>{}</h2>\n<table>\n<tr><th>measure</th><th>value</th><th>verdict</th></tr>\n",
+        escaped(&record.name)
+    );
     for (m, v, d) in rows {
         writeln!(html, "<tr><td>{m}</td><td>{v}</td><td>{d}</td></tr>")?;
     }
@@ -121,7 +128,7 @@ fn section(record: &Record, verdict: &Assessment) -> Result<String> {
 pub fn write(dir: &Path, sources: &[PathBuf], records: &[(Record, Assessment)]) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join("index.html");
-    let listed: Vec<String> = sources.iter().map(|p| p.display().to_string()).collect();
+    let listed: Vec<String> = sources.iter().map(|p| escaped(&p.display().to_string())).collect();
     let mut html = format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>vbi comfort</title>\n<style>body{{font-family:sans-serif;max-width:800px;margin:auto}}td,th{{padding:2px 8px;text-align:left}}</style></head><body>\n<h1>Passenger comfort</h1>\n<p>From {}. Verdicts: EN 1990 Annex A2 Table A2.9 for the peak body acceleration, ISO 2631-1 C.2.3 for the Wb RMS, EN 12299 Table 8 for the vertical mean comfort index (its Wb parameters could not be checked against the standard: provisional).</p>\n",
         listed.join(", ")

@@ -224,12 +224,21 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
     let ready = Prepared { dir: entry.join("unpacked"), archive: entry.join(format!("{identifier}.fmu")) };
     let binary =
         ready.dir.join("binaries").join(platform()).join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
-    if ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() && binary.is_file() {
+    let complete = || ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() && binary.is_file();
+    if complete() {
         return Ok(ready);
     }
-    if entry.exists() {
-        // Half gone (a cleaner removed part of it): made again below.
-        let _ = std::fs::remove_dir_all(&entry);
+    if entry.exists() && !complete() {
+        // Half gone (a cleaner removed part of it): moved aside whole (one rename, so that a run
+        // that has just put a complete entry in place is never left without it) and made again.
+        let aside = root.join(format!(".{name}-stale-{}", std::process::id()));
+        if std::fs::rename(&entry, &aside).is_ok() {
+            let archive = aside.join(format!("{identifier}.fmu"));
+            // Another run completed it in between: put it back.
+            if !(archive.is_file() && std::fs::rename(&aside, &entry).is_ok()) {
+                let _ = std::fs::remove_dir_all(&aside);
+            }
+        }
     }
     std::fs::create_dir_all(&root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
     let scratch = tempfile::Builder::new()

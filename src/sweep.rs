@@ -60,7 +60,8 @@ pub fn range(text: &str) -> Result<Vec<f64>> {
     if count > 1e5 {
         bail!("the range {text} has {count:e} cases, more than 1e5");
     }
-    Ok((0..count as usize).map(|k| a + k as f64 * step).collect())
+    // Snapped to 1e-9 so that 0:0.25:0.05 gives 0.15, not 0.15000000000000002.
+    Ok((0..count as usize).map(|k| ((a + k as f64 * step) * 1e9).round() / 1e9).collect())
 }
 
 /// Shard K of N (K from 1): the cases whose index is K − 1 modulo N (slow and fast cases spread
@@ -130,8 +131,12 @@ impl Study {
 
     /// Checks every case's scenario before anything runs.
     pub fn check(&self, origin: &str) -> Result<()> {
-        if self.parameter != Parameter::SpeedKmh && self.scenario.train.preset.is_none() {
-            bail!("{origin}: a damping study needs a preset train (its suspensions' damping is 25 % of critical)");
+        if self.parameter != Parameter::SpeedKmh
+            && (self.scenario.train.preset.is_none() || self.scenario.train.model == vbi_scenario::TrainModel::OneDof)
+        {
+            bail!(
+                "{origin}: a damping study needs a preset train of the 2dof or coach model (its primary and secondary dampers are 25 % of critical; a 1-DOF mass has one suspension)"
+            );
         }
         for &v in &self.values {
             if self.parameter != Parameter::SpeedKmh && !(0.0..=2.0).contains(&v) {
@@ -161,8 +166,14 @@ impl Study {
                 .variables
                 .iter()
                 .filter(|v| suffixes.iter().any(|s| v.name.ends_with(s)))
-                .map(|v| (v.value_reference, v.start.unwrap_or(0.0) * scale))
+                .filter_map(|v| Some((v.value_reference, v.start? * scale)))
                 .collect();
+            if chosen.is_empty() {
+                bail!(
+                    "the vehicle has no {} parameters to scale (a damping study needs the 2dof or coach model)",
+                    suffixes.join(" or ")
+                );
+            }
             let (vrs, values): (Vec<u32>, Vec<f64>) = chosen.into_iter().unzip();
             vehicle.set_real(&vrs, &values)?;
         }
@@ -214,18 +225,25 @@ pub fn case_file(dir: &Path, index: usize) -> PathBuf {
     dir.join(format!("case-{index:06}.json"))
 }
 
-/// Writes a case's JSON to a temporary name beside its file and renames it into place.
-pub fn write_case(dir: &Path, result: &CaseResult) -> Result<()> {
-    let path = case_file(dir, result.index);
-    let temporary = dir.join(format!(".case-{:06}.json.{}", result.index, std::process::id()));
-    std::fs::write(&temporary, serde_json::to_string_pretty(result)?)
-        .with_context(|| format!("cannot write {}", temporary.display()))?;
-    std::fs::rename(&temporary, &path)
+/// Writes `text` to `path` by way of a temporary name beside it (a dot file, which no reader takes
+/// for a case), so that a writer killed midway leaves no half file.
+pub fn write_whole(path: &Path, text: &str) -> Result<()> {
+    let name = path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+    let temporary = path.with_file_name(format!(".{name}.{}", std::process::id()));
+    std::fs::write(&temporary, text).with_context(|| format!("cannot write {}", temporary.display()))?;
+    std::fs::rename(&temporary, path)
         .with_context(|| format!("cannot rename {} to {}", temporary.display(), path.display()))
 }
 
-/// Reads every case file of `dir`, checks that they form one whole study, and returns them by index.
-pub fn read_cases(dir: &Path) -> Result<Vec<CaseResult>> {
+/// Writes a case's JSON file whole ([`write_whole`]).
+pub fn write_case(dir: &Path, result: &CaseResult) -> Result<()> {
+    write_whole(&case_file(dir, result.index), &serde_json::to_string_pretty(result)?)
+}
+
+/// Reads every case file of `dir`, checks that they form the whole study of `values` (each index
+/// once, each at its value, all of one parameter and the same body points), and returns them by
+/// index.
+pub fn read_cases(dir: &Path, values: &[f64]) -> Result<Vec<CaseResult>> {
     let mut cases = vec![];
     let entries = std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
     for entry in entries {
@@ -240,15 +258,17 @@ pub fn read_cases(dir: &Path) -> Result<Vec<CaseResult>> {
     }
     cases.sort_by_key(|c| c.index);
     let Some(first) = cases.first() else { bail!("{} holds no case files (case-*.json)", dir.display()) };
-    let (total, parameter) = (first.cases, first.parameter);
-    if let Some(c) = cases.iter().find(|c| c.cases != total || c.parameter != parameter) {
-        bail!(
-            "{}: case {} is of another study ({} cases of {:?}, not {total} of {parameter:?})",
-            dir.display(),
-            c.index,
-            c.cases,
-            c.parameter
-        );
+    let (total, parameter) = (values.len(), first.parameter);
+    let names = |c: &CaseResult| c.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>();
+    let first_names = names(first);
+    let foreign = |c: &CaseResult| {
+        c.cases != total || c.parameter != parameter || values.get(c.index) != Some(&c.value) || names(c) != first_names
+    };
+    if let Some(c) = cases.iter().find(|c| foreign(c)) {
+        bail!("{}: case {} ({:?} = {}) is not of this study", dir.display(), c.index, c.parameter, c.value);
+    }
+    if let Some(w) = cases.windows(2).find(|w| w[0].index == w[1].index) {
+        bail!("{}: case {} is there twice (a copied file?)", dir.display(), w[0].index);
     }
     let missing: Vec<usize> = (0..total).filter(|k| cases.binary_search_by_key(k, |c| c.index).is_err()).collect();
     if !missing.is_empty() {

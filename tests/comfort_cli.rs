@@ -136,6 +136,12 @@ fn bad_input_is_refused_by_name() {
         let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap()]);
         assert!(!ok && err.contains(expected) && err.contains("bad.csv"), "{text:?}: {err}");
     }
+    std::fs::write(&path, "time,vehicle.body[1].a\n0,0\n0.001,1\n").unwrap();
     let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap(), "--column", "vehicle.body[9].a"]);
-    assert!(!ok, "{err}");
+    assert!(!ok && err.contains("no column `vehicle.body[9].a`"), "{err}");
+    let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap(), path.to_str().unwrap()]);
+    assert!(!ok && err.contains("twice"), "{err}");
+    std::fs::write(&path, "1,5;0,1\n1,6;0,2\n").unwrap();
+    let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap(), "--column", "x"]);
+    assert!(!ok && err.contains("is a measurement"), "{err}");
 }

@@ -56,7 +56,7 @@ fn values_beyond_the_physical_are_refused_by_name() {
         ("[train.force]", "force", &["1e300", "-1e300", "2e9"], "train.force[1].force"),
         ("[train.force]", "offset", &["1e300"], "train.force[1].offset"),
         ("[run]", "gravity", &["1e300", "2000"], "run.gravity"),
-        // Each within its range, but together a beam that 5750 kg would bend by 3.5 km.
+        // Each within its range, but together a beam that the train would bend by 1.8e4 km.
         ("[bridge]", "I", &["1e-9"], "bridge.EI"),
     ];
     for (section, key, values, named) in cases {

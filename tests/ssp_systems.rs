@@ -30,6 +30,14 @@ fn edited(ssp: &Path, out: &Path, edit: impl Fn(String) -> String) {
     common::with_entry_edited(ssp, out, "SystemStructure.ssd", edit);
 }
 
+/// The archive's Bridge.fmu, copied out to `to`.
+fn bridge_fmu_of(ssp: &Path, to: &Path) {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(ssp).unwrap()).unwrap();
+    let mut bytes = Vec::new();
+    archive.by_name("resources/Bridge.fmu").unwrap().read_to_end(&mut bytes).unwrap();
+    std::fs::write(to, bytes).unwrap();
+}
+
 /// The text between the first `<tag` and its closing `</tag>` (inclusive), removed.
 fn without(ssd: &str, tag: &str) -> String {
     let (open, close) = (format!("<{tag}"), format!("</{tag}>"));
@@ -60,12 +68,7 @@ fn systems_that_are_not_what_they_say_are_refused() {
 
     // An FMU that exists, outside the archive: still not loaded.
     let outside = dir.path().join("Bridge.fmu");
-    {
-        let mut archive = zip::ZipArchive::new(std::fs::File::open(&base).unwrap()).unwrap();
-        let mut bytes = Vec::new();
-        archive.by_name("resources/Bridge.fmu").unwrap().read_to_end(&mut bytes).unwrap();
-        std::fs::write(&outside, bytes).unwrap();
-    }
+    bridge_fmu_of(&base, &outside);
     let absolute = outside.display().to_string();
     type Edit = Box<dyn Fn(String) -> String>;
     let cases: Vec<(&str, Edit, &str)> = vec![
@@ -142,12 +145,7 @@ fn an_fmu_outside_the_archive_runs_when_allowed() {
     let nested = dir.path().join("nested");
     std::fs::create_dir(&nested).unwrap();
     let outside = dir.path().join("Bridge.fmu");
-    {
-        let mut archive = zip::ZipArchive::new(std::fs::File::open(&base).unwrap()).unwrap();
-        let mut bytes = Vec::new();
-        archive.by_name("resources/Bridge.fmu").unwrap().read_to_end(&mut bytes).unwrap();
-        std::fs::write(&outside, bytes).unwrap();
-    }
+    bridge_fmu_of(&base, &outside);
     let reference = dir.path().join("inside.csv");
     let (ok, err) = vbi(&["run", base.to_str().unwrap(), "--quiet", "--out", reference.to_str().unwrap()]);
     assert!(ok, "{err}");

@@ -81,7 +81,11 @@ fn shards_merged_are_one_machine_bit_for_bit() {
     // Another study into the same folder is refused.
     let (ok, _, err) = vbi(&["sweep", VIRM, "--speeds", "90:150:10", "--out", apart.to_str().unwrap()]);
     assert!(!ok && err.contains("another study"), "{err}");
-    // So are a damaged case and a case of another study among the files.
+    // So are a case there twice (a copied file), and a damaged case.
+    std::fs::copy(apart.join("case-000001.json"), apart.join("case-000001 copy.json")).unwrap();
+    let (ok, _, err) = vbi(&["sweep", "merge", apart.to_str().unwrap()]);
+    assert!(!ok && err.contains("case 1 is there twice"), "{err}");
+    std::fs::remove_file(apart.join("case-000001 copy.json")).unwrap();
     std::fs::write(apart.join("case-000009.json"), "not json").unwrap();
     let (ok, _, err) = vbi(&["sweep", "merge", apart.to_str().unwrap()]);
     assert!(!ok && err.contains("case-000009.json"), "{err}");
@@ -126,8 +130,12 @@ fn damping_studies_reach_the_fmus() {
     // A damping study needs a preset; a range must be one.
     let single = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml");
     let out = dir.path().join("x");
+    let one_dof = dir.path().join("virm-1dof.toml").to_str().unwrap().to_string();
+    std::fs::write(&one_dof, std::fs::read_to_string(VIRM).unwrap().replace("model = \"coach\"", "model = \"1dof\""))
+        .unwrap();
     for (args, expected) in [
         (vec!["sweep", single, "--damping", "0:0.2:0.1", "--out", out.to_str().unwrap()], "needs a preset"),
+        (vec!["sweep", &one_dof, "--damping", "0:0.2:0.1", "--out", out.to_str().unwrap()], "2dof or coach model"),
         (vec!["sweep", VIRM, "--speeds", "300:50:1", "--out", out.to_str().unwrap()], "A ≤ B"),
         (vec!["sweep", VIRM, "--speeds", "50:300", "--out", out.to_str().unwrap()], "A:B:STEP"),
         (vec!["sweep", VIRM, "--speeds", "50:300:1", "--shard", "4/3", "--out", out.to_str().unwrap()], "1 ≤ K ≤ N"),

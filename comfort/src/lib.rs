@@ -16,6 +16,13 @@ pub mod weighting;
 
 use serde::Serialize;
 
+/// The most samples a record may have (70 min at 1 kHz): the weighting's FFT holds twice as many.
+pub const MAX_SAMPLES: usize = 1 << 22;
+
+/// The shortest sampling interval taken, s (100 kHz; the weightings end at 100 Hz, so a finer record
+/// only costs memory: resample it).
+pub const MIN_INTERVAL: f64 = 1e-5;
+
 /// Every measure of one vertical acceleration record, SI units (m/s², VDV m/s^1.75).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Assessment {
@@ -49,7 +56,7 @@ pub struct Assessment {
     pub iso2631_perception: &'static str,
     /// EN 12299 Table 8 for N_MV,z.
     pub en12299_comfort: &'static str,
-    /// Duration, s, and sampling interval, s.
+    /// Duration, s.
     pub duration: f64,
     /// Sampling interval, s.
     pub dt: f64,
@@ -63,6 +70,12 @@ pub fn assess(a: &[f64], dt: f64) -> Result<Assessment, String> {
     }
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(format!("the sampling interval {dt} s is not a positive number"));
+    }
+    if dt < MIN_INTERVAL || a.len() > MAX_SAMPLES {
+        return Err(format!(
+            "{} samples every {dt:e} s: at most {MAX_SAMPLES} samples, at most every {MIN_INTERVAL:e} s (resample first)",
+            a.len()
+        ));
     }
     if let Some(k) = a.iter().position(|v| !v.is_finite()) {
         return Err(format!("sample {} is {}, not a finite number", k + 1, a[k]));

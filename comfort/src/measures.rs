@@ -35,7 +35,8 @@ fn trapezoid(y: &[f64], dt: f64) -> f64 {
 }
 
 /// The running RMS with linear integration over the last τ seconds at every sample,
-/// √(1/τ ∫_{t−τ}^t a² dt) (ISO 2631-1:1997 eq. 2; before τ has passed, over the time so far).
+/// √(1/τ ∫_{t−τ}^t a² dt) (ISO 2631-1:1997 eq. 2; before τ has passed the signal is taken as 0
+/// before its start, so the value is still divided by τ).
 pub fn running_rms(a: &[f64], dt: f64, tau: f64) -> Vec<f64> {
     let window = ((tau / dt).round() as usize).max(1);
     let mut sum = 0.0;
@@ -45,8 +46,7 @@ pub fn running_rms(a: &[f64], dt: f64, tau: f64) -> Vec<f64> {
         if i >= window {
             sum -= a[i - window] * a[i - window];
         }
-        let count = (i + 1).min(window);
-        out.push((sum.max(0.0) / count as f64).sqrt());
+        out.push((sum.max(0.0) / window as f64).sqrt());
     }
     out
 }
@@ -57,7 +57,10 @@ pub fn mtvv(a: &[f64], dt: f64) -> f64 {
 }
 
 /// RMS values of consecutive blocks of `seconds` (EN 12299:2009 eq. 1 with T = 5 s, the Mean
-/// Comfort method's a_ZP values; thesis eq. P.1); a record shorter than one block is one block.
+/// Comfort method's a_ZP values; thesis eq. P.1). A remainder shorter than a block is no block (the
+/// sliding values of [`running_rms`] cover it); a record shorter than one block is one block. The
+/// standard's Mean Comfort takes 5-minute zones: over a crossing of seconds, N_MV,z from these is an
+/// indication, not the standard's measure.
 pub fn block_rms(a: &[f64], dt: f64, seconds: f64) -> Vec<f64> {
     let block = ((seconds / dt).round() as usize).max(1);
     if a.len() < block {

@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use rustfft::FftPlanner;
+use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
 
 /// A spectrum: frequencies (Hz) and values.
@@ -34,7 +34,8 @@ pub fn hann(n: usize) -> Vec<f64> {
 
 fn fft(x: &[f64]) -> Vec<Complex64> {
     let mut buffer: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
-    FftPlanner::<f64>::new().plan_fft_forward(buffer.len()).process(&mut buffer);
+    // The scalar planner: the same bits on every machine.
+    FftPlannerScalar::<f64>::new().plan_fft_forward(buffer.len()).process(&mut buffer);
     buffer
 }
 
@@ -95,7 +96,8 @@ pub fn welch(a: &[f64], dt: f64, segment: usize) -> Spectrum {
 
 /// Samples at uneven times resampled onto the even grid t₀ + k dt by linear interpolation, with dt
 /// the median interval unless given (measurements need this before any FFT or weighting). Times
-/// must increase; a repeated time keeps its first sample.
+/// must not decrease (a repeated time's last sample is the one interpolated from); at most
+/// [`crate::MAX_SAMPLES`] samples result.
 pub fn resample(t: &[f64], a: &[f64], dt: Option<f64>) -> Result<(f64, Vec<f64>), String> {
     if t.len() != a.len() || t.len() < 2 {
         return Err(format!("{} times and {} values: need two or more of each, as many", t.len(), a.len()));
@@ -115,7 +117,14 @@ pub fn resample(t: &[f64], a: &[f64], dt: Option<f64>) -> Result<(f64, Vec<f64>)
         return Err(format!("the interval {dt} s is not a positive number"));
     }
     let span = t[t.len() - 1] - t[0];
-    let count = (span / dt).floor() as usize + 1;
+    let count = (span / dt).floor() + 1.0;
+    if count > crate::MAX_SAMPLES as f64 {
+        return Err(format!(
+            "{count:e} samples of {dt:e} s over {span:e} s is more than {:e}: is a time wrong?",
+            crate::MAX_SAMPLES as f64
+        ));
+    }
+    let count = count as usize;
     let mut out = Vec::with_capacity(count);
     let mut j = 0;
     for k in 0..count {

@@ -5,7 +5,7 @@
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-use rustfft::FftPlanner;
+use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
 
 /// The parameters of one weighting (frequencies in Hz; `f3 = None` for no a-v transition and
@@ -126,7 +126,8 @@ impl Weighting {
         let n = (a.len() + pad).next_power_of_two();
         let mut x: Vec<Complex64> = a.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         x.resize(n, Complex64::new(0.0, 0.0));
-        let mut planner = FftPlanner::<f64>::new();
+        // The scalar planner: the same bits on every machine (the SIMD ones choose by the CPU).
+        let mut planner = FftPlannerScalar::<f64>::new();
         planner.plan_fft_forward(n).process(&mut x);
         let df = 1.0 / (n as f64 * dt);
         for (k, bin) in x.iter_mut().enumerate() {

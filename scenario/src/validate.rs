@@ -47,13 +47,13 @@ mod range {
     pub const SECOND_MOMENT: Range = (1e-12, 1e4, "m⁴", "a wire to a hundred times the largest box girder");
     pub const BENDING: Range = (1e-6, 1e18, "N m²", "a wire to a hundred times the stiffest girder");
     pub const MASS_PER_LENGTH: Range = (1e-3, 1e7, "kg/m", "a thread to a hundred times the heaviest deck");
-    pub const SPEED: Range = (1e-9, 1e3, "m/s", "creeping to three times the fastest rail vehicle");
+    pub const SPEED: Range = (1e-9, 1e3, "m/s", "creeping to six times the fastest rail vehicle");
     pub const SPEED_KMH: Range = (3.6e-9, 3.6e3, "km/h", SPEED.3);
     pub const MASS: Range = (1e-6, 1e7, "kg", "a milligram to a hundred times the heaviest rail car");
     pub const UNSPRUNG: Range = (0.0, 1e7, "kg", "none to a hundred times the heaviest rail car");
-    pub const STIFFNESS: Range = (1e-6, 1e12, "N/m", "a hair spring to a thousand times a primary spring");
-    pub const DAMPING: Range = (0.0, 1e10, "N s/m", "none to ten thousand times a primary damper");
-    pub const FORCE: Range = (-1e9, 1e9, "N", "a million tonnes-force either way");
+    pub const STIFFNESS: Range = (1e-6, 1e12, "N/m", "a hair spring to 10⁵ times a primary spring");
+    pub const DAMPING: Range = (0.0, 1e10, "N s/m", "none to 10⁵ times a primary damper");
+    pub const FORCE: Range = (-1e9, 1e9, "N", "10⁵ tonnes-force either way");
     pub const OFFSET: Range = (0.0, 1e5, "m", "on the bridge to a hundred kilometres behind it");
     pub const GRAVITY: Range = (0.0, 1e3, "m/s²", "none to a hundred times the Earth's");
 }

@@ -11,7 +11,8 @@ use vbi_comfort::{Assessment, assess};
 /// The subcommand.
 pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Path>) -> Result<()> {
     if let Some(dir) = report {
-        if let Some(p) = paths.iter().find(|p| p.canonicalize().ok() == dir.join("index.html").canonicalize().ok()) {
+        let page = dir.join("index.html").canonicalize().ok();
+        if let Some(p) = paths.iter().find(|p| page.is_some() && p.canonicalize().ok() == page) {
             bail!("--report {} would overwrite the input {}", dir.display(), p.display());
         }
     }
@@ -36,6 +37,10 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
             }
             records.push((record, verdict));
         }
+    }
+    let mut seen = std::collections::HashSet::new();
+    if let Some((r, _)) = records.iter().find(|(r, _)| !seen.insert(r.name.as_str())) {
+        bail!("two records are called `{}` (the same file or column twice?): name each once", r.name);
     }
     if json {
         let by_name: BTreeMap<&str, &Assessment> = records.iter().map(|(r, a)| (r.name.as_str(), a)).collect();

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use vbi::coupled::ScenarioFmus;
 use vbi::sweep::{
-    CaseResult, Parameter, Study, case_file, range, read_cases, resonance_speeds, shard, table, write_case,
+    CaseResult, Parameter, Study, case_file, range, read_cases, resonance_speeds, shard, table, write_case, write_whole,
 };
 use vbi_scenario::Scenario;
 
@@ -64,11 +64,7 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
                 );
             }
         }
-        Err(_) => {
-            let temporary = args.out.join(format!(".study.json.{}", std::process::id()));
-            std::fs::write(&temporary, serde_json::to_string_pretty(&record)?)?;
-            std::fs::rename(&temporary, &study_path)?;
-        }
+        Err(_) => write_whole(&study_path, &serde_json::to_string_pretty(&record)?)?,
     }
     let fmus = ScenarioFmus::new(&study.scenario)?;
     let mine: Vec<usize> = (0..study.values.len()).filter(|i| i % n == k - 1).collect();
@@ -106,12 +102,12 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
 /// Joins the case files of `dir` into `dir/sweep.csv` and the plot `dir/sweep.svg`; prints the case
 /// of the largest peak body acceleration and the resonance speeds in the range.
 pub fn merge(dir: &Path, quiet: bool) -> Result<()> {
-    let cases = read_cases(dir)?;
     let study_path = dir.join("study.json");
     let study: StudyFile = serde_json::from_str(
         &std::fs::read_to_string(&study_path).with_context(|| format!("cannot read {}", study_path.display()))?,
     )
     .with_context(|| format!("{} is not a study's description", study_path.display()))?;
+    let cases = read_cases(dir, &study.values)?;
     let csv = dir.join("sweep.csv");
     std::fs::write(&csv, table(&cases)).with_context(|| format!("cannot write {}", csv.display()))?;
     let scenario = Scenario::parse(&study.scenario, &study_path.display().to_string())?;

@@ -350,8 +350,12 @@ impl Model for VehicleFmu {
     }
 
     fn fits(&self, saved: &Self) -> Result<(), String> {
-        if saved.slots != self.slots || saved.owner != self.owner || saved.coaches != self.coaches {
-            return Err("its variables, contacts or coaches are not this train's".into());
+        if saved.slots != self.slots
+            || saved.owner != self.owner
+            || saved.coaches != self.coaches
+            || saved.inertia_here != self.inertia_here
+        {
+            return Err("its variables, contacts, coaches or partition are not this train's".into());
         }
         let n = self.offsets.len();
         let sizes = [saved.offsets.len(), saved.rail.len(), saved.rail_rates.len(), saved.acceleration_rates.len()];
@@ -363,6 +367,7 @@ impl Model for VehicleFmu {
         }
         for (k, (ours, theirs)) in self.units.iter().zip(&saved.units).enumerate() {
             let same = theirs.spec.kind == ours.spec.kind
+                && theirs.spec.coach == ours.spec.coach
                 && theirs.spec.contacts == ours.spec.contacts
                 && theirs.spec.parameters.len() == ours.spec.parameters.len()
                 && theirs.z.len() == ours.z.len();

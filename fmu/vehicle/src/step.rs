@@ -81,8 +81,9 @@ impl UnitStep {
 }
 
 /// The step of any length as the action of the augmented system's exponential on (z, w), by its
-/// Taylor series in s sub-steps (the truncated-Taylor method of Al-Mohy & Higham, SIAM J. Sci.
-/// Comput. 33 (2011) 488–511, with s from d₄ = ‖A⁴‖₁^¼ so that each sub-step has h d₄ / s ≤ ½):
+/// Taylor series in s sub-steps (after the truncated-Taylor method of Al-Mohy & Higham, SIAM J. Sci.
+/// Comput. 33 (2011) 488–511, simplified: s from d₄ = ‖A⁴‖₁^¼ so that each sub-step has h d₄ / s ≤ ½,
+/// and terms summed until two in a row fall below rounding):
 /// the same exact step as [`UnitStep`] to rounding, at the cost of a few products with A.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnitGenerator {
@@ -142,7 +143,8 @@ impl UnitGenerator {
                 // chain ends after three terms by itself).
                 let largest = |v: &[f64]| v[..self.states].iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 let (size, total) = (largest(term), largest(y));
-                if size + previous <= f64::EPSILON * total {
+                // Not before the inputs' chain (three terms) has reached the state.
+                if k > 3 && size + previous <= f64::EPSILON * total {
                     break;
                 }
                 previous = size;
