@@ -1,0 +1,174 @@
+//! A plane-frame finite-element model (issue 10, part 1): nodes, frame elements and axial links
+//! ([`element`]), supports, assembly, the static solution and the modal analysis (K φ = ω² M φ by the
+//! Cholesky reduction of M and a symmetric eigensolver, mass-normalised modes). Dense matrices: fit
+//! for the 2D models of a few thousand degrees of freedom.
+
+pub mod element;
+
+use nalgebra::{DMatrix, DVector};
+
+use element::Section;
+
+/// A member: a frame element or an axial-only link between two nodes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Member {
+    /// Node indices.
+    pub nodes: [usize; 2],
+    /// Its section.
+    pub section: Section,
+    /// Axial only (a pin-jointed bar).
+    pub link: bool,
+}
+
+/// A plane frame: nodes (x, y), members, and the fixed degrees of freedom (node, 0 = u | 1 = v | 2 = θ).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// Node coordinates, m.
+    pub nodes: Vec<[f64; 2]>,
+    /// Members.
+    pub members: Vec<Member>,
+    /// Supports: (node, degree of freedom) held at zero.
+    pub fixed: Vec<(usize, usize)>,
+}
+
+/// Natural modes: circular frequencies (rad/s, ascending) and mode shapes (columns over all degrees
+/// of freedom, fixed ones zero), mass-normalised (φᵀ M φ = 1).
+#[derive(Clone, Debug)]
+pub struct Modes {
+    /// ω_n, rad/s.
+    pub omega: Vec<f64>,
+    /// Columns φ_n over the 3 × nodes degrees of freedom.
+    pub shapes: DMatrix<f64>,
+}
+
+impl Modes {
+    /// f_n, Hz.
+    pub fn frequencies(&self) -> Vec<f64> {
+        self.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
+    }
+}
+
+impl Frame {
+    /// Degrees of freedom, 3 a node.
+    pub fn dofs(&self) -> usize {
+        3 * self.nodes.len()
+    }
+
+    /// Checks the model: members between distinct existing nodes of positive length, positive
+    /// sections, supports on existing degrees of freedom.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.nodes.len();
+        if let Some(k) = self.nodes.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
+            return Err(format!("node {k} has coordinates that are not finite numbers"));
+        }
+        for (k, m) in self.members.iter().enumerate() {
+            let [a, b] = m.nodes;
+            if a >= n || b >= n || a == b {
+                return Err(format!("member {k} joins nodes {a} and {b} of {n}"));
+            }
+            let (p, q) = (self.nodes[a], self.nodes[b]);
+            if (q[0] - p[0]).hypot(q[1] - p[1]) <= 0.0 {
+                return Err(format!("member {k} has no length"));
+            }
+            let s = &m.section;
+            let bending_ok = m.link || s.second_moment > 0.0;
+            if !(s.youngs_modulus > 0.0 && s.area > 0.0 && s.mass_per_length >= 0.0 && bending_ok) {
+                return Err(format!("member {k} has a section that is not positive: {s:?}"));
+            }
+        }
+        if let Some((node, dof)) = self.fixed.iter().find(|(node, dof)| *node >= n || *dof > 2) {
+            return Err(format!("support on node {node}, degree of freedom {dof}, which does not exist"));
+        }
+        Ok(())
+    }
+
+    /// Global stiffness and mass matrices (all degrees of freedom).
+    pub fn assemble(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.dofs();
+        let (mut k, mut m) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        for member in &self.members {
+            let [a, b] = member.nodes;
+            let (pa, pb) = (self.nodes[a], self.nodes[b]);
+            let (ke, me) = if member.link {
+                element::link(pa, pb, &member.section)
+            } else {
+                element::frame(pa, pb, &member.section)
+            };
+            let index = |i: usize| if i < 3 { 3 * a + i } else { 3 * b + i - 3 };
+            for i in 0..6 {
+                for j in 0..6 {
+                    k[(index(i), index(j))] += ke[(i, j)];
+                    m[(index(i), index(j))] += me[(i, j)];
+                }
+            }
+        }
+        (k, m)
+    }
+
+    /// The free degrees of freedom (not fixed, and with stiffness: a rotation that only links touch
+    /// carries none).
+    fn free(&self, k: &DMatrix<f64>) -> Vec<usize> {
+        (0..self.dofs()).filter(|&d| !self.fixed.contains(&(d / 3, d % 3)) && k[(d, d)] > 0.0).collect()
+    }
+
+    /// The static displacements under nodal loads `f` (3 a node: Fx, Fy, M), all degrees of freedom.
+    pub fn static_solution(&self, f: &[f64]) -> Result<DVector<f64>, String> {
+        self.validate()?;
+        if f.len() != self.dofs() {
+            return Err(format!("{} loads for {} degrees of freedom", f.len(), self.dofs()));
+        }
+        let (k, _) = self.assemble();
+        let free = self.free(&k);
+        let kf = k.select_rows(&free).select_columns(&free);
+        let ff = DVector::from_iterator(free.len(), free.iter().map(|&d| f[d]));
+        let u = kf
+            .cholesky()
+            .ok_or("the stiffness matrix is not positive definite: the frame is a mechanism (check the supports)")?
+            .solve(&ff);
+        let mut all = DVector::zeros(self.dofs());
+        for (i, &d) in free.iter().enumerate() {
+            all[d] = u[i];
+        }
+        Ok(all)
+    }
+
+    /// The `count` lowest natural modes (all if fewer), by the Cholesky reduction M = L Lᵀ,
+    /// C = L⁻¹ K L⁻ᵀ, C y = ω² y, φ = L⁻ᵀ y (Bathe, *Finite Element Procedures*, §10.2.5).
+    pub fn modes(&self, count: usize) -> Result<Modes, String> {
+        self.validate()?;
+        let (k, m) = self.assemble();
+        let free = self.free(&k);
+        let kf = k.select_rows(&free).select_columns(&free);
+        let mf = m.select_rows(&free).select_columns(&free);
+        let l = mf
+            .cholesky()
+            .ok_or("the mass matrix is not positive definite: every free degree of freedom needs mass")?
+            .l();
+        let l_inv = l.clone().try_inverse().ok_or("the mass matrix is singular")?;
+        let c = &l_inv * kf * l_inv.transpose();
+        let c = (&c + c.transpose()) * 0.5;
+        let eigen = c.symmetric_eigen();
+        let mut order: Vec<usize> = (0..free.len()).collect();
+        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+        order.truncate(count.min(free.len()));
+        let mut shapes = DMatrix::zeros(self.dofs(), order.len());
+        let mut omega = Vec::with_capacity(order.len());
+        for (col, &e) in order.iter().enumerate() {
+            let value = eigen.eigenvalues[e];
+            omega.push(value.max(0.0).sqrt());
+            let phi = l_inv.transpose() * eigen.eigenvectors.column(e);
+            for (i, &d) in free.iter().enumerate() {
+                shapes[(d, col)] = phi[i];
+            }
+        }
+        Ok(Modes { omega, shapes })
+    }
+}
+
+/// A straight, simply supported beam along x of `elements` frame elements (pinned at x = 0, on a
+/// roller at x = L): the FE counterpart of the modal beam, for checks and the mesh study of App. K.1.
+pub fn simply_supported_beam(length: f64, section: Section, elements: usize) -> Frame {
+    let nodes: Vec<[f64; 2]> = (0..=elements).map(|k| [length * k as f64 / elements as f64, 0.0]).collect();
+    let members = (0..elements).map(|k| Member { nodes: [k, k + 1], section, link: false }).collect();
+    Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (elements, 1)] }
+}
