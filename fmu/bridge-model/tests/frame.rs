@@ -118,3 +118,29 @@ fn bad_frames_are_refused() {
     frame.fixed.push((7, 1));
     assert!(frame.validate().unwrap_err().contains("node 7"));
 }
+
+/// An inclined cantilever bends as a horizontal one: a load across its axis at the tip deflects it by
+/// PL³/3EI along that direction, and one along its axis stretches it by PL/EA, at any angle.
+#[test]
+fn inclined_members_are_rotated_correctly() {
+    let s = Section { youngs_modulus: 2.1e11, area: 0.02, second_moment: 1e-4, mass_per_length: 100.0 };
+    let (l, p) = (5.0, 1000.0);
+    for angle in [0.0f64, 0.3, 1.1, 2.5] {
+        let (c, sn) = (angle.cos(), angle.sin());
+        let n = 8;
+        let nodes: Vec<[f64; 2]> =
+            (0..=n).map(|k| [l * k as f64 / n as f64 * c, l * k as f64 / n as f64 * sn]).collect();
+        let members = (0..n).map(|k| Member { nodes: [k, k + 1], section: s, link: false }).collect();
+        let frame = Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (0, 2)] };
+        let mut across = vec![0.0; frame.dofs()];
+        (across[3 * n], across[3 * n + 1]) = (-p * sn, p * c);
+        let u = frame.static_solution(&across).unwrap();
+        let along = -u[3 * n] * sn + u[3 * n + 1] * c;
+        assert!((along / (p * l.powi(3) / (3.0 * 2.1e11 * 1e-4)) - 1.0).abs() < 1e-9, "{angle}: {along}");
+        let mut axial = vec![0.0; frame.dofs()];
+        (axial[3 * n], axial[3 * n + 1]) = (p * c, p * sn);
+        let u = frame.static_solution(&axial).unwrap();
+        let stretch = u[3 * n] * c + u[3 * n + 1] * sn;
+        assert!((stretch / (p * l / (2.1e11 * 0.02)) - 1.0).abs() < 1e-9, "{angle}: {stretch}");
+    }
+}

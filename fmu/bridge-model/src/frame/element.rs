@@ -95,3 +95,20 @@ pub fn link(a: [f64; 2], b: [f64; 2], section: &Section) -> (Matrix6, Matrix6) {
     }
     (k, m)
 }
+
+/// The consistent nodal loads of a load `q` per unit length (N/m, global components (qx, qy))
+/// spread uniformly along a frame element from a to b: axially qₐL/2 at each end, transversely
+/// q_t L/2 and ±q_t L²/12 (Przemieniecki §5.8), in the global axes.
+pub fn uniform_load(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> SVector<f64, 6> {
+    let (t, l) = rotation(a, b);
+    let (axial, transverse) = (t[(0, 0)] * q[0] + t[(0, 1)] * q[1], t[(1, 0)] * q[0] + t[(1, 1)] * q[1]);
+    let local = SVector::<f64, 6>::from_column_slice(&[
+        axial * l / 2.0,
+        transverse * l / 2.0,
+        transverse * l * l / 12.0,
+        axial * l / 2.0,
+        transverse * l / 2.0,
+        -transverse * l * l / 12.0,
+    ]);
+    t.transpose() * local
+}

@@ -3,6 +3,7 @@
 //! Cholesky reduction of M and a symmetric eigensolver, mass-normalised modes). Dense matrices: fit
 //! for the 2D models of a few thousand degrees of freedom.
 
+pub mod arch2d;
 pub mod element;
 
 use nalgebra::{DMatrix, DVector};
@@ -80,6 +81,33 @@ impl Frame {
             return Err(format!("support on node {node}, degree of freedom {dof}, which does not exist"));
         }
         Ok(())
+    }
+
+    /// The total mass, kg (Σ mass per length × length).
+    pub fn mass(&self) -> f64 {
+        self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum()
+    }
+
+    /// A member's length, m.
+    pub fn length(&self, member: &Member) -> f64 {
+        let (a, b) = (self.nodes[member.nodes[0]], self.nodes[member.nodes[1]]);
+        (b[0] - a[0]).hypot(b[1] - a[1])
+    }
+
+    /// The consistent nodal loads (3 a node) of a load per unit length `q(x)` (global (qx, qy), N/m,
+    /// taken at each element's middle) on the frame elements `on` selects.
+    pub fn distributed_load(&self, on: impl Fn(usize) -> bool, q: impl Fn(f64) -> [f64; 2]) -> Vec<f64> {
+        let mut f = vec![0.0; self.dofs()];
+        for (_, member) in self.members.iter().enumerate().filter(|(k, m)| on(*k) && !m.link) {
+            let [a, b] = member.nodes;
+            let (pa, pb) = (self.nodes[a], self.nodes[b]);
+            let fe = element::uniform_load(pa, pb, q(0.5 * (pa[0] + pb[0])));
+            for i in 0..3 {
+                f[3 * a + i] += fe[i];
+                f[3 * b + i] += fe[i + 3];
+            }
+        }
+        f
     }
 
     /// Global stiffness and mass matrices (all degrees of freedom).
