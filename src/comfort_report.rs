@@ -16,6 +16,26 @@ use crate::accelerations::Record;
 /// A named line of (x, y) points in a colour ("" for no legend entry).
 pub type Line<'a> = (&'a str, Vec<(f64, f64)>, RGBColor);
 
+/// At most 2 × `buckets` points of a line: in each bucket of consecutive points its lowest and its
+/// highest, in their order (a page stays small, and every peak the tables report is drawn).
+fn thinned(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
+    let size = points.len().div_ceil(buckets.max(1)).max(1);
+    if size <= 2 {
+        return points.to_vec();
+    }
+    let mut out = Vec::with_capacity(2 * buckets);
+    for chunk in points.chunks(size) {
+        let low = chunk.iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).map_or(0, |(k, _)| k);
+        let high = chunk.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).map_or(0, |(k, _)| k);
+        let (first, second) = if low <= high { (low, high) } else { (high, low) };
+        out.push(chunk[first]);
+        if second != first {
+            out.push(chunk[second]);
+        }
+    }
+    out
+}
+
 /// A line plot of (x, y) series as SVG text, with vertical dashed lines at the `marks`.
 pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Line<'_>], marks: &[f64]) -> Result<String> {
     let mut svg = String::new();
@@ -40,9 +60,7 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Line<'_>],
         chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw()?;
         for (name, points, colour) in series {
             let colour = *colour;
-            // At most about 2000 points a line: a page stays small and a screen shows no more.
-            let every = points.len().div_ceil(2000).max(1);
-            let drawn = chart.draw_series(LineSeries::new(points.iter().step_by(every).copied(), colour))?;
+            let drawn = chart.draw_series(LineSeries::new(thinned(points, 1000), colour))?;
             if !name.is_empty() {
                 drawn.label(*name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour));
             }
@@ -139,4 +157,22 @@ pub fn write(dir: &Path, sources: &[PathBuf], records: &[(Record, Assessment)]) 
     html += "</body></html>\n";
     std::fs::write(&path, html).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::thinned;
+
+    /// Thinning keeps every bucket's extremes: the largest and smallest values survive.
+    #[test]
+    fn thinning_keeps_the_peaks() {
+        let points: Vec<(f64, f64)> = (0..10_000).map(|k| (k as f64, ((k * 7919) % 10_007) as f64)).collect();
+        let thin = thinned(&points, 1000);
+        assert!(thin.len() <= 2000);
+        let top = |p: &[(f64, f64)]| p.iter().map(|q| q.1).fold(f64::MIN, f64::max);
+        let bottom = |p: &[(f64, f64)]| p.iter().map(|q| q.1).fold(f64::MAX, f64::min);
+        assert_eq!((top(&thin), bottom(&thin)), (top(&points), bottom(&points)));
+        assert!(thin.windows(2).all(|w| w[0].0 < w[1].0), "in order");
+        assert_eq!(thinned(&points[..50], 1000), points[..50].to_vec());
+    }
 }
