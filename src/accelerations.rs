@@ -23,6 +23,13 @@ pub struct Record {
     pub resampled: bool,
 }
 
+impl Record {
+    /// Its comfort measures ([`vbi_comfort::assess`]); an error names the record.
+    pub fn assess(&self) -> Result<vbi_comfort::Assessment> {
+        vbi_comfort::assess(&self.values, self.dt).map_err(|e| anyhow::anyhow!("`{}`: {e}", self.name))
+    }
+}
+
 /// The records of `path`: the named columns (the `vehicle.body[i].a` columns if none is named) of a
 /// results CSV, or the one signal of a measurement file.
 pub fn read(path: &Path, columns: &[String]) -> Result<Vec<Record>> {

@@ -192,7 +192,7 @@ impl Study {
             .with_context(|| format!("{} = {value}", self.parameter.label()))?;
         let midspan = recorder.column("bridge.midspan.u").unwrap_or_default();
         // The samples on the grid k h (a last shorter step's sample is left out, as `vbi comfort` does).
-        let on_grid = (scenario.end_time() / h * (1.0 + 1e-12)).floor() as usize + 1;
+        let on_grid = vbi_cosim::simulate::full_steps(h, scenario.end_time())? + 1;
         let mut bodies = vec![];
         for name in &names {
             let mut a = recorder.column(name).unwrap_or_default();

@@ -45,8 +45,8 @@ fn has_tail(h: f64, end: f64) -> Result<bool> {
 }
 
 /// The macro steps of size h in [0, end] (a step that would end past `end` by more than rounding is
-/// not among them).
-fn full_steps(h: f64, end: f64) -> Result<usize> {
+/// not among them): the samples at t_k = k h are these and t = 0.
+pub fn full_steps(h: f64, end: f64) -> Result<usize> {
     if !(h.is_finite() && h > 0.0) {
         return Err(Error::Invalid(format!("the macro step must be a positive number of seconds, not {h}")));
     }

@@ -29,6 +29,13 @@ pub struct Component {
     pub parameters: Vec<(String, f64)>,
 }
 
+impl Component {
+    /// Whether its `source` leaves the archive (`../…` or an absolute path).
+    pub fn is_outside(&self) -> bool {
+        Path::new(&self.source).has_root() || self.source.contains("..")
+    }
+}
+
 /// A connection from an output connector to an input connector.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SspConnection {
@@ -240,9 +247,8 @@ impl SspSystem {
         crate::import::unpack(path, folder.path())?;
         let mut fmus = Vec::new();
         for c in &structure.components {
-            let inside = folder.path().join(&c.source);
-            let source = if inside.starts_with(folder.path()) && !c.source.contains("..") {
-                inside
+            let source = if !c.is_outside() {
+                folder.path().join(&c.source)
             } else if outside {
                 path.parent().unwrap_or(Path::new(".")).join(&c.source)
             } else {

@@ -4,9 +4,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use vbi::accelerations::{Record, read};
-use vbi_comfort::{Assessment, assess};
+use vbi_comfort::Assessment;
 
 /// The subcommand.
 pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Path>) -> Result<()> {
@@ -25,8 +25,7 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
                     record.name = format!("{stem}: {}", record.name);
                 }
             }
-            let verdict = assess(&record.values, record.dt)
-                .map_err(|e| anyhow::anyhow!("{}: `{}`: {e}", path.display(), record.name))?;
+            let verdict = record.assess().with_context(|| path.display().to_string())?;
             if record.resampled && !json {
                 eprintln!(
                     "note: {}: `{}` was sampled unevenly; resampled every {:.4} ms",

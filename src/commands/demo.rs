@@ -115,11 +115,7 @@ fn comfort_of_the_virm6(out_dir: &Path) -> Result<()> {
         report.elapsed.as_secs_f64() * 1e3
     );
     let records = vbi::accelerations::read(&csv, &[])?;
-    let mut assessed = vec![];
-    for record in records {
-        let verdict = vbi_comfort::assess(&record.values, record.dt).map_err(anyhow::Error::msg)?;
-        assessed.push((record, verdict));
-    }
+    let assessed = records.into_iter().map(|r| r.assess().map(|a| (r, a))).collect::<Result<Vec<_>>>()?;
     println!("  coach  peak body acc.  Wb RMS     EN 1990 A2 (Table A2.9)  ISO 2631-1 (C.2.3)");
     for (k, pair) in assessed.chunks(2).enumerate() {
         let worst = |f: fn(&vbi_comfort::Assessment) -> f64| pair.iter().map(|(_, a)| f(a)).fold(0.0, f64::max);

@@ -210,7 +210,7 @@ fn print_summary(args: &RunArgs<'_>, text: String) {
 fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let system = SspSystem::open_with(args.scenario, args.allow_outside_fmus)?;
     if !args.quiet {
-        for c in system.structure.components.iter().filter(|c| c.source.starts_with('/') || c.source.contains("..")) {
+        for c in system.structure.components.iter().filter(|c| c.is_outside()) {
             eprintln!("note: component `{}` is loaded from outside the archive: {}", c.name, c.source);
         }
     }

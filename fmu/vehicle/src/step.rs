@@ -35,6 +35,11 @@ fn augmented(m: &Matrices) -> DMatrix<f64> {
     a
 }
 
+/// Rows `rows` and columns `columns` of a matrix, row-major.
+fn row_major(a: &DMatrix<f64>, rows: std::ops::Range<usize>, columns: std::ops::Range<usize>) -> Vec<f64> {
+    rows.flat_map(|i| columns.clone().map(move |j| (i, j))).map(|(i, j)| a[(i, j)]).collect()
+}
+
 /// Φ (state) and Ψ (inputs and their derivatives) of one unit for one step length.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnitStep {
@@ -51,9 +56,7 @@ impl UnitStep {
     pub fn new(m: &Matrices, h: f64) -> Self {
         let (states, inputs) = (2 * m.inverse_mass.len(), 2 * m.rail_stiffness.ncols());
         let e = (augmented(m) * h).exp();
-        let phi = (0..states).flat_map(|i| (0..states).map(move |j| (i, j))).map(|(i, j)| e[(i, j)]).collect();
-        let psi =
-            (0..states).flat_map(|i| (0..3 * inputs).map(move |j| (i, j))).map(|(i, j)| e[(i, states + j)]).collect();
+        let (phi, psi) = (row_major(&e, 0..states, 0..states), row_major(&e, 0..states, states..states + 3 * inputs));
         UnitStep { states, inputs, phi, psi }
     }
 
@@ -106,8 +109,7 @@ impl UnitGenerator {
         let a4 = &a2 * &a2;
         let d4 = a4.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max).powf(0.25);
         let size = a.nrows();
-        let rows = (0..size).flat_map(|i| (0..size).map(move |j| (i, j))).map(|(i, j)| a[(i, j)]).collect();
-        UnitGenerator { size, states: 2 * m.inverse_mass.len(), a: rows, d4 }
+        UnitGenerator { size, states: 2 * m.inverse_mass.len(), a: row_major(&a, 0..size, 0..size), d4 }
     }
 
     /// The sub-steps a step of length h takes (h d₄ / ½, at least 1): the work grows with it, so that
