@@ -57,7 +57,7 @@ pub struct ScenarioFmus {
 /// as the limit from before).
 /// As (contact, time), contacts from 1.
 pub fn wheel_events(scenario: &Scenario) -> Vec<(usize, f64)> {
-    let (Some(length), speed) = (scenario.bridge.length, scenario.train.speed_ms()) else {
+    let (Some(length), speed) = (scenario.bridge.span(), scenario.train.speed_ms()) else {
         return vec![];
     };
     let end = scenario.end_time();

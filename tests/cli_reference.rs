@@ -108,10 +108,10 @@ fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
 }
 
 /// The 2D tied arch (App. M) from its plane-frame model: the frequencies of
-/// `fmu/bridge-model/tests/arch2d.rs` (the symmetric second is the thesis's 1.91 Hz); the 3D model
-/// is refused by name.
+/// `fmu/bridge-model/tests/arch2d.rs` (the symmetric second is the thesis's 1.91 Hz), and the 3D
+/// model's from its space frame.
 #[test]
-fn modes_of_the_2d_arch_come_from_its_frame_model() {
+fn modes_of_the_arches_come_from_their_frame_models() {
     let dir = scratch("arch-modes");
     let path = dir.join("arch2d.toml");
     let scenario = "[bridge]\nmodel = \"arch2d\"\n[train]\nspeed_kmh = 125.0\nmodel = \"coach\"\npreset = \"virm6\"\n";
@@ -123,9 +123,14 @@ fn modes_of_the_2d_arch_come_from_its_frame_model() {
     for (ours, expected) in f.iter().zip([1.1371, 1.9103, 2.7458]) {
         assert!((ours - expected).abs() < 1e-3, "{f:?}");
     }
+    // The 3D model (App. N): a lateral sway first (0.60 Hz), then the vertical antisymmetric mode
+    // at the 2D model's 1.137 Hz (the thesis's 3D model: 1.10 Hz).
     std::fs::write(&path, scenario.replace("arch2d", "arch3d")).unwrap();
-    let run = vbi(&["modes", path.to_str().unwrap()]);
-    assert!(!run.status.success() && String::from_utf8_lossy(&run.stderr).contains("arch3d"));
+    let run = vbi(&["modes", path.to_str().unwrap(), "--count", "2", "--json"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let f: Vec<f64> = v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!((f[0] - 0.599).abs() < 0.005 && (f[1] - 1.137).abs() < 0.005, "{f:?}");
 }
 
 #[test]

@@ -57,16 +57,30 @@ pub struct Bridge {
     /// `modes`: modes kept by modal models (default 10).
     #[serde(default = "default_modes")]
     pub modes: usize,
+    /// `max_frequency`, Hz (finite-element models): keep every mode up to it instead of the lowest
+    /// `modes`.
+    pub max_frequency: Option<f64>,
     /// `damping_ratio`: modal damping ratio (default 0).
     #[serde(default)]
     pub damping_ratio: f64,
 }
+
+/// The span of the Kuilenburgse spoorbrug, m (thesis App. M.1: 154.42 m between the bearings).
+pub const KUILENBURG_SPAN: f64 = 154.42;
 
 fn default_modes() -> usize {
     10
 }
 
 impl Bridge {
+    /// The length of track on the bridge, m: the beam's `length`, or the arch's span.
+    pub fn span(&self) -> Option<f64> {
+        match self.model {
+            BridgeModel::Beam => self.length,
+            BridgeModel::Arch2d | BridgeModel::Arch3d => Some(KUILENBURG_SPAN),
+        }
+    }
+
     /// EI, from `EI` or from `E` · `I`.
     pub fn ei(&self) -> Option<f64> {
         self.bending_stiffness.or(match (self.youngs_modulus, self.second_moment) {

@@ -11,8 +11,8 @@ pub use validate::{MAX_MODES, MAX_STEPS, number};
 
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
-    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Run, Scenario, Train, TrainModel, UnsprungSide,
-    Vehicle,
+    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, KUILENBURG_SPAN, Run, Scenario, Train, TrainModel,
+    UnsprungSide, Vehicle,
 };
 
 use std::path::Path;

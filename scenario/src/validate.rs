@@ -56,6 +56,8 @@ mod range {
     pub const FORCE: Range = (-1e9, 1e9, "N", "10⁵ tonnes-force either way");
     pub const OFFSET: Range = (0.0, 1e5, "m", "on the bridge to a hundred kilometres behind it");
     pub const GRAVITY: Range = (0.0, 1e3, "m/s²", "none to a hundred times the Earth's");
+    pub const MAX_FREQUENCY: Range =
+        (0.1, 1e3, "Hz", "below the first mode of any bridge to far past what a passage excites");
 }
 
 fn within(key: &str, value: f64, (low, high, unit, ends): range::Range) -> Check {
@@ -181,6 +183,31 @@ impl Scenario {
             positive("bridge.mass_per_length", required("bridge.mass_per_length", b.mass_per_length)?)?;
             within("bridge.mass_per_length", b.mass_per_length.unwrap_or(0.0), range::MASS_PER_LENGTH)?;
         }
+        if b.model != BridgeModel::Beam {
+            let given = [
+                ("bridge.length", b.length),
+                ("bridge.EI", b.bending_stiffness),
+                ("bridge.E", b.youngs_modulus),
+                ("bridge.I", b.second_moment),
+                ("bridge.mass_per_length", b.mass_per_length),
+            ];
+            if let Some((key, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                return fail(
+                    *key,
+                    "the tied-arch models are the Kuilenburgse spoorbrug from the thesis's data (App. M, N): they take no beam properties; remove it",
+                );
+            }
+        }
+        if let Some(f) = b.max_frequency {
+            if b.model == BridgeModel::Beam {
+                return fail(
+                    "bridge.max_frequency",
+                    "belongs to the finite-element models; the beam keeps the lowest `modes`",
+                );
+            }
+            positive("bridge.max_frequency", f)?;
+            within("bridge.max_frequency", f, range::MAX_FREQUENCY)?;
+        }
         if b.modes == 0 {
             return fail("bridge.modes", "must be at least 1, got 0");
         }
@@ -305,7 +332,7 @@ impl Scenario {
     pub fn end_time(&self) -> f64 {
         self.run.end.unwrap_or_else(|| {
             let last = self.contact_offsets().into_iter().fold(0.0, f64::max);
-            (last + self.bridge.length.unwrap_or(0.0)) / self.train.speed_ms()
+            (last + self.bridge.span().unwrap_or(0.0)) / self.train.speed_ms()
         })
     }
 }

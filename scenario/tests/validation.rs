@@ -111,3 +111,27 @@ fn a_missing_file_is_named() {
     let e = Scenario::load(std::path::Path::new("/nonexistent/scenario.toml")).unwrap_err();
     assert!(matches!(e, ScenarioError::Io { .. }) && e.to_string().contains("/nonexistent/scenario.toml"));
 }
+
+/// The tied arches are the Kuilenburgse spoorbrug from the thesis's data: beam keys are refused by
+/// name, `max_frequency` is theirs (positive, in range), and a run ends when the last wheel leaves
+/// the arch's 154.42 m.
+#[test]
+fn arch_keys() {
+    let arch = GOOD
+        .replace("length = 25.0\nEI = 8.323e9\nmass_per_length = 2303.0", "model = \"arch2d\"\nmax_frequency = 30.0");
+    let s = Scenario::parse(&arch, "test.toml").unwrap();
+    assert_eq!(s.bridge.max_frequency, Some(30.0));
+    assert!((s.end_time() - 154.42 / 27.78).abs() < 1e-12);
+    assert_refused(
+        &arch.replace("max_frequency", "length = 25.0\nmax_frequency"),
+        "bridge.length",
+        "no beam properties",
+    );
+    assert_refused(&arch.replace("max_frequency = 30.0", "max_frequency = -1.0"), "bridge.max_frequency", "> 0");
+    assert_refused(&arch.replace("max_frequency = 30.0", "max_frequency = 1e9"), "bridge.max_frequency", "Hz");
+    assert_refused(
+        &GOOD.replace("[train]", "max_frequency = 30.0\n\n[train]"),
+        "bridge.max_frequency",
+        "finite-element",
+    );
+}

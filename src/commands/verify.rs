@@ -20,7 +20,7 @@ pub fn cosim_report(path: &Path) -> Result<()> {
     let scenario = Scenario::load(path)?;
     let mut study = Study::new(&scenario, 8e-3, vbi::coupled::system_factory(&scenario)?)?;
     if let Some(v) = scenario.train.vehicle.first() {
-        study.until = (v.offset + scenario.bridge.length.unwrap_or(0.0)) / scenario.train.speed_ms();
+        study.until = (v.offset + scenario.bridge.span().unwrap_or(0.0)) / scenario.train.speed_ms();
     }
     let steps = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
     println!(

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use vbi_scenario::{Scenario, TrainModel};
+use vbi_scenario::{BridgeModel, Scenario, TrainModel};
 use vbi_verification::komen2016::script_inertia;
 use vbi_verification::scenario_reference::reference_problem;
 
@@ -19,13 +19,19 @@ fn all_scenarios_load() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            // Every shipped scenario is on the beam, which the reference covers with any train.
-            let (c, _) = reference_problem(&s).unwrap();
-            assert_eq!(c.vehicle_contacts().len() + c.forces.len(), s.contact_count(), "{}", path.display());
+            // The reference covers every scenario on the beam, with any train; it refuses the arches
+            // by name (they are checked against the thesis's Ansys runs, tests/arch_passages.rs).
+            if s.bridge.model == BridgeModel::Beam {
+                let (c, _) = reference_problem(&s).unwrap();
+                assert_eq!(c.vehicle_contacts().len() + c.forces.len(), s.contact_count(), "{}", path.display());
+            } else {
+                let refused = reference_problem(&s).err().map(|e| e.to_string()).unwrap_or_default();
+                assert!(refused.contains("simply supported beam"), "{}: {refused}", path.display());
+            }
             count += 1;
         }
     }
-    assert!(count >= 6);
+    assert!(count >= 9);
 }
 
 #[test]

@@ -6,10 +6,16 @@
 //! step is split at the exact times a contact enters or leaves. Within each part the modal force
 //! Q_n(τ) = −Σ F(τ) sin(β_n x(τ)) is expanded to degree 5 in τ and each mode is advanced exactly
 //! ([`crate::modal_step`]), so the only approximation is the truncation O((β_n ẋ h)⁶).
+//!
+//! The same modal superposition serves a finite-element bridge: its mass-normalised modes along the
+//! track ([`TrackModes`]) take the place of the sines, with modal mass 1.
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use crate::modal_step::{FORCE_TERMS, ModeStep};
+use crate::track::TrackModes;
 use crate::wheelsets::{InstantScratch, StepScratch};
 
 /// A contact over one step.
@@ -41,7 +47,7 @@ pub struct Rail {
 /// forces and modal accelerations.
 #[derive(Clone, Debug, Default)]
 pub struct RailScratch {
-    shapes: Vec<(f64, f64)>,
+    shapes: Vec<[f64; 3]>,
     force: Vec<f64>,
     qdd: Vec<f64>,
     instant: InstantScratch,
@@ -62,6 +68,10 @@ pub struct ModalBeam {
     pub q: Vec<f64>,
     /// Their rates q̇_n.
     pub qd: Vec<f64>,
+    /// The mode shapes along the track of a finite-element bridge (none: the beam's sines). Not
+    /// serialized: they follow from the configuration, and an instance keeps its own.
+    #[serde(skip)]
+    pub track: Option<Arc<TrackModes>>,
 }
 
 /// Exact steps of each mode for the last full step length.
@@ -135,6 +145,21 @@ impl ModalBeam {
             damping_ratio,
             q: vec![0.0; modes],
             qd: vec![0.0; modes],
+            track: None,
+        }
+    }
+
+    /// An unloaded finite-element bridge of the given track modes, with one modal damping ratio.
+    pub fn on_track(track: Arc<TrackModes>, damping_ratio: f64) -> Self {
+        let modes = track.modes();
+        ModalBeam {
+            length: track.span(),
+            bending_stiffness: 0.0,
+            mass_per_length: 0.0,
+            damping_ratio,
+            q: vec![0.0; modes],
+            qd: vec![0.0; modes],
+            track: Some(track),
         }
     }
 
@@ -148,14 +173,28 @@ impl ModalBeam {
         std::f64::consts::PI / self.length
     }
 
-    /// ω_n = (nπ/L)² √(EI/m) (eq. D.11), n from 1.
+    /// ω_n = (nπ/L)² √(EI/m) (eq. D.11), n from 1; a finite-element bridge's own.
     pub fn circular_frequency(&self, n: usize) -> f64 {
-        (n as f64 * self.beta1()).powi(2) * (self.bending_stiffness / self.mass_per_length).sqrt()
+        match &self.track {
+            Some(track) => track.omega(n - 1),
+            None => (n as f64 * self.beta1()).powi(2) * (self.bending_stiffness / self.mass_per_length).sqrt(),
+        }
     }
 
-    /// m L / 2 (eq. D.20).
+    /// m L / 2 (eq. D.20); 1 for mass-normalised finite-element modes.
     pub(crate) fn modal_mass(&self) -> f64 {
-        self.mass_per_length * self.length / 2.0
+        match &self.track {
+            Some(_) => 1.0,
+            None => self.mass_per_length * self.length / 2.0,
+        }
+    }
+
+    /// The largest wavenumber of a kept mode along the track, rad/m: N π / L for the beam.
+    fn max_wavenumber(&self) -> f64 {
+        match &self.track {
+            Some(track) => track.wavenumber(),
+            None => self.beta1() * self.modes() as f64,
+        }
     }
 
     /// Whether x is on the span.
@@ -220,7 +259,7 @@ impl ModalBeam {
     /// than [`MAX_PARTS`] is refused (the promise is kept or the step is not taken).
     pub(crate) fn subdivisions(&self, h: f64, contacts: &[ContactLoad]) -> Result<usize, String> {
         let speed = contacts.iter().map(|c| c.speed.abs()).fold(0.0, f64::max);
-        let phase = self.beta1() * self.modes() as f64 * speed * h;
+        let phase = self.max_wavenumber() * speed * h;
         let parts = (phase / MAX_PHASE_PER_PART).ceil().max(1.0);
         if parts.is_nan() || parts > MAX_PARTS {
             return Err(format!(
@@ -314,7 +353,7 @@ impl ModalBeam {
             // Position and force re-expanded about τ = a.
             let [f0, f1, f2] = c.force;
             let g = [f0 + f1 * a + f2 * a * a, f1 + 2.0 * f2 * a, f2];
-            self.add_modal_forcing(c.x + c.speed * a, c.speed, g, coefficients);
+            self.add_modal_forcing(c.x + c.speed * a, c.speed, b - a, g, coefficients);
         }
         for (n, step) in steps.iter().enumerate() {
             step.apply(&mut self.q[n], &mut self.qd[n], &coefficients[n]);
@@ -322,9 +361,20 @@ impl ModalBeam {
     }
 
     /// Adds to each mode's forcing coefficients (Taylor terms in σ of q̈ forcing, per unit modal mass)
-    /// those of a force g₀ + g₁ σ + g₂ σ² (downward) at x + ẋ σ.
-    pub(crate) fn add_modal_forcing(&self, x: f64, speed: f64, g: [f64; 3], coefficients: &mut [[f64; FORCE_TERMS]]) {
+    /// those of a force g₀ + g₁ σ + g₂ σ² (downward) at x + ẋ σ over a part of length `part`.
+    pub(crate) fn add_modal_forcing(
+        &self,
+        x: f64,
+        speed: f64,
+        part: f64,
+        g: [f64; 3],
+        coefficients: &mut [[f64; FORCE_TERMS]],
+    ) {
         let inverse_mass = 1.0 / self.modal_mass();
+        if let Some(track) = &self.track {
+            track.add_forcing(x, speed, part, g, inverse_mass, coefficients);
+            return;
+        }
         let (s1, c1) = (self.beta1() * x).sin_cos();
         let kappa1 = self.beta1() * speed;
         let (mut s, mut co) = (s1, c1);
@@ -343,12 +393,19 @@ impl ModalBeam {
         }
     }
 
-    /// Calls `f(n, sin β_n x, cos β_n x)` for n = 0.. (0-based) by the rotation recurrence.
-    pub(crate) fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64)) {
-        let (s1, c1) = (self.beta1() * x).sin_cos();
+    /// Calls `f(n, φ_n, φ_n', φ_n'')` at x for n = 0.. (0-based): for the beam φ_n = sin β_n x by the
+    /// rotation recurrence, for a finite-element bridge its track modes.
+    pub(crate) fn for_each_mode(&self, x: f64, mut f: impl FnMut(usize, f64, f64, f64)) {
+        if let Some(track) = &self.track {
+            track.for_each(x, f);
+            return;
+        }
+        let b1 = self.beta1();
+        let (s1, c1) = (b1 * x).sin_cos();
         let (mut s, mut c) = (s1, c1);
         for n in 0..self.modes() {
-            f(n, s, c);
+            let beta = b1 * (n + 1) as f64;
+            f(n, s, beta * c, -beta * beta * s);
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
     }
@@ -359,7 +416,7 @@ impl ModalBeam {
             return 0.0;
         }
         let mut sum = 0.0;
-        self.for_each_mode(x, |n, s, _| sum += c[n] * s);
+        self.for_each_mode(x, |n, s, _, _| sum += c[n] * s);
         sum
     }
 
@@ -369,7 +426,7 @@ impl ModalBeam {
             return 0.0;
         }
         let mut w = 0.0;
-        self.for_each_mode(x, |n, s, _| w += self.q[n] * s);
+        self.for_each_mode(x, |n, s, _, _| w += self.q[n] * s);
         w
     }
 
@@ -388,9 +445,9 @@ impl ModalBeam {
         shapes.clear();
         for c in contacts {
             if self.rail_on_span(c.x) {
-                self.for_each_mode(c.x, |_, s, co| shapes.push((s, co)));
+                self.for_each_mode(c.x, |_, s, d, dd| shapes.push([s, d, dd]));
             } else {
-                shapes.resize(shapes.len() + modes, (0.0, 0.0));
+                shapes.resize(shapes.len() + modes, [0.0; 3]);
             }
         }
         if contacts.iter().any(|c| c.unsprung_mass > 0.0) {
@@ -400,7 +457,7 @@ impl ModalBeam {
             force.resize(modes, 0.0);
             for (c, shape) in contacts.iter().zip(shapes.chunks_exact(modes)) {
                 if self.on_span(c.x) {
-                    for (f, (s, _)) in force.iter_mut().zip(shape) {
+                    for (f, [s, _, _]) in force.iter_mut().zip(shape) {
                         *f -= c.force[0] * s;
                     }
                 }
@@ -412,22 +469,20 @@ impl ModalBeam {
             }));
         }
         let mut at_x = 0.0;
-        self.for_each_mode(x, |n, s, _| at_x += qdd[n] * s);
-        let b1 = self.beta1();
+        self.for_each_mode(x, |n, s, _, _| at_x += qdd[n] * s);
         rails.clear();
         rails.extend(contacts.iter().zip(shapes.chunks_exact(modes)).map(|(c, shape)| {
             if !self.rail_on_span(c.x) {
                 return Rail::default();
             }
             let (mut w, mut w_t, mut w_x, mut w_tt, mut w_xt, mut w_xx) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for (n, (s, co)) in shape.iter().enumerate() {
-                let beta = b1 * (n + 1) as f64;
+            for (n, [s, d, dd]) in shape.iter().enumerate() {
                 w += self.q[n] * s;
                 w_t += self.qd[n] * s;
-                w_x += self.q[n] * beta * co;
+                w_x += self.q[n] * d;
                 w_tt += qdd[n] * s;
-                w_xt += self.qd[n] * beta * co;
-                w_xx -= self.q[n] * beta * beta * s;
+                w_xt += self.qd[n] * d;
+                w_xx += self.q[n] * dd;
             }
             let v = c.speed;
             Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }

@@ -33,6 +33,9 @@ enum Slot {
 #[derive(Clone, Serialize, Deserialize)]
 pub struct BridgeFmu {
     beam: ModalBeam,
+    /// A finite-element bridge's total mass, kg (none: the beam).
+    #[serde(default)]
+    fe_mass: Option<f64>,
     contacts: usize,
     experiment: (f64, f64, f64),
     /// Speed of the contacts when no input derivative gives it, m/s.
@@ -129,48 +132,33 @@ impl BridgeFmu {
 
 impl Model for BridgeFmu {
     const IDENTIFIER: &'static str = "Bridge";
-    const DESCRIPTION: &'static str = "Simply supported Euler-Bernoulli beam by modal superposition (Komen 2016, App. D.3), moving contacts, exact modal steps";
+    const DESCRIPTION: &'static str = "Railway bridge by modal superposition: a simply supported Euler-Bernoulli beam (Komen 2016, App. D.3) or the finite-element modes of the 2D and 3D tied arch (App. M, N); moving contacts, exact modal steps";
 
     fn from_config(config: &str) -> Result<Self, String> {
-        let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
-        if s.bridge.model != BridgeModel::Beam {
-            return Err("bridge.model: this Bridge FMU models the simply supported beam (model = \"beam\") only".into());
-        }
-        let n = s.contact_count();
-        let b = &s.bridge;
-        let required = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("{key} is required"));
-        Ok(BridgeFmu {
-            beam: ModalBeam::new(
-                required(b.length, "bridge.length")?,
-                required(b.ei(), "bridge.EI")?,
-                required(b.mass_per_length, "bridge.mass_per_length")?,
-                b.damping_ratio,
-                b.modes,
-            ),
-            contacts: n,
-            unsprung: match s.run.unsprung {
-                UnsprungSide::Bridge => s.unsprung_masses(),
-                UnsprungSide::Vehicle => vec![0.0; n],
-            },
-            experiment: (0.0, s.end_time(), s.run.step),
-            train_speed: s.train.speed_ms(),
-            x: s.contact_offsets().iter().map(|d| -d).collect(),
-            force: vec![0.0; n],
-            x_rate: vec![None; n],
-            x_curvature: vec![0.0; n],
-            force_rate: vec![[0.0; 2]; n],
-            step_speed: vec![],
-            cache: StepCache::default(),
-            outputs: Outputs::default(),
-        })
+        Self::configured(config, true)
+    }
+
+    /// A finite-element bridge without its modes (the variables do not depend on them).
+    fn for_description(config: &str) -> Result<Self, String> {
+        Self::configured(config, false)
     }
 
     fn variables(&self) -> Vec<Variable> {
         let b = &self.beam;
-        let mut v = vec![
-            Variable::parameter("length", b.length, "m", "span L"),
-            Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
-            Variable::parameter("mass_per_length", b.mass_per_length, "kg/m", "mass per unit length"),
+        let bridge = match self.fe_mass {
+            None => vec![
+                Variable::parameter("length", b.length, "m", "span L"),
+                Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
+                Variable::parameter("mass_per_length", b.mass_per_length, "kg/m", "mass per unit length"),
+            ],
+            Some(_) => vec![
+                Variable::fixed_local("length", "m", "length of track on the bridge, fixed by the model"),
+                Variable::fixed_local("first_frequency", "Hz", "lowest natural frequency of the kept modes"),
+                Variable::fixed_local("mass", "kg", "total mass of the finite-element model"),
+            ],
+        };
+        let mut v = bridge;
+        v.extend([
             Variable::parameter("damping_ratio", b.damping_ratio, "1", "modal damping ratio, every mode"),
             Variable::parameter(
                 "speed",
@@ -178,7 +166,7 @@ impl Model for BridgeFmu {
                 "m/s",
                 "contact speed when contact[i].x comes without a derivative (vehicles run at constant speed)",
             ),
-        ];
+        ]);
         let x_index = |i: usize| PARAMETERS + PER_CONTACT * i;
         let all_inputs: Vec<usize> = (0..self.contacts).flat_map(|i| [x_index(i), x_index(i) + 1]).collect();
         for i in 0..self.contacts {
@@ -242,6 +230,8 @@ impl Model for BridgeFmu {
         let b = &self.beam;
         match self.slot(vr) {
             Slot::Parameter(0) => b.length,
+            Slot::Parameter(1) if self.fe_mass.is_some() => b.circular_frequency(1) / (2.0 * std::f64::consts::PI),
+            Slot::Parameter(2) if self.fe_mass.is_some() => self.fe_mass.unwrap_or_default(),
             Slot::Parameter(1) => b.bending_stiffness,
             Slot::Parameter(2) => b.mass_per_length,
             Slot::Parameter(3) => b.damping_ratio,
@@ -324,7 +314,14 @@ impl Model for BridgeFmu {
         self.check_parameters()
     }
 
+    fn keep_configuration(&self, restored: &mut Self) {
+        restored.beam.track = self.beam.track.clone();
+    }
+
     fn fits(&self, saved: &Self) -> Result<(), String> {
+        if saved.fe_mass.map(f64::to_bits) != self.fe_mass.map(f64::to_bits) {
+            return Err("it is of another bridge model".into());
+        }
         let n = self.contacts;
         let sizes = [
             ("contacts", saved.contacts, n),
@@ -385,11 +382,58 @@ impl Model for BridgeFmu {
 }
 
 impl BridgeFmu {
+    /// The model of a configuration, with the modes of a finite-element bridge or without.
+    fn configured(config: &str, with_modes: bool) -> Result<Self, String> {
+        let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
+        let n = s.contact_count();
+        let b = &s.bridge;
+        let required = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("{key} is required"));
+        let (beam, fe_mass) = match b.model {
+            BridgeModel::Beam => (
+                ModalBeam::new(
+                    required(b.length, "bridge.length")?,
+                    required(b.ei(), "bridge.EI")?,
+                    required(b.mass_per_length, "bridge.mass_per_length")?,
+                    b.damping_ratio,
+                    b.modes,
+                ),
+                None,
+            ),
+            BridgeModel::Arch2d | BridgeModel::Arch3d if !with_modes => {
+                let (frame, _) = crate::arch::frame_of(b.model)?;
+                (ModalBeam::new(vbi_scenario::KUILENBURG_SPAN, 0.0, 0.0, b.damping_ratio, 0), Some(frame.mass()))
+            }
+            BridgeModel::Arch2d | BridgeModel::Arch3d => {
+                let fe = crate::arch::build(b)?;
+                (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), Some(fe.mass))
+            }
+        };
+        Ok(BridgeFmu {
+            beam,
+            fe_mass,
+            contacts: n,
+            unsprung: match s.run.unsprung {
+                UnsprungSide::Bridge => s.unsprung_masses(),
+                UnsprungSide::Vehicle => vec![0.0; n],
+            },
+            experiment: (0.0, s.end_time(), s.run.step),
+            train_speed: s.train.speed_ms(),
+            x: s.contact_offsets().iter().map(|d| -d).collect(),
+            force: vec![0.0; n],
+            x_rate: vec![None; n],
+            x_curvature: vec![0.0; n],
+            force_rate: vec![[0.0; 2]; n],
+            step_speed: vec![],
+            cache: StepCache::default(),
+            outputs: Outputs::default(),
+        })
+    }
+
     /// The parameters' ranges (at the end of initialization, and in a restored state).
     fn check_parameters(&self) -> Result<(), String> {
         let b = &self.beam;
-        for (name, value) in [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)]
-        {
+        let beam = [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)];
+        for (name, value) in beam.into_iter().filter(|_| self.fe_mass.is_none()) {
             if !(value > 0.0 && value.is_finite()) {
                 return Err(format!("parameter `{name}` must be > 0, got {value}"));
             }

@@ -1,13 +1,17 @@
 //! The bridge model of the Bridge FMU: a simply supported Euler–Bernoulli beam by modal superposition
 //! under moving contacts ([`beam`]), each mode advanced exactly over a step ([`modal_step`]), with the
 //! wheelsets' inertia when they ride on the bridge side ([`wheelsets`]), and its FMI variable table
-//! ([`fmu`]); and the plane-frame finite elements the tied-arch models are to be built of
-//! ([`frame`]). The exported FMU is the crate `vbi-bridge-fmu`.
+//! ([`fmu`]); and the finite-element tied arches of the Kuilenburgse spoorbrug: plane ([`frame`]) and
+//! space frames ([`space`]), whose modes along the track ([`track`]) the same modal superposition
+//! steps ([`arch`] builds them from a scenario). The exported FMU is the crate `vbi-bridge-fmu`.
 
+pub mod arch;
 pub mod beam;
 pub mod fmu;
 pub mod frame;
 pub mod modal_step;
+pub mod space;
+pub mod track;
 pub mod wheelsets;
 
 pub use fmu::BridgeFmu;

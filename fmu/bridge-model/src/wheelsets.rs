@@ -88,20 +88,16 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 impl ModalBeam {
-    /// sin(β_n x) of every mode into `out`.
+    /// φ_n(x) of every mode into `out`.
     fn shapes_into(&self, x: f64, out: &mut [f64]) {
-        self.for_each_mode(x, |n, s, _| out[n] = s);
+        self.for_each_mode(x, |n, s, _, _| out[n] = s);
     }
 
     /// The convective part of the rail acceleration under a contact at x moving at ẋ, from the state
-    /// (q, q̇): Σ (2ẋ β cos(βx) q̇ − ẋ² β² sin(βx) q).
+    /// (q, q̇): Σ (2ẋ φ' q̇ + ẋ² φ'' q) (for the beam φ' = β cos βx, φ'' = −β² sin βx).
     fn convective(&self, x: f64, speed: f64, q: &[f64], qd: &[f64]) -> f64 {
-        let b1 = self.beta1();
         let mut c = 0.0;
-        self.for_each_mode(x, |n, s, co| {
-            let beta = b1 * (n + 1) as f64;
-            c += 2.0 * speed * beta * co * qd[n] - speed * speed * beta * beta * s * q[n];
-        });
+        self.for_each_mode(x, |n, _, d, dd| c += 2.0 * speed * d * qd[n] + speed * speed * dd * q[n]);
         c
     }
 
@@ -177,7 +173,7 @@ impl ModalBeam {
         let mut d = vec![0.0; modes];
         for (&j, &s) in forced.iter().zip(seed) {
             if self.on_span(contacts[j].x) {
-                self.for_each_mode(contacts[j].x, |n, sn, _| d[n] -= sn * s);
+                self.for_each_mode(contacts[j].x, |n, sn, _, _| d[n] -= sn * s);
             }
         }
         let mut shapes = Vec::new();
@@ -209,7 +205,7 @@ impl ModalBeam {
         out.extend(s.instants.iter().map(|c| {
             if c.mass > 0.0 && (-tolerance..=self.length).contains(&c.x) {
                 let mut phi_qdd = 0.0;
-                self.for_each_mode(c.x, |n, sh, _| phi_qdd += sh * qdd[n]);
+                self.for_each_mode(c.x, |n, sh, _, _| phi_qdd += sh * qdd[n]);
                 phi_qdd + self.convective(c.x, c.speed, &self.q, &self.qd)
             } else {
                 0.0
@@ -296,7 +292,7 @@ impl ModalBeam {
             for (gk, lk) in g.iter_mut().zip(l0) {
                 *gk += c.unsprung_mass * s.start[j] * lk;
             }
-            self.add_modal_forcing(c.x + c.speed * a, c.speed, g, &mut s.coefficients);
+            self.add_modal_forcing(c.x + c.speed * a, c.speed, hp, g, &mut s.coefficients);
         }
         // State blocks: [node][q | q̇][mode]; the known part from the current state.
         let block = 4 * modes;
@@ -318,7 +314,13 @@ impl ModalBeam {
                 let c = &contacts[s.wheels[r]];
                 s.unit.clear();
                 s.unit.resize(modes, [0.0; FORCE_TERMS]);
-                self.add_modal_forcing(c.x + c.speed * a, c.speed, weights.map(|v| c.unsprung_mass * v), &mut s.unit);
+                self.add_modal_forcing(
+                    c.x + c.speed * a,
+                    c.speed,
+                    hp,
+                    weights.map(|v| c.unsprung_mass * v),
+                    &mut s.unit,
+                );
                 let response = &mut s.responses[(l * k + r) * block..(l * k + r + 1) * block];
                 for (node, propagators) in [half, steps].into_iter().enumerate() {
                     for (mode, step) in propagators.iter().enumerate() {
@@ -338,7 +340,7 @@ impl ModalBeam {
             for (p, &j) in s.on.iter().enumerate() {
                 let x = contacts[j].x + contacts[j].speed * (a + sigma);
                 let at = (node * on_count + p) * modes;
-                self.for_each_mode(x, |mode, sh, _| s.shapes[at + mode] = sh);
+                self.for_each_mode(x, |mode, sh, _, _| s.shapes[at + mode] = sh);
             }
         }
         // Collocation at each node: ẅ_i = φ_i·q̈ + c_i, with M q̈ = −Σ φ (F + m ẅ) − M (2ζω q̇ + ω² q).

@@ -20,7 +20,7 @@ pub unsafe fn describe_for_packager<M: Model>(config: *const c_char) -> *mut c_c
         }
         // SAFETY: NUL-terminated, per the contract above.
         let config = unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned();
-        match M::from_config(&config) {
+        match M::for_description(&config) {
             Ok(model) => format!("{}{SEPARATOR}{}", model_description(&model, &config), documentation(&model)),
             Err(e) => format!("error: {e}"),
         }

@@ -453,7 +453,9 @@ impl<M: Model> Instance<M> {
         if let Some(why) = self.foreign(snapshot) {
             return self.fail("fmi2SetFMUstate", &why);
         }
-        self.model = snapshot.model.clone();
+        let mut model = snapshot.model.clone();
+        self.model.keep_configuration(&mut model);
+        self.model = model;
         self.lifecycle = snapshot.lifecycle;
         self.time = snapshot.time;
         Fmi2Status::Ok

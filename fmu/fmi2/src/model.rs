@@ -38,6 +38,12 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Builds the model from its configuration (the text of `resources/config.toml`).
     fn from_config(config: &str) -> Result<Self, String>;
+
+    /// The model as far as its description needs it (variables, default experiment): for the
+    /// packager, which must not pay for tables only a simulation uses. Default: [`Model::from_config`].
+    fn for_description(config: &str) -> Result<Self, String> {
+        Self::from_config(config)
+    }
     /// The variable table; a variable's value reference is its index.
     fn variables(&self) -> Vec<Variable>;
     /// The default experiment.
@@ -54,6 +60,10 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+    /// Hands a restored state what this configuration fixes and a serialized state does not carry
+    /// (tables computed from the configuration); called before the state replaces the instance's.
+    fn keep_configuration(&self, _restored: &mut Self) {}
+
     /// Whether `saved`, a state of this configuration (its GUID checked), fits this instance: every
     /// size its configuration fixes, values finite and parameters valid. A state's bytes are sealed
     /// by a checksum, which finds damage but not a forgery; this keeps a forged state from reaching

@@ -80,6 +80,19 @@ impl Variable {
         }
     }
 
+    /// A local value fixed at instantiation, for inspection (computed by the model, no start value).
+    pub fn fixed_local(name: impl Into<String>, unit: &'static str, description: impl Into<String>) -> Self {
+        Variable {
+            name: name.into(),
+            causality: Causality::Local,
+            variability: Variability::Fixed,
+            start: None,
+            unit,
+            description: description.into(),
+            depends_on: vec![],
+        }
+    }
+
     /// A continuous input with its start value.
     pub fn input(name: impl Into<String>, start: f64, unit: &'static str, description: impl Into<String>) -> Self {
         Variable {
@@ -128,4 +141,5 @@ pub const UNITS: &[(&str, i32, i32, i32)] = &[
     ("rad/s2", 0, 0, -2),
     ("1", 0, 0, 0),
     ("s", 0, 0, 1),
+    ("Hz", 0, 0, -1),
 ];

@@ -10,6 +10,8 @@ use nalgebra::{DMatrix, DVector};
 
 use element::Section;
 
+use crate::track::TrackModes;
+
 /// A member: a frame element or an axial-only link between two nodes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Member {
@@ -161,35 +163,62 @@ impl Frame {
     }
 
     /// The `count` lowest natural modes (all if fewer), by the Cholesky reduction M = L Lᵀ,
-    /// C = L⁻¹ K L⁻ᵀ, C y = ω² y, φ = L⁻ᵀ y (Bathe, *Finite Element Procedures*, §10.2.5).
+    /// C = L⁻¹ K L⁻ᵀ, C y = ω² y, φ = L⁻ᵀ y (Bathe, *Finite Element Procedures*, §10.2.5), with faer's
+    /// dense Cholesky, triangular solves and symmetric eigensolver.
     pub fn modes(&self, count: usize) -> Result<Modes, String> {
+        self.modes_where(|_, index| index < count)
+    }
+
+    /// The modes up to `max_frequency` Hz (and at most `count`).
+    pub fn modes_below(&self, max_frequency: f64, count: usize) -> Result<Modes, String> {
+        let limit = 2.0 * std::f64::consts::PI * max_frequency;
+        self.modes_where(|omega, index| omega <= limit && index < count)
+    }
+
+    /// The lowest modes while `keep(ω, index)` holds.
+    fn modes_where(&self, keep: impl Fn(f64, usize) -> bool) -> Result<Modes, String> {
+        use faer::{Mat, Side};
         self.validate()?;
         let (k, m) = self.assemble();
         let free = self.free(&k);
-        let kf = k.select_rows(&free).select_columns(&free);
-        let mf = m.select_rows(&free).select_columns(&free);
-        let l = mf
-            .cholesky()
-            .ok_or("the mass matrix is not positive definite: every free degree of freedom needs mass")?
-            .l();
-        let l_inv = l.clone().try_inverse().ok_or("the mass matrix is singular")?;
-        let c = &l_inv * kf * l_inv.transpose();
-        let c = (&c + c.transpose()) * 0.5;
-        let eigen = c.symmetric_eigen();
-        let mut order: Vec<usize> = (0..free.len()).collect();
-        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-        order.truncate(count.min(free.len()));
-        let mut shapes = DMatrix::zeros(self.dofs(), order.len());
-        let mut omega = Vec::with_capacity(order.len());
-        for (col, &e) in order.iter().enumerate() {
-            let value = eigen.eigenvalues[e];
-            omega.push(value.max(0.0).sqrt());
-            let phi = l_inv.transpose() * eigen.eigenvectors.column(e);
+        let n = free.len();
+        let kf = Mat::<f64>::from_fn(n, n, |i, j| k[(free[i], free[j])]);
+        let mf = Mat::<f64>::from_fn(n, n, |i, j| m[(free[i], free[j])]);
+        let llt = mf
+            .llt(Side::Lower)
+            .map_err(|_| "the mass matrix is not positive definite: every free degree of freedom needs mass")?;
+        let l = llt.L();
+        // X = L⁻¹ K, then C = L⁻¹ Xᵀ = L⁻¹ K L⁻ᵀ.
+        let mut x = kf;
+        l.solve_lower_triangular_in_place(x.as_mut());
+        let mut c = x.transpose().to_owned();
+        l.solve_lower_triangular_in_place(c.as_mut());
+        let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+        let eigen = c.self_adjoint_eigen(Side::Lower).map_err(|e| format!("the eigensolver failed: {e:?}"))?;
+        let values = eigen.S().column_vector();
+        let kept = (0..n).take_while(|&i| keep(values[i].max(0.0).sqrt(), i)).count();
+        let mut y = eigen.U().subcols(0, kept).to_owned();
+        l.transpose().solve_upper_triangular_in_place(y.as_mut());
+        let mut shapes = DMatrix::zeros(self.dofs(), kept);
+        for col in 0..kept {
             for (i, &d) in free.iter().enumerate() {
-                shapes[(d, col)] = phi[i];
+                shapes[(d, col)] = y[(i, col)];
             }
         }
-        Ok(Modes { omega, shapes })
+        Ok(Modes { omega: (0..kept).map(|i| values[i].max(0.0).sqrt()).collect(), shapes })
+    }
+}
+
+impl Frame {
+    /// The modes' shapes along a track of nodes on y = 0 (ascending x, the first at x = 0): each
+    /// node's vertical displacement v and rotation θ = dv/dx.
+    pub fn track_modes(&self, modes: &Modes, track: &[usize]) -> Result<TrackModes, String> {
+        let origin = track.first().map(|&k| self.nodes[k][0]).ok_or("a track needs nodes")?;
+        let x: Vec<f64> = track.iter().map(|&k| self.nodes[k][0] - origin).collect();
+        let count = modes.omega.len();
+        let values = track.iter().flat_map(|&k| (0..count).flat_map(move |n| [(k, n, 1), (k, n, 2)]));
+        let values = values.map(|(k, n, d)| modes.shapes[(3 * k + d, n)]).collect();
+        TrackModes::new(x, values, modes.omega.clone())
     }
 }
 

@@ -1,0 +1,210 @@
+//! A space-frame finite-element model (issue 10, the 3D tied arch): nodes, frame elements with
+//! torsion and axial links ([`element`]), sections from the thesis's dimensions ([`sections`]),
+//! sparse assembly, the static solution (faer's sparse Cholesky) and the lowest modes by
+//! shift-and-invert Lanczos ([`lanczos`]) with a Sturm-sequence check ([`sturm`]).
+
+pub mod arch3d;
+pub mod element;
+pub mod lanczos;
+pub mod sections;
+pub mod sturm;
+
+use faer::Side;
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+
+use element::SpaceSection;
+
+use crate::frame::Modes;
+
+/// A member: a frame element (with its depth direction) or an axial-only link.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpaceMember {
+    /// Node indices.
+    pub nodes: [usize; 2],
+    /// Its section.
+    pub section: SpaceSection,
+    /// The direction of the section's depth (local z once made normal to the member).
+    pub depth: [f64; 3],
+    /// Axial only (a pin-jointed bar).
+    pub link: bool,
+}
+
+/// A space frame: nodes (x, y, z), members, and the fixed degrees of freedom (node, 0…5 for u, v,
+/// w, θx, θy, θz).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpaceFrame {
+    /// Node coordinates, m.
+    pub nodes: Vec<[f64; 3]>,
+    /// Members.
+    pub members: Vec<SpaceMember>,
+    /// Supports.
+    pub fixed: Vec<(usize, usize)>,
+}
+
+/// Matrix entries (row, column, value), duplicates to be summed.
+pub type Entries = Vec<(usize, usize, f64)>;
+
+impl SpaceFrame {
+    /// Degrees of freedom, 6 a node.
+    pub fn dofs(&self) -> usize {
+        6 * self.nodes.len()
+    }
+
+    /// A member's length, m.
+    pub fn length(&self, member: &SpaceMember) -> f64 {
+        let (a, b) = (self.nodes[member.nodes[0]], self.nodes[member.nodes[1]]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+    }
+
+    /// The total mass, kg.
+    pub fn mass(&self) -> f64 {
+        self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum()
+    }
+
+    /// Checks the model: members between distinct existing nodes, of positive length and section,
+    /// depth not along the member; supports on existing degrees of freedom.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.nodes.len();
+        if let Some(k) = self.nodes.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
+            return Err(format!("node {k} has coordinates that are not finite numbers"));
+        }
+        for (k, m) in self.members.iter().enumerate() {
+            let [a, b] = m.nodes;
+            if a >= n || b >= n || a == b || self.length(m) <= 0.0 {
+                return Err(format!("member {k} joins nodes {a} and {b} of {n}"));
+            }
+            let s = &m.section;
+            let bending = m.link || (s.iy > 0.0 && s.iz > 0.0 && s.torsion > 0.0 && s.shear_modulus > 0.0);
+            if !(s.youngs_modulus > 0.0 && s.area > 0.0 && s.mass_per_length >= 0.0 && bending) {
+                return Err(format!("member {k} has a section that is not positive: {s:?}"));
+            }
+            if !m.link && element::axes(self.nodes[a], self.nodes[b], m.depth).is_none() {
+                return Err(format!("member {k}: its depth direction is along the member"));
+            }
+        }
+        if let Some((node, dof)) = self.fixed.iter().find(|(node, dof)| *node >= n || *dof > 5) {
+            return Err(format!("support on node {node}, degree of freedom {dof}, which does not exist"));
+        }
+        Ok(())
+    }
+
+    /// Stiffness and mass entries over all degrees of freedom.
+    pub fn assemble(&self) -> Result<(Entries, Entries), String> {
+        self.validate()?;
+        let (mut k, mut m) = (Vec::new(), Vec::new());
+        for member in &self.members {
+            let [a, b] = member.nodes;
+            let (pa, pb) = (self.nodes[a], self.nodes[b]);
+            let (ke, me) = if member.link {
+                element::link(pa, pb, &member.section)
+            } else {
+                element::frame(pa, pb, member.depth, &member.section).ok_or("a member's depth is along it")?
+            };
+            let index = |i: usize| if i < 6 { 6 * a + i } else { 6 * b + i - 6 };
+            for i in 0..12 {
+                for j in 0..12 {
+                    if ke[(i, j)] != 0.0 {
+                        k.push((index(i), index(j), ke[(i, j)]));
+                    }
+                    if me[(i, j)] != 0.0 {
+                        m.push((index(i), index(j), me[(i, j)]));
+                    }
+                }
+            }
+        }
+        Ok((k, m))
+    }
+
+    /// The free degrees of freedom: not fixed, and with stiffness (a rotation only links touch has
+    /// none).
+    pub fn free(&self, k: &[(usize, usize, f64)]) -> Vec<usize> {
+        let mut diagonal = vec![0.0; self.dofs()];
+        for &(r, c, v) in k {
+            if r == c {
+                diagonal[r] += v;
+            }
+        }
+        let mut fixed = vec![false; self.dofs()];
+        for &(node, dof) in &self.fixed {
+            fixed[6 * node + dof] = true;
+        }
+        (0..self.dofs()).filter(|&d| !fixed[d] && diagonal[d] > 0.0).collect()
+    }
+
+    /// The entries restricted to the free degrees of freedom, renumbered.
+    fn restricted(&self, entries: &[(usize, usize, f64)], free: &[usize]) -> Entries {
+        let mut index = vec![usize::MAX; self.dofs()];
+        for (i, &d) in free.iter().enumerate() {
+            index[d] = i;
+        }
+        entries
+            .iter()
+            .filter(|(r, c, _)| index[*r] != usize::MAX && index[*c] != usize::MAX)
+            .map(|&(r, c, v)| (index[r], index[c], v))
+            .collect()
+    }
+
+    /// The static displacements under nodal loads `f` (6 a node), all degrees of freedom.
+    pub fn static_solution(&self, f: &[f64]) -> Result<Vec<f64>, String> {
+        if f.len() != self.dofs() {
+            return Err(format!("{} loads for {} degrees of freedom", f.len(), self.dofs()));
+        }
+        let (k, _) = self.assemble()?;
+        let free = self.free(&k);
+        let kf = self.restricted(&k, &free);
+        let triplets: Vec<Triplet<usize, usize, f64>> = kf.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
+        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(free.len(), free.len(), &triplets)
+            .map_err(|e| format!("{e:?}"))?;
+        let llt = matrix.sp_cholesky(Side::Lower).map_err(
+            |_| "the stiffness matrix is not positive definite: the frame is a mechanism (check the supports)",
+        )?;
+        let mut x = faer::Mat::<f64>::from_fn(free.len(), 1, |i, _| f[free[i]]);
+        llt.solve_in_place(x.as_mut());
+        let mut all = vec![0.0; self.dofs()];
+        for (i, &d) in free.iter().enumerate() {
+            all[d] = x[(i, 0)];
+        }
+        Ok(all)
+    }
+
+    /// The lowest modes (at most `count`, none above `max_frequency` Hz), mass-normalised, checked by
+    /// a Sturm count at the cut-off: Err if the count of eigenvalues below it differs from the modes
+    /// found.
+    pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
+        let (k, m) = self.assemble()?;
+        let free = self.free(&k);
+        let (kf, mf) = (self.restricted(&k, &free), self.restricted(&m, &free));
+        let max_eigenvalue = (2.0 * std::f64::consts::PI * max_frequency).powi(2);
+        // σ below every mode: K − σM positive definite (a tenth of a hertz below zero).
+        let sigma = -(2.0 * std::f64::consts::PI * 0.1).powi(2);
+        let (values, vectors) =
+            lanczos::lowest_modes(free.len(), &kf, &mf, sigma, lanczos::Wanted { count, max_eigenvalue })?;
+        if values.len() < count && max_frequency.is_finite() {
+            // Every mode below the cut-off must be here: Sylvester's inertia of K − λ_cut M, in the
+            // order of the nodes along x (a narrow band for a bridge).
+            let mut by_x: Vec<usize> = (0..free.len()).collect();
+            by_x.sort_by(|&a, &b| self.nodes[free[a] / 6][0].total_cmp(&self.nodes[free[b] / 6][0]).then(a.cmp(&b)));
+            let mut position = vec![0; free.len()];
+            for (p, &i) in by_x.iter().enumerate() {
+                position[i] = p;
+            }
+            let shifted: Entries =
+                kf.iter().copied().chain(mf.iter().map(|&(r, c, v)| (r, c, -max_eigenvalue * v))).collect();
+            let below = sturm::negative_pivots(free.len(), &shifted, &position)?;
+            if below != values.len() {
+                return Err(format!(
+                    "the Sturm count finds {below} modes below {max_frequency} Hz, the eigensolver {}",
+                    values.len()
+                ));
+            }
+        }
+        let mut shapes = nalgebra::DMatrix::zeros(self.dofs(), values.len());
+        for (col, v) in vectors.iter().enumerate() {
+            for (i, &d) in free.iter().enumerate() {
+                shapes[(d, col)] = v[i];
+            }
+        }
+        Ok(Modes { omega: values.iter().map(|l: &f64| l.max(0.0).sqrt()).collect(), shapes })
+    }
+}

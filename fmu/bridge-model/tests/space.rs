@@ -1,0 +1,178 @@
+//! The space frame against closed forms (cantilevers in both bending planes, a member in torsion, a
+//! simply supported beam's frequencies), its sparse eigensolver against the dense one on the 2D arch,
+//! the sections against the thesis's Table M.2, and the 3D Kuilenburgse spoorbrug beside App. N.
+
+use vbi_bridge_model::frame::arch2d::kuilenburg as arch2d;
+use vbi_bridge_model::space::element::SpaceSection;
+use vbi_bridge_model::space::sections::{hat, hollow_rectangle, i_section};
+use vbi_bridge_model::space::{SpaceFrame, SpaceMember, arch3d};
+
+const SECTION: SpaceSection = SpaceSection {
+    youngs_modulus: 2.1e11,
+    shear_modulus: 8.0e10,
+    area: 0.02,
+    iy: 3.0e-4,
+    iz: 1.2e-4,
+    torsion: 5.0e-5,
+    mass_per_length: 160.0,
+};
+
+/// A straight member from the origin along `axis` in `parts` elements, depth `depth`, clamped at
+/// the origin.
+fn cantilever(axis: [f64; 3], length: f64, parts: usize, depth: [f64; 3]) -> SpaceFrame {
+    let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    let nodes = (0..=parts).map(|k| axis.map(|a| a / norm * length * k as f64 / parts as f64)).collect();
+    let members = (0..parts).map(|k| SpaceMember { nodes: [k, k + 1], section: SECTION, depth, link: false }).collect();
+    SpaceFrame { nodes, members, fixed: (0..6).map(|d| (0, d)).collect() }
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|x| x / n)
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn dot(a: [f64; 3], b: &[f64]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// A tip force along the depth bends the member with I_y, across it with I_z: P L³/3EI and the
+/// rotation P L²/2EI, exact for cubic elements; a tip torque twists it by T L / GJ; an axial force
+/// stretches it by P L / EA. On a member in a skew direction.
+#[test]
+fn a_cantilever_bends_twists_and_stretches_as_the_closed_forms() {
+    let (l, p) = (4.0, 1.0e4);
+    let axis = unit([1.0, 0.7, -0.4]);
+    let depth = unit(cross(cross(axis, [0.0, 1.0, 0.0]), axis));
+    let across = cross(depth, axis);
+    let frame = cantilever(axis, l, 4, [0.0, 1.0, 0.0]);
+    let tip = 6 * 4;
+    let e = SECTION.youngs_modulus;
+    for (direction, i, what) in [(depth, SECTION.iy, "along the depth (I_y)"), (across, SECTION.iz, "across (I_z)")] {
+        let mut f = vec![0.0; frame.dofs()];
+        f[tip..tip + 3].copy_from_slice(&direction.map(|d| p * d));
+        let u = frame.static_solution(&f).unwrap();
+        let deflection = dot(direction, &u[tip..tip + 3]);
+        let rotation = dot(cross(axis, direction), &u[tip + 3..tip + 6]);
+        let (exact, exact_rotation) = (p * l.powi(3) / (3.0 * e * i), p * l * l / (2.0 * e * i));
+        println!(
+            "{what}: {deflection:.6e} m (closed form {exact:.6e}), rotation {rotation:.6e} ({exact_rotation:.6e})"
+        );
+        assert!((deflection / exact - 1.0).abs() < 1e-10, "{what}");
+        assert!((rotation / exact_rotation - 1.0).abs() < 1e-10, "{what}: rotation");
+    }
+    let mut f = vec![0.0; frame.dofs()];
+    f[tip + 3..tip + 6].copy_from_slice(&axis.map(|a| p * a));
+    let twist = dot(axis, &frame.static_solution(&f).unwrap()[tip + 3..tip + 6]);
+    let exact = p * l / (SECTION.shear_modulus * SECTION.torsion);
+    assert!((twist / exact - 1.0).abs() < 1e-10, "twist {twist} against {exact}");
+    let mut f = vec![0.0; frame.dofs()];
+    f[tip..tip + 3].copy_from_slice(&axis.map(|a| p * a));
+    let stretch = dot(axis, &frame.static_solution(&f).unwrap()[tip..tip + 3]);
+    assert!((stretch / (p * l / (e * SECTION.area)) - 1.0).abs() < 1e-10, "stretch {stretch}");
+}
+
+/// A simply supported space beam (pinned, on a roller, torsion held at one end) has the bending
+/// frequencies (nπ/L)² √(EI/m)/2π in both planes; the eigensolver returns them in order, and the
+/// Sturm count at a cut-off between two of them agrees.
+#[test]
+fn a_simply_supported_beam_has_its_frequencies_in_both_planes() {
+    let (l, parts) = (20.0, 40);
+    let mut frame = cantilever([1.0, 0.0, 0.0], l, parts, [0.0, 1.0, 0.0]);
+    frame.fixed = vec![(0, 0), (0, 1), (0, 2), (0, 3), (parts, 1), (parts, 2)];
+    let f = |n: f64, i: f64| {
+        (n * std::f64::consts::PI / l).powi(2) * (SECTION.youngs_modulus * i / SECTION.mass_per_length).sqrt()
+            / (2.0 * std::f64::consts::PI)
+    };
+    let mut exact =
+        vec![f(1.0, SECTION.iz), f(2.0, SECTION.iz), f(1.0, SECTION.iy), f(2.0, SECTION.iy), f(3.0, SECTION.iz)];
+    exact.sort_by(f64::total_cmp);
+    let cut = 0.5 * (exact[3] + exact[4]);
+    let modes = frame.modes(100, cut).unwrap();
+    let ours = modes.frequencies();
+    println!("ours {ours:.5?} Hz; closed form {exact:.5?} Hz (cut-off {cut:.3} Hz)");
+    assert_eq!(ours.len(), 4, "the modes below the cut-off");
+    for (a, b) in ours.iter().zip(&exact) {
+        assert!((a / b - 1.0).abs() < 1e-5, "{a} against {b}");
+    }
+}
+
+/// The 2D arch of App. M as a space frame in its plane (out-of-plane motion held): its lowest 20
+/// frequencies by sparse shift-invert Lanczos equal those of the dense eigensolver on the plane
+/// frame, and the Sturm count at 30 Hz finds the modes the dense solution has below it.
+#[test]
+fn the_sparse_eigensolver_agrees_with_the_dense_one_on_the_2d_arch() {
+    let plane = arch2d(10, 3, 3);
+    let big = 1e3;
+    let nodes = plane.nodes.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    let members = plane
+        .members
+        .iter()
+        .map(|m| SpaceMember {
+            nodes: m.nodes,
+            section: SpaceSection {
+                youngs_modulus: m.section.youngs_modulus,
+                shear_modulus: m.section.youngs_modulus,
+                area: m.section.area,
+                iy: big,
+                iz: m.section.second_moment,
+                torsion: big,
+                mass_per_length: m.section.mass_per_length,
+            },
+            depth: [0.0, 0.0, 1.0],
+            link: m.link,
+        })
+        .collect();
+    let mut fixed: Vec<(usize, usize)> = plane.fixed.iter().map(|&(n, d)| (n, if d == 2 { 5 } else { d })).collect();
+    for n in 0..plane.nodes.len() {
+        fixed.extend([(n, 2), (n, 3), (n, 4)]);
+    }
+    let space = SpaceFrame { nodes, members, fixed };
+    let dense = plane.modes(200).unwrap().frequencies();
+    let sparse = space.modes(20, f64::INFINITY).unwrap().frequencies();
+    for (a, b) in sparse.iter().zip(&dense) {
+        assert!((a / b - 1.0).abs() < 1e-7, "{a} against {b}");
+    }
+    let below = dense.iter().filter(|f| **f <= 30.0).count();
+    let all = space.modes(usize::MAX, 30.0).unwrap().frequencies();
+    println!("sparse {:.4?} … ; {} modes below 30 Hz (dense {below})", &sparse[..5], all.len());
+    assert_eq!(all.len(), below);
+}
+
+/// The sections from their dimensions (Table N.1–N.2) against the areas and second moments the
+/// thesis lists for the same members (Table M.2, from its source [73]): within 4 % (the hats'
+/// rounded corners and brim details are not in Table N.1; the main girder's I is 3.4 % high).
+#[test]
+fn the_sections_are_those_of_table_m2() {
+    let cases = [
+        ("arch", hollow_rectangle(1.80, 4.00, 0.018, 0.044), 0.299, 0.799),
+        ("hanger", i_section(0.40, 0.40, 0.40, 0.030, 0.030, 0.016), 0.0294, 8.756e-4),
+        ("main girder", hat(0.2, 0.2, 1.29, 1.42, 0.02, 0.02, 0.036, 0.026, 0.026), 0.125, 3.156e-2),
+        ("longitudinal girder", hat(0.4, 0.4, 1.9, 1.134, 0.028, 0.028, 0.024, 0.014, 0.014), 0.0983, 2.214e-2),
+    ];
+    for (name, g, area, second_moment) in cases {
+        println!("{name}: A {:.4} m² (Table M.2 {area}), I {:.4e} m⁴ ({second_moment:e})", g.area, g.iy);
+        assert!((g.area / area - 1.0).abs() < 0.02, "{name}: area");
+        assert!((g.iy / second_moment - 1.0).abs() < 0.04, "{name}: I");
+    }
+}
+
+/// The 3D model beside App. N: its mass against the bridge's (Table N.3, 2 446 800 kg) and its
+/// lowest frequencies against Table N.4 (1.10, 1.84, 2.64 Hz), printed.
+#[test]
+fn the_3d_model_beside_app_n() {
+    let (frame, track) = arch3d::kuilenburg(10);
+    let mass = frame.mass();
+    let modes = frame.modes(12, f64::INFINITY).unwrap();
+    println!(
+        "3D: {} nodes, {} members, {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); f = {:.3?} Hz",
+        frame.nodes.len(),
+        frame.members.len(),
+        track.len(),
+        modes.frequencies()
+    );
+    assert!((mass / 2_446_800.0 - 1.0).abs() < 0.05, "{mass}");
+}
