@@ -234,3 +234,29 @@ fn virm6_passages_over_the_3d_model_beside_the_thesis_ansys_runs() {
         assert!(body.is_finite() && (body / body2 - 1.0).abs() < 0.2, "{model}: 3D {body}, 2D {body2}");
     }
 }
+
+/// The thesis's Fig. 3.20 (2D arch, 2-DOF bogies): "especially the secondary suspension damping has
+/// a significant influence". Without secondary damping the peak body acceleration is 2.9 times that
+/// with the preset's 25 %; without primary damping 1.13 times (`vbi sweep … --secondary-damping
+/// 0:0.25:0.05` prints the whole curve).
+#[test]
+fn the_secondary_damping_governs_as_in_fig_3_20() {
+    let dir = tempfile::tempdir().unwrap();
+    let ratio = |option: &str| {
+        let out = dir.path().join(option);
+        let run = Command::new(env!("CARGO_BIN_EXE_vbi"))
+            .arg("sweep")
+            .arg(scenario("2dof"))
+            .args([option, "0:0.25:0.25", "--quiet", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+        let peaks: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+        peaks[0] / peaks[1]
+    };
+    let (secondary, primary) = (ratio("--secondary-damping"), ratio("--primary-damping"));
+    println!("peak without / with 25 % damping: secondary {secondary:.3}, primary {primary:.3}");
+    assert!(secondary > 2.0 && primary > 1.0 && primary < 1.3, "secondary {secondary}, primary {primary}");
+}

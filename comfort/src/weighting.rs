@@ -126,16 +126,23 @@ impl Weighting {
         let n = (a.len() + pad).next_power_of_two();
         let mut x: Vec<Complex64> = a.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         x.resize(n, Complex64::new(0.0, 0.0));
-        // The scalar planner: the same bits on every machine (the SIMD ones choose by the CPU).
-        let mut planner = FftPlannerScalar::<f64>::new();
-        planner.plan_fft_forward(n).process(&mut x);
+        // The scalar planner: the same bits on every machine (the SIMD ones choose by the CPU); one
+        // per thread, so that its plans (and their twiddles) serve every record of a length.
+        thread_local! {
+            static PLANNER: std::cell::RefCell<FftPlannerScalar<f64>> = std::cell::RefCell::new(FftPlannerScalar::new());
+        }
+        let (forward, inverse) = PLANNER.with(|p| {
+            let mut p = p.borrow_mut();
+            (p.plan_fft_forward(n), p.plan_fft_inverse(n))
+        });
+        forward.process(&mut x);
         let df = 1.0 / (n as f64 * dt);
+        let half: Vec<Complex64> = (0..=n / 2).map(|k| self.response(k as f64 * df)).collect();
         for (k, bin) in x.iter_mut().enumerate() {
             // Bins above n/2 are the negative frequencies: H(−jω) = conj H(jω) keeps the result real.
-            let h = if k <= n / 2 { self.response(k as f64 * df) } else { self.response((n - k) as f64 * df).conj() };
-            *bin *= h;
+            *bin *= if k <= n / 2 { half[k] } else { half[n - k].conj() };
         }
-        planner.plan_fft_inverse(n).process(&mut x);
+        inverse.process(&mut x);
         x.iter().take(a.len()).map(|c| c.re / n as f64).collect()
     }
 }

@@ -18,9 +18,9 @@ use super::reference::{solve_scenario, write_results};
 /// The default scenario, built into the binary.
 pub const DEMO_SCENARIO: &str = include_str!("../../scenarios/demo.toml");
 
-/// The main job's scenario: the VIRM-6 coach model at 125 km/h over the 25 m beam (the 2D arch of
-/// the thesis is not modelled yet).
-pub const VIRM6_SCENARIO: &str = include_str!("../../scenarios/virm6-coach-25m.toml");
+/// The main job's scenario: the VIRM-6 coach model at 125 km/h over the 2D Kuilenburgse spoorbrug
+/// (App. M, modes up to 30 Hz).
+pub const VIRM6_SCENARIO: &str = include_str!("../../scenarios/virm6-coach-arch2d.toml");
 
 /// The subcommand.
 pub fn run(out_dir: &Path) -> Result<()> {
@@ -109,7 +109,7 @@ fn comfort_of_the_virm6(out_dir: &Path) -> Result<()> {
     let report = report?;
     finished?;
     println!(
-        "\nthe VIRM-6 (6 coaches, full coach model) at 125 km/h over the 25 m beam: {}, {} steps in {:.1} ms",
+        "\nthe VIRM-6 (6 coaches, full coach model) at 125 km/h over the 2D Kuilenburgse spoorbrug: {}, {} steps in {:.1} ms",
         report.scheme,
         report.steps,
         report.elapsed.as_secs_f64() * 1e3

@@ -420,6 +420,18 @@ impl ModalBeam {
         sum
     }
 
+    /// φ_n at each of `xs` (zero off the span), point-major, into `out`.
+    pub fn shapes_at(&self, xs: impl Iterator<Item = f64>, out: &mut Vec<f64>) {
+        out.clear();
+        for x in xs {
+            let at = out.len();
+            out.resize(at + self.modes(), 0.0);
+            if self.on_span(x) {
+                self.for_each_mode(x, |n, s, _, _| out[at + n] = s);
+            }
+        }
+    }
+
     /// Deflection at x (0 off the span).
     pub fn deflection(&self, x: f64) -> f64 {
         if !self.on_span(x) {

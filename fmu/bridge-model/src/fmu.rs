@@ -66,6 +66,8 @@ pub struct BridgeFmu {
 #[derive(Clone, Default)]
 struct Outputs {
     valid: bool,
+    /// The points (contacts, then midspan) and their mode shapes of the last directional derivative.
+    jacobian_shapes: (Vec<f64>, Vec<f64>),
     values: Vec<f64>,
     loads: Vec<ContactLoad>,
     rails: Vec<Rail>,
@@ -281,14 +283,29 @@ impl Model for BridgeFmu {
         let forces = forces?;
         let mut loads = Vec::new();
         self.loads_into(&mut loads, false);
-        let modal_forces = self.beam.modal_force_derivative(&loads, &forces, seed);
+        // The mode shapes at the contacts and at midspan, once for all the seeds at these positions.
+        let points = || self.x.iter().copied().chain([0.5 * self.beam.length]);
+        let mut cache = std::mem::take(&mut self.outputs.jacobian_shapes);
+        let same = cache.0.len() == self.contacts + 1 && cache.0.iter().copied().eq(points());
+        if !same || cache.1.len() != cache.0.len() * self.beam.modes() {
+            cache.0.clear();
+            cache.0.extend(points());
+            self.beam.shapes_at(points(), &mut cache.1);
+        }
+        let modes = self.beam.modes();
+        let modal_forces = self.beam.modal_force_derivative(&loads, &cache.1, &forces, seed);
+        let sum = |k: usize| -> f64 {
+            cache.1[k * modes..(k + 1) * modes].iter().zip(&modal_forces).map(|(a, b)| a * b).sum()
+        };
+        let n = self.contacts;
         for (o, &u) in out.iter_mut().zip(unknowns) {
             *o = match self.slot(u) {
-                Slot::A(i) => self.beam.modal_sum(self.x[i], &modal_forces),
-                Slot::MidspanA => self.beam.modal_sum(0.5 * self.beam.length, &modal_forces),
+                Slot::A(i) => sum(i),
+                Slot::MidspanA => sum(n),
                 _ => 0.0,
             };
         }
+        self.outputs.jacobian_shapes = cache;
         Some(Ok(()))
     }
 

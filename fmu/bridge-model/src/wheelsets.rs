@@ -167,24 +167,29 @@ impl ModalBeam {
 
     /// The modal accelerations that forces `seed[j]` (downward) at the contacts `forced[j]` add, with
     /// the wheelsets' inertia: (M I + Σ m φφᵀ)⁻¹ (−Σ_j φ(x_j) seed_j) (a force off the span adds
-    /// nothing).
-    pub fn modal_force_derivative(&self, contacts: &[ContactLoad], forced: &[usize], seed: &[f64]) -> Vec<f64> {
+    /// nothing), from the contacts' mode shapes ([`ModalBeam::shapes_at`], contact-major).
+    pub fn modal_force_derivative(
+        &self,
+        contacts: &[ContactLoad],
+        shapes: &[f64],
+        forced: &[usize],
+        seed: &[f64],
+    ) -> Vec<f64> {
         let modes = self.modes();
+        let shape = |j: usize| &shapes[j * modes..(j + 1) * modes];
         let mut d = vec![0.0; modes];
         for (&j, &s) in forced.iter().zip(seed) {
             if self.on_span(contacts[j].x) {
-                self.for_each_mode(contacts[j].x, |n, sn, _, _| d[n] -= sn * s);
+                d.iter_mut().zip(shape(j)).for_each(|(dn, sn)| *dn -= sn * s);
             }
         }
-        let mut shapes = Vec::new();
+        let mut wheels = Vec::new();
         let mut masses = Vec::new();
-        let mut shape = vec![0.0; modes];
-        for c in contacts.iter().filter(|c| c.unsprung_mass > 0.0 && self.on_span(c.x)) {
-            self.shapes_into(c.x, &mut shape);
-            shapes.extend_from_slice(&shape);
+        for (j, c) in contacts.iter().enumerate().filter(|(_, c)| c.unsprung_mass > 0.0 && self.on_span(c.x)) {
+            wheels.extend_from_slice(shape(j));
             masses.push(c.unsprung_mass);
         }
-        self.solve_mass_matrix(&shapes, &masses, &mut d, &mut vec![], &mut vec![]);
+        self.solve_mass_matrix(&wheels, &masses, &mut d, &mut vec![], &mut vec![]);
         d
     }
 
