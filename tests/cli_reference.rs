@@ -105,6 +105,10 @@ fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
     for n in 1..5 {
         assert!((f[n] / f[0] - ((n + 1) * (n + 1)) as f64).abs() < 1e-9, "f_n = n² f_1");
     }
+    // Effective masses 8/π² = 81 % of the beam's 57 575 kg for the first, none for the even modes.
+    let m: Vec<f64> = v["effective_vertical_mass_kg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!((m[0] / (8.0 / std::f64::consts::PI.powi(2) * 2303.0 * 25.0) - 1.0).abs() < 1e-12 && m[1] == 0.0, "{m:?}");
+    assert!(v["kinds"].as_array().unwrap().iter().all(|k| k == "vertical"));
 }
 
 /// The 2D tied arch (App. M) from its plane-frame model: the frequencies of
@@ -123,6 +127,10 @@ fn modes_of_the_arches_come_from_their_frame_models() {
     for (ours, expected) in f.iter().zip([1.1371, 1.9103, 2.7458]) {
         assert!((ours - expected).abs() < 1e-3, "{f:?}");
     }
+    // The antisymmetric first mode moves almost no net vertical mass (0.1 % of the bridge: the
+    // supports are not symmetric in x); the symmetric second moves half of it.
+    let m: Vec<f64> = v["effective_vertical_mass_kg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(m[0] < 0.01 * m[1] && m[1] > 0.3 * 2_464_266.0 && m[1] < 2_464_266.0, "{m:?}");
     // The 3D model (App. N): a lateral sway first (0.60 Hz), then the vertical antisymmetric mode
     // at the 2D model's 1.137 Hz (the thesis's 3D model: 1.10 Hz).
     std::fs::write(&path, scenario.replace("arch2d", "arch3d")).unwrap();
@@ -131,6 +139,7 @@ fn modes_of_the_arches_come_from_their_frame_models() {
     let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     let f: Vec<f64> = v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert!((f[0] - 0.599).abs() < 0.005 && (f[1] - 1.137).abs() < 0.005, "{f:?}");
+    assert_eq!((v["kinds"][0].as_str(), v["kinds"][1].as_str()), (Some("lateral"), Some("vertical")));
 }
 
 #[test]

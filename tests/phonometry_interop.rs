@@ -29,7 +29,7 @@ fn phonometry_python(dir: &Path) -> Result<std::path::PathBuf, String> {
         return Err(format!("{exe} -m venv failed: {}", String::from_utf8_lossy(&made.stderr)));
     }
     let python = venv.join("bin/python");
-    let pip = Command::new(&python).args(["-m", "pip", "install", "-q", "phonometry", "numpy"]).output();
+    let pip = Command::new(&python).args(["-m", "pip", "install", "-q", "phonometry==3.2.0", "numpy"]).output();
     match pip {
         Ok(o) if o.status.success() => Ok(python),
         Ok(o) => Err(format!("pip install phonometry failed: {}", String::from_utf8_lossy(&o.stderr))),

@@ -6,31 +6,50 @@ use anyhow::{Result, bail};
 use vbi_scenario::{BridgeModel, Scenario};
 use vbi_verification::scenario_reference::reference_problem;
 
-/// The subcommand: the beam's natural frequencies f_n = (nπ/L)² √(EI/m) / 2π (thesis eq. D.11), or
-/// a finite-element bridge's from its frame (the 2D tied arch of App. M: the Bridge FMU's mesh).
+/// The subcommand: the natural frequencies (Hz, ascending) with each mode's kind and effective
+/// vertical mass (Γ² for mass-normalised modes, Chopra §13.2.5). The beam's f_n = (nπ/L)² √(EI/m) / 2π
+/// (thesis eq. D.11) bend it vertically with effective mass 8 m L / (nπ)² for odd n and 0 for even
+/// n; a finite-element bridge's come from its frame (the Bridge FMU's mesh).
 pub fn run(path: &Path, count: usize, json: bool) -> Result<()> {
     if count == 0 {
         bail!("--count must be at least 1");
     }
     let scenario = Scenario::load(path)?;
-    let frequencies: Vec<f64> = match scenario.bridge.model {
+    let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<f64>) = match scenario.bridge.model {
         BridgeModel::Arch2d | BridgeModel::Arch3d => {
             let (frame, _) = vbi_bridge_model::arch::frame_of(scenario.bridge.model).map_err(anyhow::Error::msg)?;
             if count > frame.dofs() {
                 bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
             }
-            frame.modes(count, None).map_err(anyhow::Error::msg)?.frequencies()
+            let modes = frame.modes(count, None).map_err(anyhow::Error::msg)?;
+            let info = frame.describe(&modes).map_err(anyhow::Error::msg)?;
+            (
+                modes.frequencies(),
+                info.iter().map(|i| i.kind.as_str()).collect(),
+                info.iter().map(|i| i.vertical_mass).collect(),
+            )
         }
         BridgeModel::Beam => {
             let (crossing, _) = reference_problem(&scenario)?;
-            (1..=count).map(|n| crossing.beam.natural_frequency(n)).collect()
+            let total = crossing.beam.mass_per_length * crossing.beam.length;
+            let effective =
+                |n: usize| if n % 2 == 1 { 8.0 * total / (n as f64 * std::f64::consts::PI).powi(2) } else { 0.0 };
+            (
+                (1..=count).map(|n| crossing.beam.natural_frequency(n)).collect(),
+                vec!["vertical"; count],
+                (1..=count).map(effective).collect(),
+            )
         }
     };
     if json {
-        println!("{}", serde_json::json!({ "frequencies_hz": frequencies }));
+        println!(
+            "{}",
+            serde_json::json!({ "frequencies_hz": frequencies, "kinds": kinds, "effective_vertical_mass_kg": masses })
+        );
     } else {
+        println!("  n  frequency   kind          effective vertical mass");
         for (n, f) in frequencies.iter().enumerate() {
-            println!("{:>3}  {f:.4} Hz", n + 1);
+            println!("{:>3}  {f:>8.4} Hz  {:<12}  {:.4e} kg", n + 1, kinds[n], masses[n]);
         }
     }
     Ok(())

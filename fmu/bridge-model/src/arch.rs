@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use vbi_scenario::{Bridge, BridgeModel};
 
 use crate::frame::{Frame, Modes, arch2d};
+use crate::space::lanczos::Csr;
 use crate::space::{SpaceFrame, arch3d};
 use crate::track::TrackModes;
 
@@ -37,7 +38,7 @@ pub struct FeBridge {
 }
 
 type Key = (BridgeModel, Option<u64>, usize);
-type Cache = Mutex<Vec<(Key, Arc<FeBridge>)>>;
+type Cache = Mutex<Vec<(Key, Arc<OnceLock<Result<Arc<FeBridge>, String>>>)>>;
 
 /// A finite-element bridge's frame: plane (2D) or space (3D).
 #[derive(Debug)]
@@ -80,15 +81,94 @@ impl Model {
     pub fn track_modes(&self, modes: &Modes, track: &[usize]) -> Result<TrackModes, String> {
         match self {
             Model::Plane(f) => f.track_modes(modes, track),
-            Model::Space(f) => {
-                let origin = track.first().map(|&k| f.nodes[k][0]).ok_or("a track needs nodes")?;
-                let x: Vec<f64> = track.iter().map(|&k| f.nodes[k][0] - origin).collect();
-                let count = modes.omega.len();
-                let values = track.iter().flat_map(|&k| (0..count).flat_map(move |n| [(k, n, 1), (k, n, 5)]));
-                let values = values.map(|(k, n, d)| modes.shapes[(6 * k + d, n)]).collect();
-                TrackModes::new(x, values, modes.omega.clone())
-            }
+            Model::Space(f) => TrackModes::along(modes, track, |k| f.nodes[k][0], 6, [1, 5]),
         }
+    }
+}
+
+/// What a mode mostly does, from the share of its kinetic energy (φᵀMφ = 1) in each direction of
+/// translation: `vertical`, `lateral` (across the bridge), `longitudinal`, or `mixed` when no
+/// direction holds half of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Mostly vertical (y).
+    Vertical,
+    /// Mostly across the bridge (z).
+    Lateral,
+    /// Mostly along it (x).
+    Longitudinal,
+    /// No direction holds half of the energy.
+    Mixed,
+}
+
+impl Kind {
+    /// Its name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Vertical => "vertical",
+            Kind::Lateral => "lateral",
+            Kind::Longitudinal => "longitudinal",
+            Kind::Mixed => "mixed",
+        }
+    }
+}
+
+/// A mode's kind and its effective mass in vertical translation, kg: Γ² with Γ = φᵀ M r and r the
+/// unit vertical displacement of every node (Chopra, *Dynamics of Structures*, §13.2.5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeInfo {
+    /// What it mostly does.
+    pub kind: Kind,
+    /// Effective vertical mass, kg.
+    pub vertical_mass: f64,
+}
+
+impl Model {
+    /// Kinds and effective vertical masses of `modes`.
+    pub fn describe(&self, modes: &Modes) -> Result<Vec<ModeInfo>, String> {
+        let (per_node, translations, mass) = match self {
+            Model::Plane(f) => {
+                let (_, m) = f.assemble();
+                let entries: Vec<(usize, usize, f64)> = (0..m.nrows())
+                    .flat_map(|r| (0..m.ncols()).map(move |c| (r, c)))
+                    .map(|(r, c)| (r, c, m[(r, c)]))
+                    .filter(|e| e.2 != 0.0)
+                    .collect();
+                (3, 2, Csr::new(f.dofs(), &entries))
+            }
+            Model::Space(f) => {
+                let (_, m) = f.assemble()?;
+                (6, 3, Csr::new(f.dofs(), &m))
+            }
+        };
+        let n = self.dofs();
+        let mut info = Vec::with_capacity(modes.omega.len());
+        let (mut phi, mut m_phi) = (vec![0.0; n], vec![0.0; n]);
+        for col in 0..modes.omega.len() {
+            phi.iter_mut().enumerate().for_each(|(d, v)| *v = modes.shapes[(d, col)]);
+            mass.apply(&phi, &mut m_phi);
+            // Kinetic energy by direction of translation (x, y[, z]) and Γ = Σ over the vertical dofs.
+            let mut share = [0.0; 3];
+            let mut gamma = 0.0;
+            for d in 0..n {
+                let direction = d % per_node;
+                if direction < translations {
+                    share[direction] += phi[d] * m_phi[d];
+                }
+                if direction == 1 {
+                    gamma += m_phi[d];
+                }
+            }
+            let total: f64 = share.iter().sum();
+            let kind = match (0..3).find(|&k| share[k] > 0.5 * total) {
+                Some(0) => Kind::Longitudinal,
+                Some(1) => Kind::Vertical,
+                Some(2) => Kind::Lateral,
+                _ => Kind::Mixed,
+            };
+            info.push(ModeInfo { kind, vertical_mass: gamma * gamma });
+        }
+        Ok(info)
     }
 }
 
@@ -109,29 +189,37 @@ pub fn frame_of(model: BridgeModel) -> Result<(Model, Vec<usize>), String> {
     }
 }
 
-/// The scenario's finite-element bridge, built or from this process's cache.
+/// The scenario's finite-element bridge, built or from this process's cache: one slot per
+/// configuration, built once even when several threads instantiate it at the same time.
 pub fn build(bridge: &Bridge) -> Result<Arc<FeBridge>, String> {
     static CACHE: OnceLock<Cache> = OnceLock::new();
     let key = (bridge.model, bridge.max_frequency.map(f64::to_bits), bridge.modes);
-    let cache = CACHE.get_or_init(Default::default);
-    if let Some((_, hit)) = cache.lock().map_err(|_| "the model cache is poisoned")?.iter().find(|(k, _)| *k == key) {
-        return Ok(hit.clone());
-    }
+    let slot = {
+        let mut slots = CACHE.get_or_init(Default::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        match slots.iter().find(|(k, _)| *k == key) {
+            Some((_, slot)) => slot.clone(),
+            None => {
+                let slot = Arc::new(OnceLock::new());
+                slots.push((key, slot.clone()));
+                slot
+            }
+        }
+    };
+    slot.get_or_init(|| built(bridge)).clone()
+}
+
+/// Builds the bridge of a scenario.
+fn built(bridge: &Bridge) -> Result<Arc<FeBridge>, String> {
     let (frame, track_nodes) = frame_of(bridge.model)?;
-    let count = if bridge.max_frequency.is_some() { vbi_scenario::MAX_MODES + 1 } else { bridge.modes };
-    let modes = frame.modes(count, bridge.max_frequency)?;
-    if modes.omega.len() > vbi_scenario::MAX_MODES {
+    let count = if bridge.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { bridge.modes };
+    let modes = frame.modes(count, bridge.max_frequency).map_err(|e| format!("bridge.max_frequency: {e}"))?;
+    if modes.omega.is_empty() {
+        let first = frame.modes(1, None)?.frequencies().first().copied().unwrap_or(f64::NAN);
         return Err(format!(
-            "bridge.max_frequency: more than {} modes below {} Hz",
-            vbi_scenario::MAX_MODES,
+            "bridge.max_frequency: no mode below {} Hz (the first is at {first:.4} Hz)",
             bridge.max_frequency.unwrap_or_default()
         ));
     }
-    if modes.omega.is_empty() {
-        return Err("bridge.max_frequency: no mode below it".into());
-    }
     let track = Arc::new(frame.track_modes(&modes, &track_nodes)?.moving_the_track(TRACK_SHARE)?);
-    let built = Arc::new(FeBridge { mass: frame.mass(), frame, modes, track });
-    cache.lock().map_err(|_| "the model cache is poisoned")?.push((key, built.clone()));
-    Ok(built)
+    Ok(Arc::new(FeBridge { mass: frame.mass(), frame, modes, track }))
 }

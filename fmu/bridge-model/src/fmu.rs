@@ -268,7 +268,8 @@ impl Model for BridgeFmu {
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
     /// In the contact forces, in closed form: a force F_j (downward) on the span adds −φ_n(x_j) F_j / M_n
-    /// to each modal acceleration (eq. D.11, M_n = m L / 2), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
+    /// to each modal acceleration (eq. D.11, M_n = m L / 2 for the beam, 1 for mass-normalised
+    /// finite-element modes), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
     /// at the contacts and at midspan, through the modal mass matrix M I + Σ m φφᵀ when wheelsets
     /// ride on the span; the displacements and velocities do not depend on them.
     fn directional_derivative(
@@ -332,7 +333,13 @@ impl Model for BridgeFmu {
     }
 
     fn keep_configuration(&self, restored: &mut Self) {
-        restored.beam.track = self.beam.track.clone();
+        // A finite-element bridge's tables and span are the configuration's, not the state's.
+        if self.fe_mass.is_some() {
+            restored.beam.track = self.beam.track.clone();
+            restored.beam.length = self.beam.length;
+            restored.beam.bending_stiffness = self.beam.bending_stiffness;
+            restored.beam.mass_per_length = self.beam.mass_per_length;
+        }
     }
 
     fn fits(&self, saved: &Self) -> Result<(), String> {

@@ -11,12 +11,11 @@
 //! from degree 5 (Galerkin orthogonality), and the impulse J = ∫Q dσ and the first five moments are
 //! kept exactly.
 
-use serde::{Deserialize, Serialize};
-
+use crate::frame::Modes;
 use crate::modal_step::FORCE_TERMS;
 
 /// Mode shapes along a track of nodes x₀ < x₁ < … (the first at 0, the last at the span).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct TrackModes {
     nodes: Vec<f64>,
     /// Per node, per mode: v then θ.
@@ -91,6 +90,23 @@ impl TrackModes {
             .map(|i| self.values[i])
             .collect();
         TrackModes::new(self.nodes.clone(), values, kept.iter().map(|&n| self.omega[n]).collect())
+    }
+
+    /// The shapes of `modes` along the track's nodes `track` (ascending x, the first at x = 0): at
+    /// each node its vertical displacement and its rotation about the track's horizontal normal,
+    /// degrees of freedom `[v, θ]` of the node's `per_node`.
+    pub fn along(
+        modes: &Modes,
+        track: &[usize],
+        x: impl Fn(usize) -> f64,
+        per_node: usize,
+        [v, theta]: [usize; 2],
+    ) -> Result<Self, String> {
+        let origin = track.first().map(|&k| x(k)).ok_or("a track needs nodes")?;
+        let count = modes.omega.len();
+        let values = track.iter().flat_map(|&k| (0..count).flat_map(move |n| [(k, n, v), (k, n, theta)]));
+        let values = values.map(|(k, n, d)| modes.shapes[(per_node * k + d, n)]).collect();
+        TrackModes::new(track.iter().map(|&k| x(k) - origin).collect(), values, modes.omega.clone())
     }
 
     /// Modes kept.

@@ -160,19 +160,36 @@ fn the_sections_are_those_of_table_m2() {
     }
 }
 
-/// The 3D model beside App. N: its mass against the bridge's (Table N.3, 2 446 800 kg) and its
-/// lowest frequencies against Table N.4 (1.10, 1.84, 2.64 Hz), printed.
+/// The 3D model beside App. N: its mass against the bridge's (Table N.3, 2 446 800 kg) within 1 %;
+/// its vertical modes beside Table N.4 (1.10, 1.84, 2.64 Hz, the three the thesis compares with the
+/// 2D model), each within 5 % of a mode of ours that is mostly vertical; the others (lateral sways,
+/// the longitudinal girders' local torsion modes from 1.38 Hz) printed.
 #[test]
 fn the_3d_model_beside_app_n() {
     let (frame, track) = arch3d::kuilenburg(10);
     let mass = frame.mass();
-    let modes = frame.modes(12, f64::INFINITY).unwrap();
+    let modes = frame.modes(200, 3.0).unwrap();
+    let model = vbi_bridge_model::arch::Model::Space(frame);
+    let info = model.describe(&modes).unwrap();
+    let f = modes.frequencies();
+    let vertical: Vec<f64> = f
+        .iter()
+        .zip(&info)
+        .filter(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Vertical)
+        .map(|(f, _)| *f)
+        .collect();
     println!(
-        "3D: {} nodes, {} members, {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); f = {:.3?} Hz",
-        frame.nodes.len(),
-        frame.members.len(),
+        "3D: {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); {} modes below 3 Hz, the lowest {:.3?} Hz",
         track.len(),
-        modes.frequencies()
+        f.len(),
+        &f[..6]
     );
-    assert!((mass / 2_446_800.0 - 1.0).abs() < 0.05, "{mass}");
+    assert!((mass / 2_446_800.0 - 1.0).abs() < 0.01, "{mass}");
+    for thesis in [1.10, 1.84, 2.64] {
+        let nearest =
+            vertical.iter().copied().min_by(|a, b| (a - thesis).abs().total_cmp(&(b - thesis).abs())).unwrap();
+        println!("Table N.4 {thesis} Hz: our nearest vertical mode {nearest:.3} Hz");
+        assert!((nearest / thesis - 1.0).abs() < 0.05, "{thesis}: {nearest}");
+    }
+    assert_eq!(info[0].kind, vbi_bridge_model::arch::Kind::Lateral, "the lowest is the arches' lateral sway");
 }

@@ -169,10 +169,14 @@ impl Frame {
         self.modes_where(|_, index| index < count)
     }
 
-    /// The modes up to `max_frequency` Hz (and at most `count`).
+    /// The modes up to `max_frequency` Hz: refused if more than `count` lie below it.
     pub fn modes_below(&self, max_frequency: f64, count: usize) -> Result<Modes, String> {
         let limit = 2.0 * std::f64::consts::PI * max_frequency;
-        self.modes_where(|omega, index| omega <= limit && index < count)
+        let modes = self.modes_where(|omega, index| omega <= limit && index <= count)?;
+        if modes.omega.len() > count {
+            return Err(format!("more than {count} modes lie below {max_frequency} Hz"));
+        }
+        Ok(modes)
     }
 
     /// The lowest modes while `keep(ω, index)` holds.
@@ -213,12 +217,7 @@ impl Frame {
     /// The modes' shapes along a track of nodes on y = 0 (ascending x, the first at x = 0): each
     /// node's vertical displacement v and rotation θ = dv/dx.
     pub fn track_modes(&self, modes: &Modes, track: &[usize]) -> Result<TrackModes, String> {
-        let origin = track.first().map(|&k| self.nodes[k][0]).ok_or("a track needs nodes")?;
-        let x: Vec<f64> = track.iter().map(|&k| self.nodes[k][0] - origin).collect();
-        let count = modes.omega.len();
-        let values = track.iter().flat_map(|&k| (0..count).flat_map(move |n| [(k, n, 1), (k, n, 2)]));
-        let values = values.map(|(k, n, d)| modes.shapes[(3 * k + d, n)]).collect();
-        TrackModes::new(x, values, modes.omega.clone())
+        TrackModes::along(modes, track, |k| self.nodes[k][0], 3, [1, 2])
     }
 }
 

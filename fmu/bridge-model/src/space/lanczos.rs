@@ -19,7 +19,7 @@ pub struct Csr {
 }
 
 impl Csr {
-    /// From (row, column, value) entries of an n × n matrix (duplicates summed).
+    /// From (row, column, value) entries of an n × n matrix (duplicates summed; every index below n).
     pub fn new(n: usize, entries: &[(usize, usize, f64)]) -> Self {
         let mut sorted = entries.to_vec();
         sorted.sort_by_key(|e| (e.0, e.1));
@@ -67,15 +67,28 @@ pub struct Wanted {
     pub max_eigenvalue: f64,
 }
 
-/// The wanted lowest eigenpairs (λ ascending, M-normalised vectors), of K and M given as entries
-/// over n degrees of freedom, with the shift σ (below the lowest eigenvalue).
+/// The lowest eigenpairs found.
+pub struct Found {
+    /// λ ascending, (rad/s)².
+    pub values: Vec<f64>,
+    /// Their M-normalised vectors.
+    pub vectors: Vec<Vec<f64>>,
+    /// Every converged Ritz value, ascending: the wanted ones and those found beyond them.
+    pub converged: Vec<f64>,
+}
+
+/// The wanted lowest eigenpairs of K and M given as entries over n degrees of freedom, with the
+/// shift σ (below the lowest eigenvalue).
 pub fn lowest_modes(
     n: usize,
     k: &[(usize, usize, f64)],
     m: &[(usize, usize, f64)],
     sigma: f64,
     wanted: Wanted,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>), String> {
+) -> Result<Found, String> {
+    if n == 0 {
+        return Err("no free degree of freedom".into());
+    }
     let mass = Csr::new(n, m);
     let shifted: Vec<Triplet<usize, usize, f64>> = k
         .iter()
@@ -88,9 +101,10 @@ pub fn lowest_modes(
         .map_err(|_| "K − σM is not positive definite: the shift is not below every mode (a mechanism?)")?;
     let solve = |x: &mut Mat<f64>| llt.solve_in_place(x.as_mut());
     let apply_mass = |x: &Mat<f64>, y: &mut Mat<f64>| {
-        let (xs, ys) = (x.col(0).try_as_col_major().map(|c| c.as_slice()), y.col_mut(0).try_as_col_major_mut());
-        if let (Some(xs), Some(ys)) = (xs, ys) {
-            mass.apply(xs, ys.as_slice_mut());
+        let (xs, mut ys): (Vec<f64>, Vec<f64>) = ((0..n).map(|i| x[(i, 0)]).collect(), vec![0.0; n]);
+        mass.apply(&xs, &mut ys);
+        for (i, v) in ys.into_iter().enumerate() {
+            y[(i, 0)] = v;
         }
     };
     let wanted_count = wanted.count.min(n);
@@ -109,10 +123,8 @@ pub fn lowest_modes(
     p.col_mut(0).copy_from(mw.col(0) / norm);
     let mut len = 1;
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (vec![], vec![]);
-    // Lanczos steps before the first look: twice the modes wanted, or for a cut-off a first guess
-    // that grows by half until the Ritz values pass it.
-    let first = if wanted.max_eigenvalue.is_finite() { 60 } else { 2 * wanted_count + 20 };
-    let mut target = first.min(n);
+    // Lanczos steps before the first look: twice the modes wanted; more by half until they converge.
+    let mut target = (2 * wanted_count + 20).min(n);
     loop {
         if q.ncols() < target + 1 {
             for store in [&mut q, &mut p] {
@@ -177,7 +189,9 @@ pub fn lowest_modes(
                     (0..n).map(|r| x[(r, 0)]).collect()
                 })
                 .collect();
-            return Ok((values, vectors));
+            let mut converged: Vec<f64> = order.iter().copied().filter(|&i| converged(i)).map(lambda).collect();
+            converged.sort_by(f64::total_cmp);
+            return Ok(Found { values, vectors, converged });
         }
         if size == n || last == 0.0 {
             return Err("the Lanczos iteration ended without converging the wanted modes".into());

@@ -168,34 +168,55 @@ impl SpaceFrame {
         Ok(all)
     }
 
-    /// The lowest modes (at most `count`, none above `max_frequency` Hz), mass-normalised, checked by
-    /// a Sturm count at the cut-off: Err if the count of eigenvalues below it differs from the modes
-    /// found.
+    /// The lowest modes, mass-normalised: all up to `max_frequency` Hz (refused if more than `count`
+    /// lie below it), or the lowest `count`. Sturm counts prove the set complete: at the cut-off,
+    /// or between the last mode kept and the next one found; a mismatch is an error.
     pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
         let (k, m) = self.assemble()?;
         let free = self.free(&k);
         let (kf, mf) = (self.restricted(&k, &free), self.restricted(&m, &free));
+        // Sylvester's inertia of K − λM, in the order of the nodes along x (a narrow band for a bridge).
+        let mut by_x: Vec<usize> = (0..free.len()).collect();
+        by_x.sort_by(|&a, &b| self.nodes[free[a] / 6][0].total_cmp(&self.nodes[free[b] / 6][0]).then(a.cmp(&b)));
+        let mut position = vec![0; free.len()];
+        for (p, &i) in by_x.iter().enumerate() {
+            position[i] = p;
+        }
+        let below = |lambda: f64| {
+            let shifted: Entries = kf.iter().copied().chain(mf.iter().map(|&(r, c, v)| (r, c, -lambda * v))).collect();
+            sturm::negative_pivots(free.len(), &shifted, &position)
+        };
         let max_eigenvalue = (2.0 * std::f64::consts::PI * max_frequency).powi(2);
+        let mut wanted = count.min(free.len());
+        if max_frequency.is_finite() {
+            let n = below(max_eigenvalue)?;
+            if n > count {
+                return Err(format!("{n} modes lie below {max_frequency} Hz, more than {count}"));
+            }
+            wanted = n;
+        }
+        if wanted == 0 {
+            return Ok(Modes { omega: vec![], shapes: nalgebra::DMatrix::zeros(self.dofs(), 0) });
+        }
         // σ below every mode: K − σM positive definite (a tenth of a hertz below zero).
         let sigma = -(2.0 * std::f64::consts::PI * 0.1).powi(2);
-        let (values, vectors) =
-            lanczos::lowest_modes(free.len(), &kf, &mf, sigma, lanczos::Wanted { count, max_eigenvalue })?;
-        if values.len() < count && max_frequency.is_finite() {
-            // Every mode below the cut-off must be here: Sylvester's inertia of K − λ_cut M, in the
-            // order of the nodes along x (a narrow band for a bridge).
-            let mut by_x: Vec<usize> = (0..free.len()).collect();
-            by_x.sort_by(|&a, &b| self.nodes[free[a] / 6][0].total_cmp(&self.nodes[free[b] / 6][0]).then(a.cmp(&b)));
-            let mut position = vec![0; free.len()];
-            for (p, &i) in by_x.iter().enumerate() {
-                position[i] = p;
-            }
-            let shifted: Entries =
-                kf.iter().copied().chain(mf.iter().map(|&(r, c, v)| (r, c, -max_eigenvalue * v))).collect();
-            let below = sturm::negative_pivots(free.len(), &shifted, &position)?;
-            if below != values.len() {
+        let found =
+            lanczos::lowest_modes(free.len(), &kf, &mf, sigma, lanczos::Wanted { count: wanted, max_eigenvalue })?;
+        let (values, vectors) = (found.values, found.vectors);
+        if values.len() != wanted {
+            return Err(format!("the Sturm count finds {wanted} modes, the eigensolver {}", values.len()));
+        }
+        if !max_frequency.is_finite() {
+            // Just above the last mode kept (converged to 1e-10), every mode below must be among
+            // those found (a member of a cluster the iteration missed would show here).
+            let last = values[values.len() - 1];
+            let shift = last * (1.0 + 1e-6);
+            let expected = found.converged.iter().filter(|&&l| l < shift).count();
+            let counted = below(shift)?;
+            if counted != expected {
                 return Err(format!(
-                    "the Sturm count finds {below} modes below {max_frequency} Hz, the eigensolver {}",
-                    values.len()
+                    "the Sturm count finds {counted} modes below {:.6} Hz, the eigensolver {expected}",
+                    shift.sqrt() / (2.0 * std::f64::consts::PI)
                 ));
             }
         }

@@ -23,8 +23,8 @@ impl Band {
 }
 
 /// The number of negative pivots of LDLᵀ of the symmetric matrix given by its entries (row, column,
-/// value; both triangles or one, duplicates summed, only row ≥ column is used after mirroring) in
-/// the order `position[dof]`; Err if a pivot is zero (σ at an eigenvalue: shift it a little).
+/// value; both triangles, duplicates summed; the lower one in the order `position[dof]` is used);
+/// Err if a pivot is zero (σ at an eigenvalue: shift it a little).
 pub fn negative_pivots(n: usize, entries: &[(usize, usize, f64)], position: &[usize]) -> Result<usize, String> {
     let mut b = 0;
     for &(r, c, _) in entries {
