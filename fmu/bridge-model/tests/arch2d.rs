@@ -52,3 +52,27 @@ fn its_antisymmetric_deflection_is_the_hand_calculation() {
         assert!((three_quarters + quarter).abs() < 1e-6 * quarter, "{three_quarters} vs {quarter}");
     }
 }
+
+/// Mesh convergence (issue 10): refined twice from the Bridge FMU's mesh (girder 10 → 40 elements a
+/// panel, arch segments and hangers 3 → 12), the first five frequencies and the two static checks
+/// of M.3.1–M.3.2 change by less than 0.5 %.
+#[test]
+fn refining_the_mesh_twice_changes_little() {
+    let figures = |girder: usize, members: usize| {
+        let frame = kuilenburg(girder, members, members);
+        let f = frame.modes(5).unwrap().frequencies();
+        let at = |x: f64| 3 * (x / (HANGER_SPACING / girder as f64)).round() as usize + 1;
+        let on_girder = |k: usize| k < 14 * girder;
+        let anti = |x: f64| [0.0, if x < SPAN / 2.0 { -90_000.0 } else { 90_000.0 }];
+        let quarter = frame.static_solution(&frame.distributed_load(on_girder, anti)).unwrap()[at(SPAN / 4.0)];
+        let full = frame.static_solution(&frame.distributed_load(on_girder, |_| [0.0, -90_000.0])).unwrap();
+        let mut all = f;
+        all.extend([quarter, full[at(SPAN / 2.0)]]);
+        all
+    };
+    let (coarse, fine) = (figures(10, 3), figures(40, 12));
+    for (c, f) in coarse.iter().zip(&fine) {
+        println!("{c:.6} → {f:.6} ({:+.3} %)", 100.0 * (c / f - 1.0));
+        assert!((c / f - 1.0).abs() < 5e-3, "{c} against {f}");
+    }
+}
