@@ -44,6 +44,11 @@ const SHIFTED_LEGENDRE: [[f64; FORCE_TERMS]; FORCE_TERMS] = [
     [-1.0, 30.0, -210.0, 560.0, -630.0, 252.0],
 ];
 
+/// A Hermite row (N or one of its derivatives) applied to an element's nodal values (v₁, θ₁, v₂, θ₂).
+fn combine(row: &[f64; 4], d: &[f64; 4]) -> f64 {
+    row[0] * d[0] + row[1] * d[1] + row[2] * d[2] + row[3] * d[3]
+}
+
 impl TrackModes {
     /// From the track's node positions (ascending, from 0), the shapes (per node, per mode: v, θ)
     /// and the circular frequencies (rad/s, one per mode).
@@ -156,8 +161,7 @@ impl TrackModes {
         let (a, b) = (&self.values[2 * e * modes..], &self.values[2 * (e + 1) * modes..]);
         for n in 0..modes {
             let d = [a[2 * n], a[2 * n + 1], b[2 * n], b[2 * n + 1]];
-            let row = |r: usize| h[r][0] * d[0] + h[r][1] * d[1] + h[r][2] * d[2] + h[r][3] * d[3];
-            f(n, row(0), row(1), row(2));
+            f(n, combine(&h[0], &d), combine(&h[1], &d), combine(&h[2], &d));
         }
     }
 
@@ -170,10 +174,7 @@ impl TrackModes {
         let (a, b) = (&self.values[2 * e * modes..], &self.values[2 * (e + 1) * modes..]);
         for n in 0..modes {
             let d = [a[2 * n], a[2 * n + 1], b[2 * n], b[2 * n + 1]];
-            f(
-                n,
-                std::array::from_fn(|r| scale[r] * (h[r][0] * d[0] + h[r][1] * d[1] + h[r][2] * d[2] + h[r][3] * d[3])),
-            );
+            f(n, std::array::from_fn(|r| scale[r] * combine(&h[r], &d)));
         }
     }
 
