@@ -101,9 +101,12 @@ enum Command {
     Modes {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// How many.
+        /// How many (with --max-frequency: at most how many).
         #[arg(long, default_value_t = 10)]
         count: usize,
+        /// All modes up to this frequency, Hz (finite-element bridges).
+        #[arg(long)]
+        max_frequency: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -230,7 +233,9 @@ fn main() -> ExitCode {
             commands::comfort::run(&results, &column, json, report.as_deref())
         }
         Command::Sweep(cli) => sweep(cli),
-        Command::Modes { scenario, count, json } => commands::modes::run(&scenario, count, json),
+        Command::Modes { scenario, count, max_frequency, json } => {
+            commands::modes::run(&scenario, count, max_frequency, json)
+        }
         Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),
         Command::Verify { study, scenario } => commands::verify::run(
             matches!(study, Study::All | Study::Matlab),

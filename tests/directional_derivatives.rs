@@ -12,14 +12,27 @@ use vbi_scenario::{Scenario, UnsprungSide};
 /// The VIRM-6 coach case after 1 s of the coupling with the interface closed: the first coach is on
 /// the span; the unsprung masses on the given side.
 fn virm6_after_one_second(unsprung: UnsprungSide) -> (Scenario, ScenarioFmus, vbi_cosim::System) {
-    let mut scenario =
-        Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/virm6-coach-25m.toml")))
-            .unwrap();
+    after("virm6-coach-25m.toml", unsprung, None, 1.0)
+}
+
+/// A shipped scenario after `seconds` with the interface closed (the arches' cut-off optionally
+/// raised).
+fn after(
+    file: &str,
+    unsprung: UnsprungSide,
+    max_frequency: Option<f64>,
+    seconds: f64,
+) -> (Scenario, ScenarioFmus, vbi_cosim::System) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(file);
+    let mut scenario = Scenario::load(&path).unwrap();
     scenario.run.unsprung = unsprung;
+    if max_frequency.is_some() {
+        scenario.bridge.max_frequency = max_frequency;
+    }
     let fmus = ScenarioFmus::new(&scenario).unwrap();
     let mut sim = fmus.system(false).unwrap();
     let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
-    simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    simulate(&mut sim, &mut scheme, 1e-3, seconds, &mut [], |_, _| {}).unwrap();
     (scenario, fmus, sim)
 }
 
@@ -70,7 +83,19 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
 /// accelerations in the rail inputs, the bridge's rail outputs in the wheel loads and positions.
 #[test]
 fn both_fmus_directional_derivatives_agree_with_finite_differences() {
-    let (_, _, mut sim) = virm6_after_one_second(UnsprungSide::Vehicle);
+    let (_, _, sim) = virm6_after_one_second(UnsprungSide::Vehicle);
+    derivatives_agree_with_differences(sim);
+}
+
+/// The same on the 3D arch with every mode up to 30 Hz (779 modes), where the interface's Newton
+/// steps depend on an exact Jacobian.
+#[test]
+fn on_the_3d_arch_the_derivatives_agree_with_finite_differences() {
+    let (_, _, sim) = after("virm6-1dof-arch3d.toml", UnsprungSide::Vehicle, Some(30.0), 0.5);
+    derivatives_agree_with_differences(sim);
+}
+
+fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
     let cases: [(&str, &[&str], &[&str]); 2] = [
         (
             "vehicle",

@@ -1,4 +1,4 @@
-//! `vbi modes SCENARIO [--count K] [--json]`.
+//! `vbi modes SCENARIO [--count K] [--max-frequency F] [--json]`.
 
 use std::path::Path;
 
@@ -9,10 +9,16 @@ use vbi_verification::scenario_reference::reference_problem;
 /// The subcommand: the natural frequencies (Hz, ascending) with each mode's kind and effective
 /// vertical mass (Γ² for mass-normalised modes, Chopra §13.2.5). The beam's f_n = (nπ/L)² √(EI/m) / 2π
 /// (thesis eq. D.11) bend it vertically with effective mass 8 m L / (nπ)² for odd n and 0 for even
-/// n; a finite-element bridge's come from its frame (the Bridge FMU's mesh).
-pub fn run(path: &Path, count: usize, json: bool) -> Result<()> {
+/// n; a finite-element bridge's come from its frame (the Bridge FMU's mesh): the lowest `count`, or
+/// with `max_frequency` all up to it (refused if more than `count`).
+pub fn run(path: &Path, count: usize, max_frequency: Option<f64>, json: bool) -> Result<()> {
     if count == 0 {
         bail!("--count must be at least 1");
+    }
+    if let Some(f) = max_frequency
+        && !(f > 0.0 && f <= 1000.0)
+    {
+        bail!("--max-frequency {f}: give a frequency between 0 and 1000 Hz");
     }
     let scenario = Scenario::load(path)?;
     let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<f64>) = match scenario.bridge.model {
@@ -21,7 +27,7 @@ pub fn run(path: &Path, count: usize, json: bool) -> Result<()> {
             if count > frame.dofs() {
                 bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
             }
-            let modes = frame.modes(count, None).map_err(anyhow::Error::msg)?;
+            let modes = frame.modes(count, max_frequency).map_err(anyhow::Error::msg)?;
             let info = frame.describe(&modes).map_err(anyhow::Error::msg)?;
             (
                 modes.frequencies(),
@@ -30,6 +36,11 @@ pub fn run(path: &Path, count: usize, json: bool) -> Result<()> {
             )
         }
         BridgeModel::Beam => {
+            if max_frequency.is_some() {
+                bail!(
+                    "--max-frequency is for the finite-element bridges (arch2d, arch3d); the beam's modes are closed forms"
+                );
+            }
             let (crossing, _) = reference_problem(&scenario)?;
             let total = crossing.beam.mass_per_length * crossing.beam.length;
             let effective =

@@ -420,13 +420,14 @@ impl ModalBeam {
         sum
     }
 
-    /// φ_n at each of `xs` (zero off the span), point-major, into `out`.
+    /// φ_n at each of `xs` (zero where neither a load nor the rail is on the span: see
+    /// [`ModalBeam::on_span`], [`ModalBeam::rail_on_span`]), point-major, into `out`.
     pub fn shapes_at(&self, xs: impl Iterator<Item = f64>, out: &mut Vec<f64>) {
         out.clear();
         for x in xs {
             let at = out.len();
             out.resize(at + self.modes(), 0.0);
-            if self.on_span(x) {
+            if self.on_span(x) || self.rail_on_span(x) {
                 self.for_each_mode(x, |n, s, _, _| out[at + n] = s);
             }
         }
@@ -456,7 +457,8 @@ impl ModalBeam {
         let RailScratch { shapes, force, qdd, instant } = scratch;
         shapes.clear();
         for c in contacts {
-            if self.rail_on_span(c.x) {
+            // The load acts on the span, the rail is read from it (they differ within rounding of a support).
+            if self.rail_on_span(c.x) || self.on_span(c.x) {
                 self.for_each_mode(c.x, |_, s, d, dd| shapes.push([s, d, dd]));
             } else {
                 shapes.resize(shapes.len() + modes, [0.0; 3]);

@@ -5,6 +5,7 @@ use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
 use vbi_scenario::{BridgeModel, Scenario, UnsprungSide};
 
 use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
+use crate::rails::RailResponse;
 
 const PARAMETERS: usize = 5;
 const PER_CONTACT: usize = 5;
@@ -66,8 +67,14 @@ pub struct BridgeFmu {
 #[derive(Clone, Default)]
 struct Outputs {
     valid: bool,
-    /// The points (contacts, then midspan) and their mode shapes of the last directional derivative.
+    /// The points (contacts, then midspan) and their mode shapes of the last directional derivative
+    /// (wheelsets on the bridge side).
     jacobian_shapes: (Vec<f64>, Vec<f64>),
+    /// The rails' free part and gain in the loads (no wheelsets on the bridge side), and the
+    /// midspan and quarter-span deflections, valid until the state or a position changes.
+    response: RailResponse,
+    sections: [f64; 2],
+    response_valid: bool,
     values: Vec<f64>,
     loads: Vec<ContactLoad>,
     rails: Vec<Rail>,
@@ -111,10 +118,21 @@ impl BridgeFmu {
             let mut o = std::mem::take(&mut self.outputs);
             self.loads_into(&mut o.loads, false);
             let b = &self.beam;
-            let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
             o.values.clear();
-            o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
-            o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
+            if o.loads.iter().any(|c| c.unsprung_mass > 0.0) {
+                let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
+                o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
+                o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
+            } else {
+                if !o.response_valid {
+                    b.rail_response(&o.loads, 0.5 * b.length, &mut o.response);
+                    o.sections = [b.deflection(0.5 * b.length), b.deflection(0.25 * b.length)];
+                    o.response_valid = true;
+                }
+                let (r, n) = (&o.response, self.contacts);
+                o.values.extend((0..n).flat_map(|i| [r.free[i].u, r.free[i].v, r.acceleration(i, &self.force)]));
+                o.values.extend([o.sections[0], o.sections[1], r.acceleration(n, &self.force)]);
+            }
             o.valid = true;
             self.outputs = o;
         }
@@ -252,6 +270,8 @@ impl Model for BridgeFmu {
 
     fn set_real(&mut self, vr: usize, value: f64) {
         self.outputs.valid = false;
+        // The loads enter the outputs through the gain only.
+        self.outputs.response_valid &= matches!(self.slot(vr), Slot::Force(_));
         match self.slot(vr) {
             Slot::Parameter(0) => self.beam.length = value,
             Slot::Parameter(1) => self.beam.bending_stiffness = value,
@@ -282,6 +302,23 @@ impl Model for BridgeFmu {
         let forces: Option<Vec<usize>> =
             knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
         let forces = forces?;
+        if self.unsprung.iter().all(|&m| m <= 0.0) {
+            // G times the seed (the response is the one the outputs use).
+            self.output(0);
+            let mut f = vec![0.0; self.contacts];
+            for (&j, &s) in forces.iter().zip(seed) {
+                f[j] += s;
+            }
+            let (r, n) = (&self.outputs.response, self.contacts);
+            for (o, &u) in out.iter_mut().zip(unknowns) {
+                *o = match self.slot(u) {
+                    Slot::A(i) => r.gain_times(i, &f),
+                    Slot::MidspanA => r.gain_times(n, &f),
+                    _ => 0.0,
+                };
+            }
+            return Some(Ok(()));
+        }
         let mut loads = Vec::new();
         self.loads_into(&mut loads, false);
         // The mode shapes at the contacts and at midspan, once for all the seeds at these positions.
@@ -301,7 +338,10 @@ impl Model for BridgeFmu {
         let n = self.contacts;
         for (o, &u) in out.iter_mut().zip(unknowns) {
             *o = match self.slot(u) {
-                Slot::A(i) => sum(i),
+                // A contact within rounding of the entry reads the rail it ran on until then (fixed
+                // ground), even where the bridge's end moves (the 3D arch's end cross girder bends).
+                Slot::A(i) if self.beam.rail_on_span(self.x[i]) => sum(i),
+                Slot::A(_) => 0.0,
                 Slot::MidspanA => sum(n),
                 _ => 0.0,
             };
@@ -318,6 +358,7 @@ impl Model for BridgeFmu {
 
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
         self.outputs.valid = false;
+        self.outputs.response_valid &= matches!(self.slot(vr), Slot::Force(_));
         match (self.slot(vr), order) {
             (Slot::X(i), 1) => self.x_rate[i] = Some(value),
             // Contacts move at constant speed: a second derivative is checked at the step.
@@ -372,6 +413,7 @@ impl Model for BridgeFmu {
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         self.outputs.valid = false;
+        self.outputs.response_valid = false;
         if let Some(i) = self.x_curvature.iter().position(|a| 0.5 * a.abs() * step * step > MAX_POSITION_CURVATURE) {
             let a = self.x_curvature[i];
             return Err(format!(

@@ -1,14 +1,15 @@
-//! The lowest modes of K φ = λ M φ (sparse, symmetric, M positive definite) by the shift-and-invert
-//! Lanczos method in the M inner product (Ericsson & Ruhe, Math. Comp. 35, 1980; Bathe §11.5): with
-//! σ below the lowest eigenvalue, K − σM is positive definite and factorised once by faer's sparse
-//! Cholesky, and the Lanczos vectors of (K − σM)⁻¹M, fully re-orthogonalised, give the eigenvalues
-//! closest above σ first, as λ = σ + 1/θ. A Sturm count ([`super::sturm`]) proves that none below the
-//! cut-off is missed.
+//! Modes of K φ = λ M φ (sparse, symmetric, M positive semi-definite) by the shift-and-invert
+//! Lanczos method in the M inner product (Ericsson & Ruhe, Math. Comp. 35, 1980; Bathe §11.5): K − σM
+//! is factorised once ([`super::shifted`]), and the Lanczos vectors of (K − σM)⁻¹M, fully
+//! re-orthogonalised, give the eigenvalues closest to σ first, as λ = σ + 1/θ. Two uses: the lowest
+//! modes (σ below them all), and all modes in a window (lo, hi] with σ inside it, whose number the
+//! inertia at lo and hi gives (spectrum slicing; Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15,
+//! 1994).
 
 use faer::linalg::matmul::matmul;
-use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
 use faer::{Accum, Mat, Par, Side};
+
+use super::shifted::Shifted;
 
 /// A sparse symmetric matrix in compressed rows, duplicates summed.
 pub struct Csr {
@@ -67,7 +68,7 @@ pub struct Wanted {
     pub max_eigenvalue: f64,
 }
 
-/// The lowest eigenpairs found.
+/// The eigenpairs found.
 pub struct Found {
     /// λ ascending, (rad/s)².
     pub values: Vec<f64>,
@@ -77,38 +78,68 @@ pub struct Found {
     pub converged: Vec<f64>,
 }
 
-/// The wanted lowest eigenpairs of K and M given as entries over n degrees of freedom, with the
-/// shift σ (below the lowest eigenvalue).
-pub fn lowest_modes(
-    n: usize,
-    k: &[(usize, usize, f64)],
-    m: &[(usize, usize, f64)],
-    sigma: f64,
-    wanted: Wanted,
-) -> Result<Found, String> {
+/// A Ritz value λ = σ + 1/θ and whether its residual bound |β s_last| is below 1e-10 |θ|.
+#[derive(Clone, Copy, Debug)]
+struct Ritz {
+    lambda: f64,
+    converged: bool,
+}
+
+/// The wanted lowest eigenpairs, with K − σM factorised for a σ below the lowest eigenvalue.
+pub fn lowest_modes(mass: &Csr, shifted: &Shifted, wanted: Wanted) -> Result<Found, String> {
+    let count = wanted.count.min(mass.n);
+    let pick = |ritz: &[Ritz], exhausted: bool| {
+        let kept: Vec<usize> =
+            (0..ritz.len()).take_while(|&i| ritz[i].lambda <= wanted.max_eigenvalue).take(count).collect();
+        let beyond = ritz.get(kept.len()).is_some_and(|r| r.converged && r.lambda > wanted.max_eigenvalue);
+        let done = kept.iter().all(|&i| ritz[i].converged) && (kept.len() == count || beyond || exhausted);
+        done.then_some(kept)
+    };
+    iterate(mass, shifted, 2 * count + 20, &pick)
+}
+
+/// All `expected` eigenpairs with lo < λ ≤ hi, with K − σM factorised for a σ inside the window.
+pub fn window(mass: &Csr, shifted: &Shifted, lo: f64, hi: f64, expected: usize) -> Result<Found, String> {
+    let inside = |r: &Ritz| r.lambda > lo && r.lambda <= hi;
+    let pick = |ritz: &[Ritz], _exhausted: bool| {
+        let found: Vec<usize> = (0..ritz.len()).filter(|&i| inside(&ritz[i]) && ritz[i].converged).collect();
+        (found.len() >= expected).then_some(found)
+    };
+    // Looks are cheap (a tridiagonal of a hundred): look early and often, stop soon after.
+    let found = iterate(mass, shifted, expected + expected / 5 + 5, &pick)?;
+    if found.values.len() != expected {
+        return Err(format!(
+            "the inertia counts {expected} modes between {:.4} and {:.4} Hz, the eigensolver {}",
+            lo.max(0.0).sqrt() / std::f64::consts::TAU,
+            hi.sqrt() / std::f64::consts::TAU,
+            found.values.len()
+        ));
+    }
+    Ok(found)
+}
+
+/// Given the Ritz values ascending and whether the Krylov space is exhausted: the wanted ones, or
+/// none yet.
+type Pick<'a> = dyn Fn(&[Ritz], bool) -> Option<Vec<usize>> + 'a;
+
+/// Lanczos steps on (K − σM)⁻¹M until `pick` (given the Ritz values ascending and whether the Krylov
+/// space is exhausted) names the wanted ones; `first_look` steps before it is first asked, then an
+/// eighth as many again (at least four) each time.
+fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Result<Found, String> {
+    let n = mass.n;
     if n == 0 {
         return Err("no free degree of freedom".into());
     }
-    let mass = Csr::new(n, m);
-    let shifted: Vec<Triplet<usize, usize, f64>> = k
-        .iter()
-        .map(|&(r, c, v)| Triplet::new(r, c, v))
-        .chain(m.iter().map(|&(r, c, v)| Triplet::new(r, c, -sigma * v)))
-        .collect();
-    let shifted = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &shifted).map_err(|e| format!("{e:?}"))?;
-    let llt = shifted
-        .sp_cholesky(Side::Lower)
-        .map_err(|_| "K − σM is not positive definite: the shift is not below every mode (a mechanism?)")?;
-    let solve = |x: &mut Mat<f64>| llt.solve_in_place(x.as_mut());
+    let sigma = shifted.sigma;
+    let solve = |x: &mut Mat<f64>| shifted.solve(x.as_mut());
     let apply_mass = |x: &Mat<f64>, y: &mut Mat<f64>| {
-        let (xs, mut ys): (Vec<f64>, Vec<f64>) = ((0..n).map(|i| x[(i, 0)]).collect(), vec![0.0; n]);
-        mass.apply(&xs, &mut ys);
-        for (i, v) in ys.into_iter().enumerate() {
-            y[(i, 0)] = v;
+        let xs = x.col(0).try_as_col_major().map(|c| c.as_slice());
+        let ys = y.col_mut(0).try_as_col_major_mut().map(|c| c.as_slice_mut());
+        if let (Some(xs), Some(ys)) = (xs, ys) {
+            mass.apply(xs, ys);
         }
     };
-    let wanted_count = wanted.count.min(n);
-    // A deterministic start, passed once through the operator to damp the highest modes.
+    // A deterministic start, passed once through the operator (into its range, damping far modes).
     let mut w = Mat::<f64>::from_fn(n, 1, |i, _| 1.0 + ((i * 7919) % 101) as f64 / 101.0);
     let mut mw = Mat::<f64>::zeros(n, 1);
     apply_mass(&w, &mut mw);
@@ -116,6 +147,9 @@ pub fn lowest_modes(
     std::mem::swap(&mut w, &mut mw);
     apply_mass(&w, &mut mw);
     let norm = (w.col(0).transpose() * mw.col(0)).sqrt();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return Err("the Lanczos start vector vanished (no mass on the free degrees of freedom?)".into());
+    }
     // Lanczos vectors Q and P = M Q as the first `len` columns, room grown once per look.
     let mut q = Mat::<f64>::zeros(n, 1);
     let mut p = Mat::<f64>::zeros(n, 1);
@@ -123,8 +157,7 @@ pub fn lowest_modes(
     p.col_mut(0).copy_from(mw.col(0) / norm);
     let mut len = 1;
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (vec![], vec![]);
-    // Lanczos steps before the first look: twice the modes wanted; more by half until they converge.
-    let mut target = (2 * wanted_count + 20).min(n);
+    let mut target = first_look.min(n);
     loop {
         if q.ncols() < target + 1 {
             for store in [&mut q, &mut p] {
@@ -165,37 +198,35 @@ pub fn lowest_modes(
         let evd = t.self_adjoint_eigen(Side::Lower).map_err(|e| format!("the eigensolver failed: {e:?}"))?;
         let (theta, s_vectors) = (evd.S().column_vector(), evd.U());
         let last = beta[size - 1];
-        // Ritz values θ, largest first (λ = σ + 1/θ ascending); converged if the residual bound
-        // |β s_last| is below 1e-10 θ.
-        let mut order: Vec<usize> = (0..size).filter(|&i| theta[i] > 0.0).collect();
-        order.sort_by(|&a, &b| theta[b].total_cmp(&theta[a]));
-        let converged = |i: usize| (last * s_vectors[(size - 1, i)]).abs() <= 1e-10 * theta[i];
+        let mut order: Vec<usize> = (0..size).filter(|&i| theta[i] != 0.0).collect();
         let lambda = |i: usize| sigma + 1.0 / theta[i];
-        let kept: Vec<usize> =
-            order.iter().copied().take_while(|&i| lambda(i) <= wanted.max_eigenvalue).take(wanted_count).collect();
-        let done = kept.iter().all(|&i| converged(i))
-            && (kept.len() == wanted_count
-                || order.get(kept.len()).is_some_and(|&i| converged(i) && lambda(i) > wanted.max_eigenvalue)
-                || size == n
-                || last == 0.0);
-        if done {
-            let values = kept.iter().map(|&i| lambda(i)).collect();
+        order.sort_by(|&a, &b| lambda(a).total_cmp(&lambda(b)));
+        let ritz: Vec<Ritz> = order
+            .iter()
+            .map(|&i| Ritz {
+                lambda: lambda(i),
+                converged: (last * s_vectors[(size - 1, i)]).abs() <= 1e-10 * theta[i].abs(),
+            })
+            .collect();
+        let exhausted = size == n || last == 0.0;
+        if let Some(kept) = pick(&ritz, exhausted) {
+            let values = kept.iter().map(|&r| ritz[r].lambda).collect();
             let vectors = kept
                 .iter()
-                .map(|&i| {
+                .map(|&r| {
+                    let i = order[r];
                     let s = Mat::<f64>::from_fn(size, 1, |j, _| s_vectors[(j, i)]);
                     let mut x = Mat::<f64>::zeros(n, 1);
                     matmul(x.as_mut(), Accum::Replace, q.subcols(0, size), s.as_ref(), 1.0, Par::Seq);
                     (0..n).map(|r| x[(r, 0)]).collect()
                 })
                 .collect();
-            let mut converged: Vec<f64> = order.iter().copied().filter(|&i| converged(i)).map(lambda).collect();
-            converged.sort_by(f64::total_cmp);
+            let converged = ritz.iter().filter(|r| r.converged).map(|r| r.lambda).collect();
             return Ok(Found { values, vectors, converged });
         }
-        if size == n || last == 0.0 {
+        if exhausted {
             return Err("the Lanczos iteration ended without converging the wanted modes".into());
         }
-        target = (target + target / 2).min(n);
+        target = (target + (target / 8).max(4)).min(n);
     }
 }

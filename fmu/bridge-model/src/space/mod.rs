@@ -1,13 +1,15 @@
 //! A space-frame finite-element model (issue 10, the 3D tied arch): nodes, frame elements with
 //! torsion and axial links ([`element`]), sections from the thesis's dimensions ([`sections`]),
 //! sparse assembly, the static solution (faer's sparse Cholesky) and the lowest modes by
-//! shift-and-invert Lanczos ([`lanczos`]) with a Sturm-sequence check ([`sturm`]).
+//! spectrum slicing ([`slicing`]) by shift-and-invert Lanczos ([`lanczos`]) on LDLᵀ factorisations
+//! whose inertia counts the modes ([`shifted`]).
 
 pub mod arch3d;
 pub mod element;
 pub mod lanczos;
 pub mod sections;
-pub mod sturm;
+pub mod shifted;
+pub mod slicing;
 
 use faer::Side;
 use faer::linalg::solvers::Solve;
@@ -168,55 +170,68 @@ impl SpaceFrame {
         Ok(all)
     }
 
-    /// The lowest modes, mass-normalised: all up to `max_frequency` Hz (refused if more than `count`
-    /// lie below it), or the lowest `count`. Sturm counts prove the set complete: at the cut-off,
-    /// or between the last mode kept and the next one found; a mismatch is an error.
-    pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
+    /// The free degrees of freedom and K and M on them (entries renumbered to their order).
+    pub fn free_matrices(&self) -> Result<(Vec<usize>, Entries, Entries), String> {
         let (k, m) = self.assemble()?;
         let free = self.free(&k);
         let (kf, mf) = (self.restricted(&k, &free), self.restricted(&m, &free));
-        // Sylvester's inertia of K − λM, in the order of the nodes along x (a narrow band for a bridge).
-        let mut by_x: Vec<usize> = (0..free.len()).collect();
-        by_x.sort_by(|&a, &b| self.nodes[free[a] / 6][0].total_cmp(&self.nodes[free[b] / 6][0]).then(a.cmp(&b)));
-        let mut position = vec![0; free.len()];
-        for (p, &i) in by_x.iter().enumerate() {
-            position[i] = p;
-        }
-        let below = |lambda: f64| {
-            let shifted: Entries = kf.iter().copied().chain(mf.iter().map(|&(r, c, v)| (r, c, -lambda * v))).collect();
-            sturm::negative_pivots(free.len(), &shifted, &position)
-        };
-        let max_eigenvalue = (2.0 * std::f64::consts::PI * max_frequency).powi(2);
-        let mut wanted = count.min(free.len());
-        if max_frequency.is_finite() {
-            let n = below(max_eigenvalue)?;
+        Ok((free, kf, mf))
+    }
+
+    /// The lowest modes, mass-normalised: all up to `max_frequency` Hz (refused if more than `count`
+    /// lie below it), by spectrum slicing; or the lowest `count`, from one shift below them all. The
+    /// inertia of K − λM proves the set complete: at the cut-off and at every slice boundary, or
+    /// between the last mode kept and the next one found; a mismatch is an error. Every pair's
+    /// residual ‖Kφ − λMφ‖ is checked.
+    pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
+        let (free, kf, mf) = self.free_matrices()?;
+        let pencil = shifted::Pencil::new(free.len(), &kf, &mf)?;
+        let mass = lanczos::Csr::new(free.len(), &mf);
+        // A tenth of a hertz below zero: K − σM is positive definite unless the frame is a mechanism.
+        let floor = -(std::f64::consts::TAU * 0.1).powi(2);
+        let (values, vectors) = if max_frequency.is_finite() {
+            let top = (std::f64::consts::TAU * max_frequency).powi(2);
+            let n = pencil.shifted(top)?.below;
             if n > count {
                 return Err(format!("{n} modes lie below {max_frequency} Hz, more than {count}"));
             }
-            wanted = n;
-        }
-        if wanted == 0 {
-            return Ok(Modes { omega: vec![], shapes: nalgebra::DMatrix::zeros(self.dofs(), 0) });
-        }
-        // σ below every mode: K − σM positive definite (a tenth of a hertz below zero).
-        let sigma = -(2.0 * std::f64::consts::PI * 0.1).powi(2);
-        let found =
-            lanczos::lowest_modes(free.len(), &kf, &mf, sigma, lanczos::Wanted { count: wanted, max_eigenvalue })?;
-        let (values, vectors) = (found.values, found.vectors);
-        if values.len() != wanted {
-            return Err(format!("the Sturm count finds {wanted} modes, the eigensolver {}", values.len()));
-        }
-        if !max_frequency.is_finite() {
-            // Just above the last mode kept (converged to 1e-10), every mode below must be among
-            // those found (a member of a cluster the iteration missed would show here).
-            let last = values[values.len() - 1];
-            let shift = last * (1.0 + 1e-6);
-            let expected = found.converged.iter().filter(|&&l| l < shift).count();
-            let counted = below(shift)?;
-            if counted != expected {
+            slicing::all_below(&pencil, &mass, floor, top, n)?
+        } else {
+            let wanted = count.min(free.len());
+            if wanted == 0 {
+                (vec![], vec![])
+            } else {
+                let shifted = pencil.shifted(floor)?;
+                if shifted.below > 0 {
+                    return Err("the stiffness matrix is not positive semi-definite".into());
+                }
+                let wanted = lanczos::Wanted { count: wanted, max_eigenvalue: f64::INFINITY };
+                let found = lanczos::lowest_modes(&mass, &shifted, wanted)?;
+                // Just above the last mode kept (converged to 1e-10), every mode below must be among
+                // those found (a member of a cluster the iteration missed would show here).
+                let last = found.values[found.values.len() - 1];
+                let shift = last + 1e-6 * last.abs().max(1.0);
+                let expected = found.converged.iter().filter(|&&l| l < shift).count();
+                let counted = pencil.shifted(shift)?.below;
+                if counted != expected {
+                    return Err(format!(
+                        "the inertia counts {counted} modes below {:.6} Hz, the eigensolver {expected}",
+                        shift.max(0.0).sqrt() / std::f64::consts::TAU
+                    ));
+                }
+                (found.values, found.vectors)
+            }
+        };
+        let stiffness = lanczos::Csr::new(free.len(), &kf);
+        let residuals: Vec<f64> = {
+            use rayon::prelude::*;
+            values.par_iter().zip(&vectors).map(|(l, v)| slicing::relative_residual(&stiffness, &mass, *l, v)).collect()
+        };
+        for (lambda, residual) in values.iter().zip(residuals) {
+            if residual.is_nan() || residual >= 1e-6 {
                 return Err(format!(
-                    "the Sturm count finds {counted} modes below {:.6} Hz, the eigensolver {expected}",
-                    shift.sqrt() / (2.0 * std::f64::consts::PI)
+                    "the mode at {:.4} Hz has a relative residual of {residual:e}",
+                    lambda.max(0.0).sqrt() / std::f64::consts::TAU
                 ));
             }
         }
