@@ -137,7 +137,7 @@ impl Frame {
 
     /// The free degrees of freedom (not fixed, and with stiffness: a rotation that only links touch
     /// carries none).
-    fn free(&self, k: &DMatrix<f64>) -> Vec<usize> {
+    pub(crate) fn free(&self, k: &DMatrix<f64>) -> Vec<usize> {
         (0..self.dofs()).filter(|&d| !self.fixed.contains(&(d / 3, d % 3)) && k[(d, d)] > 0.0).collect()
     }
 

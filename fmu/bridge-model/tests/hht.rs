@@ -1,0 +1,114 @@
+//! The modal superposition of the Bridge FMU against the second method, HHT-α on the full system
+//! (issue 10): the VIRM-6's 12 bogie loads (App. C, static weights) crossing both tied-arch models at
+//! 125 km/h as moving forces, undamped, HHT with α = 0 (no numerical damping) at 1 ms. With enough
+//! modes the peak midspan deflections agree within 1 %, and a mode-count study shows where the modal
+//! peaks converge (printed; `cargo test --release -p vbi-bridge-model --test hht -- --nocapture`).
+
+use std::sync::Arc;
+
+use vbi_bridge_model::arch::{FeBridge, TRACK_SHARE, frame_of};
+use vbi_bridge_model::beam::{ContactLoad, ModalBeam, StepCache};
+use vbi_bridge_model::hht::{Hht, MovingForces};
+use vbi_scenario::{BridgeModel, Scenario};
+
+const SPEED: f64 = 125.0 / 3.6;
+const STEP: f64 = 1e-3;
+
+/// The VIRM-6's bogies: offsets and static loads g (m_body / 2 + m_frame + m_wheelsets).
+fn virm6() -> MovingForces {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/virm6-2dof-arch2d.toml");
+    let scenario = Scenario::load(&path).unwrap();
+    let consist = scenario.consist().unwrap();
+    let g = scenario.run.gravity;
+    let forces = consist
+        .coaches
+        .iter()
+        .flat_map(|c| c.bogies.iter().map(move |b| g * (0.5 * c.body_mass + b.frame_mass + b.wheelset_mass)))
+        .collect();
+    MovingForces { offsets: scenario.contact_offsets(), forces, speed: SPEED }
+}
+
+/// The end time: the last bogie off the span.
+fn end(forces: &MovingForces, span: f64) -> f64 {
+    (span + forces.offsets.iter().copied().fold(0.0, f64::max)) / forces.speed
+}
+
+/// The peak |midspan deflection| by modal superposition with the modes up to `cut_off` Hz, as the
+/// FMU steps them (the modes that move the track, exact steps for the moving loads).
+fn modal_peak(model: BridgeModel, cut_off: f64, forces: &MovingForces) -> (usize, f64) {
+    let (frame, track_nodes) = frame_of(model).unwrap();
+    let modes = frame.modes(vbi_scenario::MAX_MODES, Some(cut_off)).unwrap();
+    let track = Arc::new(frame.track_modes(&modes, &track_nodes).unwrap().moving_the_track(TRACK_SHARE).unwrap());
+    let kept = track.modes();
+    let bridge = FeBridge { mass: frame.mass(), frame, modes, track: track.clone() };
+    let mut beam = ModalBeam::on_track(bridge.track.clone(), 0.0);
+    let span = beam.length;
+    let mut cache = StepCache::default();
+    let steps = (end(forces, span) / STEP).round() as usize;
+    let mut peak = 0.0f64;
+    for k in 0..steps {
+        let t = k as f64 * STEP;
+        let loads: Vec<ContactLoad> = forces
+            .offsets
+            .iter()
+            .zip(&forces.forces)
+            .map(|(o, f)| ContactLoad { x: SPEED * t - o, speed: SPEED, force: [*f, 0.0, 0.0], unsprung_mass: 0.0 })
+            .collect();
+        beam.advance(t, STEP, &loads, &mut cache).unwrap();
+        peak = peak.max(beam.deflection(0.5 * span).abs());
+    }
+    (kept, peak)
+}
+
+fn hht_peak(model: BridgeModel, forces: &MovingForces) -> f64 {
+    let (frame, track_nodes) = frame_of(model).unwrap();
+    let system = frame.full_system(&track_nodes).unwrap();
+    let span = system.span();
+    let method = Hht { alpha: 0.0, rayleigh: [0.0, 0.0], step: STEP };
+    let series = system.passage(forces, method, end(forces, span), &[0.5 * span]).unwrap();
+    series[0].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+fn study(model: BridgeModel, cut_offs: &[f64]) -> (f64, Vec<(f64, usize, f64)>) {
+    let forces = virm6();
+    let full = hht_peak(model, &forces);
+    let rows: Vec<(f64, usize, f64)> = cut_offs
+        .iter()
+        .map(|&f| {
+            let (kept, peak) = modal_peak(model, f, &forces);
+            (f, kept, peak)
+        })
+        .collect();
+    println!("{model:?}: HHT-α on the full system, peak midspan {:.4} mm", full * 1e3);
+    for (f, kept, peak) in &rows {
+        println!(
+            "  modes to {f:>4} Hz ({kept:>4} on the track): {:.4} mm ({:+.3} %)",
+            peak * 1e3,
+            100.0 * (peak / full - 1.0)
+        );
+    }
+    (full, rows)
+}
+
+/// 2D arch: from 30 Hz on the modal peak is within 1 % of HHT's.
+#[test]
+fn on_the_2d_arch_the_modal_peaks_converge_to_hht() {
+    let (full, rows) = study(BridgeModel::Arch2d, &[3.0, 10.0, 30.0, 60.0]);
+    for &(f, _, peak) in &rows {
+        if f >= 30.0 {
+            assert!((peak / full - 1.0).abs() < 0.01, "{f} Hz: modal {peak} against HHT {full}");
+        }
+    }
+}
+
+/// 3D arch: from 30 Hz on within 1 %; at 10 Hz the local bending of the longitudinal girder under
+/// the wheels is still missing.
+#[test]
+fn on_the_3d_arch_the_modal_peaks_converge_to_hht() {
+    let (full, rows) = study(BridgeModel::Arch3d, &[10.0, 30.0, 60.0]);
+    for &(f, _, peak) in &rows {
+        if f >= 30.0 {
+            assert!((peak / full - 1.0).abs() < 0.01, "{f} Hz: modal {peak} against HHT {full}");
+        }
+    }
+}
