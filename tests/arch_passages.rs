@@ -194,15 +194,18 @@ fn the_speed_study_has_the_shape_of_fig_3_18() {
     assert!(ours.iter().all(|(_, a)| a.is_finite() && *a > 0.0));
 }
 
-/// The VIRM-6 over the 3D model (App. N, modes up to 10 Hz that move the track) beside the thesis
+/// The VIRM-6 over the 3D model (App. N, modes up to 30 Hz that move the track) beside the thesis
 /// author's Ansys runs (`ansys/3d_arch_nv_12_*`). Our deflections are on the track line (the
 /// longitudinal girder at z = 7.15 m); Ansys's `ub_mid` is the main girder at z = 0, the side away
 /// from the track, which deflects 8 mm against 16 mm on the other side (L.3.3): the track line lies
-/// between them. The 2-DOF bogies' peak body acceleration agrees within 2 %; Ansys's 1-DOF and coach
-/// runs on the 3D model peak at 0.79 and 1.71 m/s², four and eight times its 2-DOF run, which the
-/// thesis attributes to numerical noise of its acceleration post-processing (L.2, L.4); ours give
-/// 0.17 and 0.20. The thesis's "3D up to 40 % more than 2D" is not found: ours 3D/2D peak ratios are
-/// 1.00–1.04 (Ansys's own 2-DOF runs: 1.10).
+/// between them. The 2-DOF bogies' peak body acceleration is 13 % above Ansys's (0.229 against
+/// 0.203 m/s²); with modes only up to 10 Hz it is 0.200, so the difference lies in the modes
+/// between 10 and 30 Hz (the longitudinal girders' local bending between cross girders), which the
+/// thesis's HHT with γ = 0.1 at its 6.35 ms steps (App. L.4) damps numerically and we keep.
+/// Ansys's 1-DOF and coach runs on the 3D model peak at 0.79 and 1.71 m/s², four and eight times
+/// its 2-DOF run, which the thesis attributes to numerical noise of its acceleration
+/// post-processing (L.2, L.4); ours give 0.21 and 0.21. The thesis's "3D up to 40 % more than 2D":
+/// ours are 7–20 % more (1-DOF 1.20, 2-DOF 1.16, coach 1.07; Ansys's own 2-DOF runs 1.10).
 #[test]
 fn virm6_passages_over_the_3d_model_beside_the_thesis_ansys_runs() {
     let dir = tempfile::tempdir().unwrap();
@@ -229,9 +232,9 @@ fn virm6_passages_over_the_3d_model_beside_the_thesis_ansys_runs() {
         );
         assert!(midspan > a_mid && midspan < 0.016, "{model}: track-line midspan {midspan}");
         if model == "2dof" {
-            assert!((body / a_body - 1.0).abs() < 0.05, "{model}: body {body} against Ansys {a_body}");
+            assert!((body / a_body - 1.0).abs() < 0.15, "{model}: body {body} against Ansys {a_body}");
         }
-        assert!(body.is_finite() && (body / body2 - 1.0).abs() < 0.2, "{model}: 3D {body}, 2D {body2}");
+        assert!(body.is_finite() && body > body2 && body < 1.4 * body2, "{model}: 3D {body}, 2D {body2}");
     }
 }
 
@@ -259,4 +262,48 @@ fn the_secondary_damping_governs_as_in_fig_3_20() {
     let (secondary, primary) = (ratio("--secondary-damping"), ratio("--primary-damping"));
     println!("peak without / with 25 % damping: secondary {secondary:.3}, primary {primary:.3}");
     assert!(secondary > 2.0 && primary > 1.0 && primary < 1.3, "secondary {secondary}, primary {primary}");
+}
+
+/// The mode cut-off study of the 3D passage (issue 10): the VIRM-6 with 2-DOF bogies over the 3D
+/// arch with every mode up to 15, 30 and 60 Hz (511, 779 and 1099 modes). The deflections converge
+/// by 30 Hz (within 1 % of 60 Hz's), the peak body acceleration within 2 %; the bridge's own
+/// midspan acceleration does not converge: it is made of the local modes up to the cut-off.
+#[test]
+fn the_3d_passage_peaks_converge_with_the_mode_cut_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join("virm6-2dof-arch3d.toml"),
+    )
+    .unwrap();
+    println!("cut-off Hz | midspan mm | quarter mm | peak body a m/s² | midspan a m/s²");
+    let rows: Vec<[f64; 5]> = [15.0, 30.0, 60.0]
+        .iter()
+        .map(|&f| {
+            let path = dir.path().join(format!("cut-off-{f}.toml"));
+            std::fs::write(&path, base.replace("max_frequency = 30.0", &format!("max_frequency = {f:.1}"))).unwrap();
+            let (header, rows) = vbi_run(&path, dir.path(), &[]);
+            let body = peak(
+                &(1..=12).map(|i| peak(&column(&header, &rows, &format!("vehicle.body[{i}].a")))).collect::<Vec<_>>(),
+            );
+            let row = [
+                f,
+                peak(&column(&header, &rows, "bridge.midspan.u")),
+                peak(&column(&header, &rows, "bridge.quarter.u")),
+                body,
+                peak(&column(&header, &rows, "bridge.midspan.a")),
+            ];
+            println!("{f:>10} | {:.3} | {:.3} | {:.4} | {:.3}", row[1] * 1e3, row[2] * 1e3, row[3], row[4]);
+            row
+        })
+        .collect();
+    let change = |k: usize, a: usize| (rows[a][k] / rows[2][k] - 1.0).abs();
+    assert!(
+        change(1, 1) < 0.01 && change(2, 1) < 0.01,
+        "deflections at 30 Hz: {:?} against 60 Hz {:?}",
+        rows[1],
+        rows[2]
+    );
+    assert!(change(3, 1) < 0.02, "body acceleration at 30 Hz {} against 60 Hz {}", rows[1][3], rows[2][3]);
+    // 15 Hz still misses the girders' local bending: the midspan deflection is over 5 % short.
+    assert!(rows[0][1] < 0.95 * rows[2][1], "15 Hz midspan {} against 60 Hz {}", rows[0][1], rows[2][1]);
 }

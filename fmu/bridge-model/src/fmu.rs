@@ -269,6 +269,16 @@ impl Model for BridgeFmu {
     }
 
     fn set_real(&mut self, vr: usize, value: f64) {
+        // A master sets every input again at each Newton step: the same value changes nothing.
+        let same = |held: f64| held.to_bits() == value.to_bits();
+        let unchanged = match self.slot(vr) {
+            Slot::X(i) => same(self.x[i]),
+            Slot::Force(i) => same(self.force[i]),
+            _ => false,
+        };
+        if unchanged {
+            return;
+        }
         self.outputs.valid = false;
         // The loads enter the outputs through the gain only.
         self.outputs.response_valid &= matches!(self.slot(vr), Slot::Force(_));

@@ -4,10 +4,10 @@
 //! G_ij = −Σ_n φ_n(x_i) φ_n(x_j) / M_n. The part the state and the positions give is computed once per
 //! point; the master's Newton steps on the loads then cost G F, and G is the interface Jacobian.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Par};
+use faer::Mat;
 
 use crate::beam::{ContactLoad, ModalBeam, Rail};
+use crate::track::dot;
 
 /// The rails under the contacts and the acceleration at one fixed point, as free part plus gain.
 #[derive(Clone, Debug)]
@@ -20,8 +20,11 @@ pub struct RailResponse {
     shapes: [Mat<f64>; 3],
     /// The modal states q, q̇ and the free modal accelerations as columns.
     states: Mat<f64>,
-    products: [Mat<f64>; 3],
-    gain_matrix: Mat<f64>,
+    /// A finite-element track's nodal values of Σ q φ, Σ q̇ φ, Σ q̈ φ, valid where `nodal_done`
+    /// holds this evaluation's `stamp`.
+    nodal: Vec<[[f64; 2]; 3]>,
+    nodal_done: Vec<u64>,
+    stamp: u64,
 }
 
 impl Default for RailResponse {
@@ -32,8 +35,9 @@ impl Default for RailResponse {
             gain: vec![],
             shapes: [empty(), empty(), empty()],
             states: empty(),
-            products: [empty(), empty(), empty()],
-            gain_matrix: empty(),
+            nodal: vec![],
+            nodal_done: vec![],
+            stamp: 0,
         }
     }
 }
@@ -56,13 +60,17 @@ impl RailResponse {
     }
 }
 
+/// Column k of an owned matrix as a slice (its columns are contiguous).
+fn column_of(a: &Mat<f64>, k: usize) -> &[f64] {
+    a.col(k).try_as_col_major().map(|c| c.as_slice()).unwrap_or_else(|| unreachable!("an owned column is contiguous"))
+}
+
 impl ModalBeam {
     /// The free rails under `contacts` (their positions and speeds; loads ignored) and at the fixed
-    /// point `x`, and the gain G, into `out` (no allocation once it is large enough). The sums over
-    /// the modes are matrix products (faer, sequential: the same bits every run).
+    /// point `x`, and the gain G, into `out` (no allocation once it is large enough).
     pub fn rail_response(&self, contacts: &[ContactLoad], x: f64, out: &mut RailResponse) {
         let (modes, n) = (self.modes(), contacts.len());
-        let RailResponse { free, gain, shapes, states, products, gain_matrix } = out;
+        let RailResponse { free, gain, shapes, states, nodal, nodal_done, stamp } = out;
         let point = |k: usize| if k < n { contacts[k].x } else { x };
         // A row of G: the rail a contact reads is the span's, or the fixed point lies on it; a column:
         // the load acts on the span (the two differ within rounding of a support).
@@ -70,14 +78,23 @@ impl ModalBeam {
         let column = |k: usize| self.on_span(point(k));
         for shape in shapes.iter_mut() {
             shape.resize_with(modes, n + 1, |_, _| 0.0);
-            shape.fill(0.0);
         }
-        for k in (0..=n).filter(|&k| row(k) || column(k)) {
-            self.for_each_mode(point(k), |m, s, d, dd| {
-                shapes[0][(m, k)] = s;
-                shapes[1][(m, k)] = d;
-                shapes[2][(m, k)] = dd;
-            });
+        let [s0, s1, s2] = shapes;
+        for k in 0..=n {
+            let (Some(phi), Some(d1), Some(d2)) = (
+                s0.col_mut(k).try_as_col_major_mut().map(|c| c.as_slice_mut()),
+                s1.col_mut(k).try_as_col_major_mut().map(|c| c.as_slice_mut()),
+                s2.col_mut(k).try_as_col_major_mut().map(|c| c.as_slice_mut()),
+            ) else {
+                unreachable!("an owned matrix's columns are contiguous")
+            };
+            if self.track.is_none() && (row(k) || column(k)) {
+                self.shape_columns(point(k), phi, d1, d2);
+            } else {
+                for c in [phi, d1, d2] {
+                    c.fill(0.0);
+                }
+            }
         }
         states.resize_with(modes, 3, |_, _| 0.0);
         for m in 0..modes {
@@ -86,38 +103,66 @@ impl ModalBeam {
             states[(m, 1)] = self.qd[m];
             states[(m, 2)] = -2.0 * self.damping_ratio * w * self.qd[m] - w * w * self.q[m];
         }
-        // Φ [q q̇ q̈_free], Φ' [q q̇], Φ'' q.
-        for (k, product) in products.iter_mut().enumerate() {
-            let columns = 3 - k;
-            product.resize_with(n + 1, columns, |_, _| 0.0);
-            let phi = shapes[k].transpose();
-            matmul(product.as_mut(), Accum::Replace, phi, states.subcols(0, columns), 1.0, Par::Seq);
+        let (q, qd, qdd) = (column_of(states, 0), column_of(states, 1), column_of(states, 2));
+        if let Some(track) = &self.track {
+            nodal.resize(track.nodes(), [[0.0; 2]; 3]);
+            nodal_done.resize(track.nodes(), 0);
+            *stamp += 1;
         }
-        let [p0, p1, p2] = &*products;
+        let stamp = *stamp;
+        // Per point: (w, ∂w/∂t, ∂²w/∂t²) along N and (w, ∂w/∂t) along N', w along N''.
+        let mut derivatives = |k: usize| -> [f64; 6] {
+            match &self.track {
+                // From the nodal values of Σ q φ, Σ q̇ φ, Σ q̈ φ at the element's two nodes.
+                Some(track) => {
+                    let (e, [h0, h1, h2]) = track.weights(point(k));
+                    let mut node = |j: usize| {
+                        if nodal_done[j] != stamp {
+                            nodal[j] = track.at_node(j, [q, qd, qdd]);
+                            nodal_done[j] = stamp;
+                        }
+                        nodal[j]
+                    };
+                    let (a, b) = (node(e), node(e + 1));
+                    let d = |i: usize| [a[i][0], a[i][1], b[i][0], b[i][1]];
+                    let (dq, dqd, dqdd) = (d(0), d(1), d(2));
+                    let c = |h: &[f64; 4], d: &[f64; 4]| h[0] * d[0] + h[1] * d[1] + h[2] * d[2] + h[3] * d[3];
+                    [c(&h0, &dq), c(&h0, &dqd), c(&h0, &dqdd), c(&h1, &dq), c(&h1, &dqd), c(&h2, &dq)]
+                }
+                None => {
+                    let (phi, d1, d2) = (column_of(&shapes[0], k), column_of(&shapes[1], k), column_of(&shapes[2], k));
+                    [dot(phi, q), dot(phi, qd), dot(phi, qdd), dot(d1, q), dot(d1, qd), dot(d2, q)]
+                }
+            }
+        };
         free.clear();
-        free.extend(contacts.iter().enumerate().map(|(k, c)| {
+        for (k, c) in contacts.iter().enumerate() {
             if !self.rail_on_span(c.x) {
-                return Rail::default();
+                free.push(Rail::default());
+                continue;
             }
+            let [w, w_t, w_tt, w_x, w_xt, w_xx] = derivatives(k);
             let v = c.speed;
-            Rail {
-                u: p0[(k, 0)],
-                v: p0[(k, 1)] + v * p1[(k, 0)],
-                a: p0[(k, 2)] + 2.0 * v * p1[(k, 1)] + v * v * p2[(k, 0)],
-            }
-        }));
-        free.push(Rail { u: 0.0, v: 0.0, a: if row(n) { p0[(n, 2)] } else { 0.0 } });
-        // G = −Φ Φᵀ / M_n over the load columns.
-        gain_matrix.resize_with(n + 1, n, |_, _| 0.0);
-        let phi = shapes[0].as_ref();
+            free.push(Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx });
+        }
+        let at_x = if row(n) { derivatives(n)[2] } else { 0.0 };
+        free.push(Rail { u: 0.0, v: 0.0, a: at_x });
+        // G = −Φ Φᵀ / M_n over the load columns (symmetric among the contacts).
         let scale = -1.0 / self.modal_mass();
-        matmul(gain_matrix.as_mut(), Accum::Replace, phi.transpose(), phi.subcols(0, n), scale, Par::Seq);
         gain.clear();
-        gain.extend(
-            (0..=n)
-                .flat_map(|i| (0..n).map(move |j| (i, j)))
-                .map(|(i, j)| if row(i) && column(j) { gain_matrix[(i, j)] } else { 0.0 }),
-        );
+        gain.resize((n + 1) * n, 0.0);
+        for i in (0..=n).filter(|&i| row(i)) {
+            for j in (0..n).filter(|&j| column(j)) {
+                let mirrored = j < i && i < n && row(j) && column(i);
+                gain[i * n + j] = if mirrored {
+                    gain[j * n + i]
+                } else if let Some(track) = &self.track {
+                    scale * track.flexibility(point(i), point(j))
+                } else {
+                    scale * dot(column_of(&shapes[0], i), column_of(&shapes[0], j))
+                };
+            }
+        }
     }
 }
 

@@ -22,6 +22,11 @@ pub struct TrackModes {
     values: Vec<f64>,
     omega: Vec<f64>,
     wavenumber: f64,
+    /// Σ_n over the modes of the products of the nodal values (2 per node: v, θ), row-major: the
+    /// kept modes' flexibility along the track, from which Σ_n φ_n(x) φ_n(y) costs 16 products.
+    products: Vec<f64>,
+    /// The values again, per node: every mode's v, then every mode's θ.
+    split: Vec<f64>,
 }
 
 /// Gauss–Legendre points on [−1, 1] and weights, 6 points (exact to degree 11).
@@ -45,6 +50,19 @@ const SHIFTED_LEGENDRE: [[f64; FORCE_TERMS]; FORCE_TERMS] = [
 ];
 
 /// A Hermite row (N or one of its derivatives) applied to an element's nodal values (v₁, θ₁, v₂, θ₂).
+/// Σ a_i b_i in four interleaved partial sums (vectorisable, and the same order every run).
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            lanes[l] += x[l] * y[l];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 fn combine(row: &[f64; 4], d: &[f64; 4]) -> f64 {
     row[0] * d[0] + row[1] * d[1] + row[2] * d[2] + row[3] * d[3]
 }
@@ -78,7 +96,83 @@ impl TrackModes {
                 if v > 0.0 { t / v } else { 0.0 }
             })
             .fold(0.0, f64::max);
-        Ok(TrackModes { nodes, values, omega, wavenumber })
+        let dofs = 2 * nodes.len();
+        let table = faer::Mat::<f64>::from_fn(dofs, modes, |r, n| values[2 * ((r / 2) * modes + n) + r % 2]);
+        let mut products = faer::Mat::<f64>::zeros(dofs, dofs);
+        faer::linalg::matmul::matmul(
+            products.as_mut(),
+            faer::Accum::Replace,
+            table.as_ref(),
+            table.transpose(),
+            1.0,
+            faer::Par::Seq,
+        );
+        let products = (0..dofs * dofs).map(|i| products[(i / dofs, i % dofs)]).collect();
+        let split = (0..nodes.len())
+            .flat_map(|k| (0..2).flat_map(move |s| (0..modes).map(move |n| (k, s, n))))
+            .map(|(k, s, n)| values[2 * (k * modes + n) + s])
+            .collect();
+        Ok(TrackModes { nodes, values, omega, wavenumber, products, split })
+    }
+
+    /// The element under x and its Hermite rows N, N', N'' over (v_a, θ_a, v_b, θ_b).
+    pub fn weights(&self, x: f64) -> (usize, [[f64; 4]; 3]) {
+        let e = self.element(x);
+        let [h0, h1, h2, _] = self.hermite(e, x);
+        (e, [h0, h1, h2])
+    }
+
+    /// Node k's (v, θ) of Σ_n c_n φ_n for each of the three coefficient vectors c.
+    pub fn at_node(&self, k: usize, c: [&[f64]; 3]) -> [[f64; 2]; 3] {
+        let modes = self.modes();
+        let (v, t) = self.split[2 * k * modes..2 * (k + 1) * modes].split_at(modes);
+        // One pass, four lanes for each of the six sums.
+        let mut lanes = [[0.0f64; 4]; 6];
+        let whole = modes / 4 * 4;
+        let (v, t, c0, c1, c2) = (&v[..modes], &t[..modes], &c[0][..modes], &c[1][..modes], &c[2][..modes]);
+        let mut i = 0;
+        while i < whole {
+            for l in 0..4 {
+                let (vi, ti) = (v[i + l], t[i + l]);
+                let (a, b, d) = (c0[i + l], c1[i + l], c2[i + l]);
+                lanes[0][l] += a * vi;
+                lanes[1][l] += a * ti;
+                lanes[2][l] += b * vi;
+                lanes[3][l] += b * ti;
+                lanes[4][l] += d * vi;
+                lanes[5][l] += d * ti;
+            }
+            i += 4;
+        }
+        let sum = |j: usize, tail: f64| (lanes[j][0] + lanes[j][1]) + (lanes[j][2] + lanes[j][3]) + tail;
+        let tail = |c: &[f64], x: &[f64]| (whole..modes).map(|n| c[n] * x[n]).sum::<f64>();
+        [
+            [sum(0, tail(c[0], v)), sum(1, tail(c[0], t))],
+            [sum(2, tail(c[1], v)), sum(3, tail(c[1], t))],
+            [sum(4, tail(c[2], v)), sum(5, tail(c[2], t))],
+        ]
+    }
+
+    /// Σ_n c_n φ_n(x).
+    pub fn sum_at(&self, x: f64, c: &[f64]) -> f64 {
+        let (e, [h0, _, _]) = self.weights(x);
+        let modes = self.modes();
+        let nodal = &self.split[2 * e * modes..2 * (e + 2) * modes];
+        let d: [f64; 4] = std::array::from_fn(|r| dot(&nodal[r * modes..(r + 1) * modes], c));
+        combine(&h0, &d)
+    }
+
+    /// Σ_n φ_n(x) φ_n(y) over the kept modes (x, y on the track).
+    pub fn flexibility(&self, x: f64, y: f64) -> f64 {
+        let (ex, ey) = (self.element(x), self.element(y));
+        let (hx, hy) = (self.hermite(ex, x)[0], self.hermite(ey, y)[0]);
+        let dofs = 2 * self.nodes.len();
+        let mut sum = 0.0;
+        for (r, wx) in hx.iter().enumerate() {
+            let row = &self.products[(2 * ex + r) * dofs + 2 * ey..(2 * ex + r) * dofs + 2 * ey + 4];
+            sum += wx * combine(&hy, &[row[0], row[1], row[2], row[3]]);
+        }
+        sum
     }
 
     /// Only the modes whose largest track displacement is at least `share` of the largest of all
@@ -112,6 +206,11 @@ impl TrackModes {
         let values = track.iter().flat_map(|&k| (0..count).flat_map(move |n| [(k, n, v), (k, n, theta)]));
         let values = values.map(|(k, n, d)| modes.shapes[(per_node * k + d, n)]).collect();
         TrackModes::new(track.iter().map(|&k| x(k) - origin).collect(), values, modes.omega.clone())
+    }
+
+    /// Track nodes.
+    pub fn nodes(&self) -> usize {
+        self.nodes.len()
     }
 
     /// Modes kept.
@@ -165,6 +264,23 @@ impl TrackModes {
         }
     }
 
+    /// φ_n, φ_n' and φ_n'' of every mode at x into the three slices (one entry a mode): the same
+    /// values as [`TrackModes::for_each`], in one pass the compiler can vectorise.
+    pub fn shapes_into(&self, x: f64, phi: &mut [f64], slope: &mut [f64], curvature: &mut [f64]) {
+        let e = self.element(x);
+        let [h0, h1, h2, _] = self.hermite(e, x);
+        let modes = self.modes();
+        let (a, b) =
+            (&self.values[2 * e * modes..2 * (e + 1) * modes], &self.values[2 * (e + 1) * modes..2 * (e + 2) * modes]);
+        let nodal = a.chunks_exact(2).zip(b.chunks_exact(2));
+        for ((((va, vb), p), s), c) in nodal.zip(phi.iter_mut()).zip(slope.iter_mut()).zip(curvature.iter_mut()) {
+            let d = [va[0], va[1], vb[0], vb[1]];
+            *p = combine(&h0, &d);
+            *s = combine(&h1, &d);
+            *c = combine(&h2, &d);
+        }
+    }
+
     /// Calls `f(n, t)` with the Taylor coefficients t_j (j ≤ 3) in σ of element e's cubic of mode n
     /// along x + ẋσ.
     fn for_each_cubic(&self, e: usize, x: f64, speed: f64, mut f: impl FnMut(usize, [f64; 4])) {
@@ -201,12 +317,32 @@ impl TrackModes {
         let end = x + speed * part;
         let (first, last) = (self.element(x.min(end)), self.element(x.max(end)));
         if first == last || speed == 0.0 || part <= 0.0 {
+            // Within one element the coefficients are W d_n, d_n the mode's nodal values and W (6 × 4)
+            // the product of F(σ) with the element's Taylor rows.
             let e = self.element(x + 0.5 * speed * part);
-            self.for_each_cubic(e, x, speed, |n, t| {
-                for (c, p) in coefficients[n].iter_mut().zip(product(&t)) {
-                    *c -= scale * p;
+            let h = self.hermite(e, x);
+            let taylor = [1.0, speed, speed * speed / 2.0, speed.powi(3) / 6.0];
+            let mut w = [[0.0; 4]; FORCE_TERMS];
+            for (i, (row, t)) in h.iter().zip(taylor).enumerate() {
+                for (j, gj) in g.iter().enumerate() {
+                    for (wc, hc) in w[i + j].iter_mut().zip(row) {
+                        *wc -= scale * t * gj * hc;
+                    }
                 }
-            });
+            }
+            let modes = self.modes();
+            let (a, b) = (
+                &self.split[2 * e * modes..2 * (e + 1) * modes],
+                &self.split[2 * (e + 1) * modes..2 * (e + 2) * modes],
+            );
+            let ((va, ta), (vb, tb)) = (a.split_at(modes), b.split_at(modes));
+            let nodal = va.iter().zip(ta).zip(vb).zip(tb);
+            for (c, (((va, ta), vb), tb)) in coefficients.iter_mut().zip(nodal) {
+                let d = [*va, *ta, *vb, *tb];
+                for (ck, wk) in c.iter_mut().zip(&w) {
+                    *ck += combine(wk, &d);
+                }
+            }
             return;
         }
         // Pieces between the node crossings, in σ ascending; each piece's moments, projected.

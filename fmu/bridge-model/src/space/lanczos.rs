@@ -150,7 +150,7 @@ fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Res
     if !(norm > 0.0 && norm.is_finite()) {
         return Err("the Lanczos start vector vanished (no mass on the free degrees of freedom?)".into());
     }
-    // Lanczos vectors Q and P = M Q as the first `len` columns, room grown once per look.
+    // Lanczos vectors Q and P = M Q as the first `len` columns.
     let mut q = Mat::<f64>::zeros(n, 1);
     let mut p = Mat::<f64>::zeros(n, 1);
     q.col_mut(0).copy_from(w.col(0) / norm);
@@ -160,8 +160,10 @@ fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Res
     let mut target = first_look.min(n);
     loop {
         if q.ncols() < target + 1 {
+            // Room for twice the columns at least: few copies however often it looks.
+            let room = (target + 1).max(2 * q.ncols()).min(n + 1);
             for store in [&mut q, &mut p] {
-                let mut grown = Mat::<f64>::zeros(n, target + 1);
+                let mut grown = Mat::<f64>::zeros(n, room);
                 grown.subcols_mut(0, len).copy_from(store.subcols(0, len));
                 *store = grown;
             }
