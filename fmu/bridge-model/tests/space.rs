@@ -193,3 +193,56 @@ fn the_3d_model_beside_app_n() {
     }
     assert_eq!(info[0].kind, vbi_bridge_model::arch::Kind::Lateral, "the lowest is the arches' lateral sway");
 }
+
+/// Mesh convergence of the 3D model (issue 10): refined twice from the Bridge FMU's mesh (the
+/// longitudinal girders and end panels 10 → 40 elements a panel, every other member 3 → 0.75 m), the
+/// two lowest modes (the lateral sway, the antisymmetric vertical mode), the two below 3 Hz that move
+/// more than a tenth of the mass vertically (1.88 and 2.74 Hz) and two static deflections of the
+/// track change by less than 0.5 %: under 45 kN at every hanger station of each longitudinal girder
+/// (midspan), and with the right half's loads reversed (the fourth hanger). (The longitudinal
+/// girders' torsion cluster at 1.38 Hz moves by 0.39 %.)
+#[test]
+fn refining_the_3d_mesh_twice_changes_little() {
+    let figures = |girder: usize, size: f64| {
+        let (frame, _) = arch3d::meshed(girder, size);
+        let modes = frame.modes(200, 3.0).unwrap();
+        let model = vbi_bridge_model::arch::Model::Space(frame.clone());
+        let info = model.describe(&modes).unwrap();
+        let f = modes.frequencies();
+        // The global vertical modes: each moves more than a tenth of the mass vertically.
+        let mass = frame.mass();
+        let global: Vec<f64> =
+            f.iter().zip(&info).filter(|(_, i)| i.vertical_mass > 0.1 * mass).map(|(f, _)| *f).collect();
+        assert_eq!(global.len(), 2, "{global:?}");
+        let mut all = vec![f[0], f[1]];
+        all.extend(global);
+        let node = |p: [f64; 3]| {
+            let distance = |q: &[f64; 3]| (0..3).map(|i| (q[i] - p[i]).powi(2)).sum::<f64>();
+            (0..frame.nodes.len())
+                .min_by(|&a, &b| distance(&frame.nodes[a]).total_cmp(&distance(&frame.nodes[b])))
+                .unwrap()
+        };
+        let spacing = vbi_bridge_model::frame::arch2d::HANGER_SPACING;
+        let hangers = vbi_bridge_model::frame::arch2d::HANGERS;
+        let deflection = |sign: &dyn Fn(usize) -> f64, at: [f64; 3]| {
+            let mut f = vec![0.0; frame.dofs()];
+            for i in 1..=hangers {
+                for z in arch3d::LONGITUDINAL {
+                    f[6 * node([i as f64 * spacing, 0.0, z]) + 1] = -45_000.0 * sign(i);
+                }
+            }
+            frame.static_solution(&f).unwrap()[6 * node(at) + 1]
+        };
+        let track = arch3d::LONGITUDINAL[1];
+        all.push(deflection(&|_| 1.0, [(hangers + 1) as f64 * spacing / 2.0, 0.0, track]));
+        all.push(deflection(&|i| if 2 * i < hangers + 1 { 1.0 } else { -1.0 }, [4.0 * spacing, 0.0, track]));
+        all
+    };
+    let (coarse, fine) = (figures(10, 3.0), figures(40, 0.75));
+    for (c, f) in coarse.iter().zip(&fine) {
+        println!("{c:.6} → {f:.6} ({:+.3} %)", 100.0 * (c / f - 1.0));
+    }
+    for (c, f) in coarse.iter().zip(&fine) {
+        assert!((c / f - 1.0).abs() < 5e-3, "{c} against {f}");
+    }
+}

@@ -86,6 +86,7 @@ pub fn sections() -> Sections {
 struct Builder {
     frame: SpaceFrame,
     index: HashMap<[i64; 3], usize>,
+    element_size: f64,
 }
 
 impl Builder {
@@ -111,10 +112,10 @@ impl Builder {
         }
     }
 
-    /// A line meshed with elements of at most [`ELEMENT_SIZE`].
+    /// A line meshed with elements of at most the element size.
     fn sized(&mut self, a: [f64; 3], b: [f64; 3], section: SpaceSection, depth: [f64; 3]) {
         let length = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
-        self.line(a, b, (length / ELEMENT_SIZE).ceil() as usize, section, depth, false);
+        self.line(a, b, (length / self.element_size).ceil() as usize, section, depth, false);
     }
 }
 
@@ -122,11 +123,17 @@ impl Builder {
 /// panels of the main girders (the thesis: 25), and the nodes of the track (the longitudinal girder
 /// at z = 7.15 m) from x = 0 to the span.
 pub fn kuilenburg(girder_elements: usize) -> (SpaceFrame, Vec<usize>) {
+    meshed(girder_elements, ELEMENT_SIZE)
+}
+
+/// [`kuilenburg`] with the other members in elements of at most `element_size` (m) instead of
+/// [`ELEMENT_SIZE`]: for mesh convergence.
+pub fn meshed(girder_elements: usize, element_size: f64) -> (SpaceFrame, Vec<usize>) {
     let s = sections();
     let per_panel = girder_elements.max(1);
     let dx = HANGER_SPACING / per_panel as f64;
     let panels = HANGERS + 1;
-    let mut b = Builder { frame: SpaceFrame::default(), index: HashMap::new() };
+    let mut b = Builder { frame: SpaceFrame::default(), index: HashMap::new(), element_size: element_size.max(1e-3) };
     // Main girders: the end panels finely, the others between hangers in elements of at most 3 m.
     for z in [0.0, WIDTH] {
         let mut stations: Vec<f64> = (0..=per_panel).map(|k| k as f64 * dx).collect();
