@@ -88,7 +88,9 @@ impl Model {
 
 /// What a mode mostly does, from the share of its kinetic energy (φᵀMφ = 1) in each direction of
 /// translation: `vertical`, `lateral` (across the bridge), `longitudinal`, or `mixed` when no
-/// direction holds half of it.
+/// direction holds half of it; a vertical mode of the space frame whose vertical motion is mostly
+/// antisymmetric about the bridge's axis is `torsion`, and one whose translations hold under half of
+/// its kinetic energy `local` (members twisting about themselves).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     /// Mostly vertical (y).
@@ -97,6 +99,11 @@ pub enum Kind {
     Lateral,
     /// Mostly along it (x).
     Longitudinal,
+    /// Mostly vertical, the two sides of the deck in opposition (the space frame).
+    Torsion,
+    /// Mostly rotation of members about themselves, translations holding under half of the
+    /// kinetic energy (the longitudinal girders' local torsion between the cross girders).
+    Local,
     /// No direction holds half of the energy.
     Mixed,
 }
@@ -108,6 +115,8 @@ impl Kind {
             Kind::Vertical => "vertical",
             Kind::Lateral => "lateral",
             Kind::Longitudinal => "longitudinal",
+            Kind::Torsion => "torsion",
+            Kind::Local => "local",
             Kind::Mixed => "mixed",
         }
     }
@@ -142,8 +151,37 @@ impl Model {
             }
         };
         let n = self.dofs();
+        // The space frame's mirror image of each node about the bridge's axis (z = width / 2).
+        let mirror: Option<Vec<Option<usize>>> = match self {
+            Model::Plane(_) => None,
+            Model::Space(f) => {
+                let key = |p: [f64; 3]| p.map(|v| (v * 1e6).round() as i64);
+                let width = f.nodes.iter().map(|p| p[2]).fold(f64::NEG_INFINITY, f64::max)
+                    + f.nodes.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+                let index: std::collections::HashMap<[i64; 3], usize> =
+                    f.nodes.iter().enumerate().map(|(k, p)| (key(*p), k)).collect();
+                Some(f.nodes.iter().map(|p| index.get(&key([p[0], p[1], width - p[2]])).copied()).collect())
+            }
+        };
         let mut info = Vec::with_capacity(modes.omega.len());
         let (mut phi, mut m_phi) = (vec![0.0; n], vec![0.0; n]);
+        let (mut part, mut m_part) = (vec![0.0; n], vec![0.0; n]);
+        // The kinetic energy of the vertical motion alone, and of its part antisymmetric about the axis.
+        let vertical_energy = |phi: &[f64], anti: bool, part: &mut Vec<f64>, m_part: &mut Vec<f64>| -> f64 {
+            part.iter_mut().for_each(|v| *v = 0.0);
+            if let Some(mirror) = &mirror {
+                for (k, m) in mirror.iter().enumerate() {
+                    let d = per_node * k + 1;
+                    part[d] = match (anti, m) {
+                        (false, _) => phi[d],
+                        (true, Some(j)) => 0.5 * (phi[d] - phi[per_node * j + 1]),
+                        (true, None) => phi[d],
+                    };
+                }
+            }
+            mass.apply(part, m_part);
+            part.iter().zip(m_part.iter()).map(|(a, b)| a * b).sum()
+        };
         for col in 0..modes.omega.len() {
             phi.iter_mut().enumerate().for_each(|(d, v)| *v = modes.shapes[(d, col)]);
             mass.apply(&phi, &mut m_phi);
@@ -160,8 +198,18 @@ impl Model {
                 }
             }
             let total: f64 = share.iter().sum();
+            // φᵀMφ = 1: what the translations do not hold, the rotations do.
             let kind = match (0..3).find(|&k| share[k] > 0.5 * total) {
+                _ if total < 0.5 => Kind::Local,
                 Some(0) => Kind::Longitudinal,
+                Some(1)
+                    if mirror.is_some() && {
+                        let all = vertical_energy(&phi, false, &mut part, &mut m_part);
+                        vertical_energy(&phi, true, &mut part, &mut m_part) > 0.5 * all
+                    } =>
+                {
+                    Kind::Torsion
+                }
                 Some(1) => Kind::Vertical,
                 Some(2) => Kind::Lateral,
                 _ => Kind::Mixed,

@@ -162,13 +162,14 @@ fn the_sections_are_those_of_table_m2() {
 
 /// The 3D model beside App. N: its mass against the bridge's (Table N.3, 2 446 800 kg) within 1 %;
 /// its vertical modes beside Table N.4 (1.10, 1.84, 2.64 Hz, the three the thesis compares with the
-/// 2D model), each within 5 % of a mode of ours that is mostly vertical; the others (lateral sways,
-/// the longitudinal girders' local torsion modes from 1.38 Hz) printed.
+/// 2D model), each within 5 % of a mode of ours that is mostly vertical; the lateral sways printed,
+/// the longitudinal girders' local torsion modes at 1.38 Hz told apart as local, and the deck's first
+/// torsion mode found above the vertical ones (3.81 Hz).
 #[test]
 fn the_3d_model_beside_app_n() {
     let (frame, track) = arch3d::kuilenburg(10);
     let mass = frame.mass();
-    let modes = frame.modes(200, 3.0).unwrap();
+    let modes = frame.modes(200, 4.0).unwrap();
     let model = vbi_bridge_model::arch::Model::Space(frame);
     let info = model.describe(&modes).unwrap();
     let f = modes.frequencies();
@@ -179,7 +180,7 @@ fn the_3d_model_beside_app_n() {
         .map(|(f, _)| *f)
         .collect();
     println!(
-        "3D: {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); {} modes below 3 Hz, the lowest {:.3?} Hz",
+        "3D: {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); {} modes below 4 Hz, the lowest {:.3?} Hz",
         track.len(),
         f.len(),
         &f[..6]
@@ -192,6 +193,13 @@ fn the_3d_model_beside_app_n() {
         assert!((nearest / thesis - 1.0).abs() < 0.05, "{thesis}: {nearest}");
     }
     assert_eq!(info[0].kind, vbi_bridge_model::arch::Kind::Lateral, "the lowest is the arches' lateral sway");
+    // The cluster at 1.38 Hz: the longitudinal girders twisting between cross girders.
+    let cluster: Vec<_> = f.iter().zip(&info).filter(|(f, _)| (1.37..1.39).contains(*f)).collect();
+    assert!(cluster.len() > 10 && cluster.iter().all(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Local));
+    // The deck's first torsion mode (the two main girders in opposition), above the first vertical ones.
+    let torsion = f.iter().zip(&info).find(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Torsion).map(|(f, _)| *f);
+    println!("3D: {} local modes at 1.38 Hz, the first torsion mode at {torsion:?} Hz", cluster.len());
+    assert!(torsion.is_some_and(|t| t > 2.74 && t < 4.0), "{torsion:?}");
 }
 
 /// Mesh convergence of the 3D model (issue 10): refined twice from the Bridge FMU's mesh (the
