@@ -101,9 +101,9 @@ enum Command {
     Modes {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// How many (with --max-frequency: at most how many).
-        #[arg(long, default_value_t = 10)]
-        count: usize,
+        /// How many (default 10; with --max-frequency at most how many, default 2000).
+        #[arg(long)]
+        count: Option<usize>,
         /// All modes up to this frequency, Hz (finite-element bridges).
         #[arg(long)]
         max_frequency: Option<f64>,
@@ -234,6 +234,7 @@ fn main() -> ExitCode {
         }
         Command::Sweep(cli) => sweep(cli),
         Command::Modes { scenario, count, max_frequency, json } => {
+            let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
             commands::modes::run(&scenario, count, max_frequency, json)
         }
         Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),

@@ -232,7 +232,8 @@ fn virm6_passages_over_the_3d_model_beside_the_thesis_ansys_runs() {
         );
         assert!(midspan > a_mid && midspan < 0.016, "{model}: track-line midspan {midspan}");
         if model == "2dof" {
-            assert!((body / a_body - 1.0).abs() < 0.15, "{model}: body {body} against Ansys {a_body}");
+            // 13 % above (see above): bracketed, so that a change either way shows.
+            assert!((1.10..1.16).contains(&(body / a_body)), "{model}: body {body} against Ansys {a_body}");
         }
         assert!(body.is_finite() && body > body2 && body < 1.4 * body2, "{model}: 3D {body}, 2D {body2}");
     }

@@ -147,7 +147,9 @@ impl System {
     /// Closes the interface at communication point t (the newest samples are at t): every input is
     /// set to its source's output there, and the algebraic loop is solved by Newton's method with the
     /// interface Jacobian until the loop's inputs hold their sources' outputs to `tolerance` (relative
-    /// to each value's size, at least 1, in the units of the variables). The Jacobian is formed once
+    /// to each value's size, at least 1, in the units of the variables), or, where the last steps make
+    /// no progress within a thousand times it, as closely as rounding lets them (outputs summed over
+    /// hundreds of modes). The Jacobian is formed once
     /// per point (a chord method: exact in one step for outputs affine in the loop's inputs). The
     /// outputs read at the end replace the samples at t; inputs outside the loop that the loop's values
     /// moved are set again and the loop closed again. Returns the Newton steps taken.
@@ -239,9 +241,11 @@ impl System {
             .iter()
             .map(|&c| (self.latest(c) - self.point[c]).abs() / self.point[c].abs().max(1.0))
             .fold(0.0, nan_max);
-        // Stalled at round-off (the outputs are sums over many modes): the last steps gained less
-        // than a factor of two, close to the tolerance.
-        let stalled = history.last().is_some_and(|&before| worst > 0.5 * before) && worst <= 1e3 * tolerance;
+        // Stalled at round-off (the outputs are sums over many modes): no progress over the last two
+        // steps (not halved), every one of them within a thousand times the tolerance.
+        let recent = [history.len().checked_sub(2).map(|k| history[k]), history.last().copied(), Some(worst)];
+        let stalled = recent.iter().all(|r| r.is_some_and(|r| r <= 1e3 * tolerance))
+            && recent[0].is_some_and(|first| worst > 0.5 * first);
         if worst <= tolerance || stalled {
             Ok(max_steps)
         } else {

@@ -67,7 +67,7 @@ impl Model {
     }
 
     /// The lowest modes: at most `count`, none above `max_frequency` Hz (the space frame's checked
-    /// by a Sturm count at the cut-off).
+    /// by the inertia of K − σM at the cut-off).
     pub fn modes(&self, count: usize, max_frequency: Option<f64>) -> Result<Modes, String> {
         match (self, max_frequency) {
             (Model::Plane(f), Some(limit)) => f.modes_below(limit, count),

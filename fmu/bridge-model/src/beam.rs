@@ -410,18 +410,6 @@ impl ModalBeam {
         }
     }
 
-    /// φ_n, φ_n' and φ_n'' at x into the three slices (one entry a mode), as [`Self::for_each_mode`].
-    pub(crate) fn shape_columns(&self, x: f64, phi: &mut [f64], slope: &mut [f64], curvature: &mut [f64]) {
-        match &self.track {
-            Some(track) => track.shapes_into(x, phi, slope, curvature),
-            None => self.for_each_mode(x, |n, s, d, dd| {
-                phi[n] = s;
-                slope[n] = d;
-                curvature[n] = dd;
-            }),
-        }
-    }
-
     /// Σ_n c_n φ_n(x) (0 off the span).
     pub fn modal_sum(&self, x: f64, c: &[f64]) -> f64 {
         if !self.on_span(x) {

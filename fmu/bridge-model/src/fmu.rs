@@ -71,7 +71,8 @@ struct Outputs {
     /// (wheelsets on the bridge side).
     jacobian_shapes: (Vec<f64>, Vec<f64>),
     /// The rails' free part and gain in the loads (no wheelsets on the bridge side), and the
-    /// midspan and quarter-span deflections, valid until the state or a position changes.
+    /// midspan and quarter-span deflections, valid until the state, a position, a speed or a
+    /// parameter changes (not a load).
     response: RailResponse,
     sections: [f64; 2],
     response_valid: bool,
@@ -119,7 +120,7 @@ impl BridgeFmu {
             self.loads_into(&mut o.loads, false);
             let b = &self.beam;
             o.values.clear();
-            if o.loads.iter().any(|c| c.unsprung_mass > 0.0) {
+            if self.wheelsets_on_bridge() {
                 let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
                 o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
                 o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
@@ -137,6 +138,11 @@ impl BridgeFmu {
             self.outputs = o;
         }
         self.outputs.values[k]
+    }
+
+    /// Whether wheelsets ride on the bridge side (their inertia enters the modal mass matrix).
+    fn wheelsets_on_bridge(&self) -> bool {
+        self.unsprung.iter().any(|&m| m > 0.0)
     }
 
     fn loads_into(&self, loads: &mut Vec<ContactLoad>, for_step: bool) {
@@ -312,7 +318,7 @@ impl Model for BridgeFmu {
         let forces: Option<Vec<usize>> =
             knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
         let forces = forces?;
-        if self.unsprung.iter().all(|&m| m <= 0.0) {
+        if !self.wheelsets_on_bridge() {
             // G times the seed (the response is the one the outputs use).
             self.output(0);
             let mut f = vec![0.0; self.contacts];

@@ -133,8 +133,21 @@ impl FullSystem {
         points: &[f64],
     ) -> Result<Vec<Vec<f64>>, String> {
         let Hht { alpha, rayleigh: [a_m, a_k], step: h } = method;
-        if !((-1.0 / 3.0..=0.0).contains(&alpha) && h > 0.0 && end > 0.0 && a_m >= 0.0 && a_k >= 0.0) {
-            return Err(format!("HHT needs α in [−1/3, 0], a positive step and end, Rayleigh ≥ 0: {method:?}"));
+        let steps = end / h;
+        if !((-1.0 / 3.0..=0.0).contains(&alpha) && h > 0.0 && end > 0.0 && a_m >= 0.0 && a_k >= 0.0)
+            || !(steps.is_finite() && steps <= 1e8)
+        {
+            return Err(format!(
+                "HHT needs α in [−1/3, 0], a positive step and end (at most 1e8 steps), Rayleigh ≥ 0: {method:?}, end {end}"
+            ));
+        }
+        if forces.offsets.len() != forces.forces.len()
+            || forces.offsets.iter().chain(&forces.forces).any(|v| !v.is_finite())
+        {
+            return Err("the moving forces need one finite offset for each finite force".into());
+        }
+        if forces.offsets.iter().any(|o| *o < 0.0) {
+            return Err("the moving forces start at rest off the span: offsets must not be negative".into());
         }
         let (beta, gamma) = ((1.0 - alpha).powi(2) / 4.0, 0.5 - alpha);
         let n = self.n;
@@ -163,7 +176,7 @@ impl FullSystem {
         let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
         let (mut ku, mut mv, mut kv, mut rhs) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], Mat::<f64>::zeros(n, 1));
         loads(0.0, &mut f0);
-        let steps = (end / h).round() as usize;
+        let steps = steps.round() as usize;
         let mut out: Vec<Vec<f64>> = points.iter().map(|&x| vec![self.displacement(x, &u)]).collect();
         for step in 1..=steps {
             loads(step as f64 * h, &mut f1);

@@ -76,11 +76,13 @@ impl ModalBeam {
         // the load acts on the span (the two differ within rounding of a support).
         let row = |k: usize| if k < n { self.rail_on_span(point(k)) } else { self.on_span(point(k)) };
         let column = |k: usize| self.on_span(point(k));
+        // The beam's shapes (a finite-element track works from its nodal values instead).
+        let columns = if self.track.is_none() { n + 1 } else { 0 };
         for shape in shapes.iter_mut() {
-            shape.resize_with(modes, n + 1, |_, _| 0.0);
+            shape.resize_with(modes, columns, |_, _| 0.0);
         }
         let [s0, s1, s2] = shapes;
-        for k in 0..=n {
+        for k in 0..columns {
             let (Some(phi), Some(d1), Some(d2)) = (
                 s0.col_mut(k).try_as_col_major_mut().map(|c| c.as_slice_mut()),
                 s1.col_mut(k).try_as_col_major_mut().map(|c| c.as_slice_mut()),
@@ -88,8 +90,12 @@ impl ModalBeam {
             ) else {
                 unreachable!("an owned matrix's columns are contiguous")
             };
-            if self.track.is_none() && (row(k) || column(k)) {
-                self.shape_columns(point(k), phi, d1, d2);
+            if row(k) || column(k) {
+                self.for_each_mode(point(k), |m, s, d, dd| {
+                    phi[m] = s;
+                    d1[m] = d;
+                    d2[m] = dd;
+                });
             } else {
                 for c in [phi, d1, d2] {
                     c.fill(0.0);
@@ -200,5 +206,52 @@ mod tests {
             );
         }
         assert!(close(response.acceleration(contacts.len(), &f), direct_midspan));
+    }
+
+    /// The same on a finite-element track (sine modes sampled at 9 nodes, Hermite between them),
+    /// where the split takes other roads (the track's flexibility table, nodal sums): against the
+    /// direct evaluation through the interpolated shapes, with contacts off the span, at both
+    /// supports, within rounding past the far one, and between nodes.
+    #[test]
+    fn on_a_finite_element_track_the_split_is_the_direct_evaluation() {
+        let (length, modes, nodes) = (24.0, 7, 9);
+        let xs: Vec<f64> = (0..nodes).map(|k| length * k as f64 / (nodes - 1) as f64).collect();
+        let values: Vec<f64> = xs
+            .iter()
+            .flat_map(|&x| {
+                (1..=modes).flat_map(move |n| {
+                    let beta = n as f64 * std::f64::consts::PI / length;
+                    [(beta * x).sin() + 0.1 * (1.0 + x / length), beta * (beta * x).cos() + 0.1 / length]
+                })
+            })
+            .collect();
+        let omega: Vec<f64> = (1..=modes).map(|n| 10.0 * (n * n) as f64).collect();
+        let track = crate::track::TrackModes::new(xs, values, omega).unwrap();
+        let mut beam = ModalBeam::on_track(std::sync::Arc::new(track), 0.02);
+        for n in 0..modes {
+            beam.q[n] = 1e-3 * (0.9 * n as f64 + 0.3).sin();
+            beam.qd[n] = 1e-2 * (1.7 * n as f64 + 0.2).cos();
+        }
+        let contacts: Vec<ContactLoad> = [-2.0, 0.0, 4.1, 11.0, 12.0, 23.9, 24.0, 24.0 + 5e-13 * 24.0, 26.0]
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| ContactLoad { x, speed: 30.0, force: [9e4 + 2e3 * i as f64, 0.0, 0.0], unsprung_mass: 0.0 })
+            .collect();
+        let (mut scratch, mut rails, mut response) = (RailScratch::default(), Vec::new(), RailResponse::default());
+        let direct_midspan = beam.rails_and_acceleration(&contacts, 12.0, &mut scratch, &mut rails);
+        beam.rail_response(&contacts, 12.0, &mut response);
+        let f: Vec<f64> = contacts.iter().map(|c| c.force[0]).collect();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * a.abs().max(b.abs()).max(1e-6);
+        for (i, rail) in rails.iter().enumerate() {
+            let (split, a) = (response.free[i], response.acceleration(i, &f));
+            assert!(
+                close(split.u, rail.u) && close(split.v, rail.v) && close(a, rail.a),
+                "contact {i}: {split:?}, a {a}, against {rail:?}"
+            );
+        }
+        assert!(close(response.acceleration(contacts.len(), &f), direct_midspan));
+        // The rail at the left support reads the ground, the load there acts on the span.
+        assert_eq!(rails[1], Rail::default());
+        assert!(response.gain[2 * contacts.len() + 1] != 0.0, "a load at x = 0 moves the rail at 4.1 m");
     }
 }

@@ -49,7 +49,6 @@ const SHIFTED_LEGENDRE: [[f64; FORCE_TERMS]; FORCE_TERMS] = [
     [-1.0, 30.0, -210.0, 560.0, -630.0, 252.0],
 ];
 
-/// A Hermite row (N or one of its derivatives) applied to an element's nodal values (v₁, θ₁, v₂, θ₂).
 /// Σ a_i b_i in four interleaved partial sums (vectorisable, and the same order every run).
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut lanes = [0.0; 4];
@@ -63,6 +62,7 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
 }
 
+/// A Hermite row (N or one of its derivatives) applied to an element's nodal values (v₁, θ₁, v₂, θ₂).
 fn combine(row: &[f64; 4], d: &[f64; 4]) -> f64 {
     row[0] * d[0] + row[1] * d[1] + row[2] * d[2] + row[3] * d[3]
 }
@@ -261,23 +261,6 @@ impl TrackModes {
         for n in 0..modes {
             let d = [a[2 * n], a[2 * n + 1], b[2 * n], b[2 * n + 1]];
             f(n, combine(&h[0], &d), combine(&h[1], &d), combine(&h[2], &d));
-        }
-    }
-
-    /// φ_n, φ_n' and φ_n'' of every mode at x into the three slices (one entry a mode): the same
-    /// values as [`TrackModes::for_each`], in one pass the compiler can vectorise.
-    pub fn shapes_into(&self, x: f64, phi: &mut [f64], slope: &mut [f64], curvature: &mut [f64]) {
-        let e = self.element(x);
-        let [h0, h1, h2, _] = self.hermite(e, x);
-        let modes = self.modes();
-        let (a, b) =
-            (&self.values[2 * e * modes..2 * (e + 1) * modes], &self.values[2 * (e + 1) * modes..2 * (e + 2) * modes]);
-        let nodal = a.chunks_exact(2).zip(b.chunks_exact(2));
-        for ((((va, vb), p), s), c) in nodal.zip(phi.iter_mut()).zip(slope.iter_mut()).zip(curvature.iter_mut()) {
-            let d = [va[0], va[1], vb[0], vb[1]];
-            *p = combine(&h0, &d);
-            *s = combine(&h1, &d);
-            *c = combine(&h2, &d);
         }
     }
 

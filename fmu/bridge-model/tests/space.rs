@@ -77,7 +77,7 @@ fn a_cantilever_bends_twists_and_stretches_as_the_closed_forms() {
 
 /// A simply supported space beam (pinned, on a roller, torsion held at one end) has the bending
 /// frequencies (nπ/L)² √(EI/m)/2π in both planes; the eigensolver returns them in order, and the
-/// Sturm count at a cut-off between two of them agrees.
+/// inertia count at a cut-off between two of them agrees.
 #[test]
 fn a_simply_supported_beam_has_its_frequencies_in_both_planes() {
     let (l, parts) = (20.0, 40);
@@ -102,7 +102,7 @@ fn a_simply_supported_beam_has_its_frequencies_in_both_planes() {
 
 /// The 2D arch of App. M as a space frame in its plane (out-of-plane motion held): its lowest 20
 /// frequencies by sparse shift-invert Lanczos equal those of the dense eigensolver on the plane
-/// frame, and the Sturm count at 30 Hz finds the modes the dense solution has below it.
+/// frame, and the inertia count at 30 Hz finds the modes the dense solution has below it.
 #[test]
 fn the_sparse_eigensolver_agrees_with_the_dense_one_on_the_2d_arch() {
     let plane = arch2d(10, 3, 3);
@@ -212,7 +212,7 @@ fn the_3d_model_beside_app_n() {
 #[test]
 fn refining_the_3d_mesh_twice_changes_little() {
     let figures = |girder: usize, size: f64| {
-        let (frame, _) = arch3d::meshed(girder, size);
+        let (frame, _) = arch3d::meshed(girder, size).unwrap();
         let modes = frame.modes(200, 3.0).unwrap();
         let model = vbi_bridge_model::arch::Model::Space(frame.clone());
         let info = model.describe(&modes).unwrap();

@@ -123,18 +123,22 @@ impl Builder {
 /// panels of the main girders (the thesis: 25), and the nodes of the track (the longitudinal girder
 /// at z = 7.15 m) from x = 0 to the span.
 pub fn kuilenburg(girder_elements: usize) -> (SpaceFrame, Vec<usize>) {
-    meshed(girder_elements, ELEMENT_SIZE)
+    meshed(girder_elements, ELEMENT_SIZE).unwrap_or_else(|e| unreachable!("the default mesh is valid: {e}"))
 }
 
-/// [`kuilenburg`] with the other members in elements of at most `element_size` (m) instead of
-/// [`ELEMENT_SIZE`]: for mesh convergence.
-pub fn meshed(girder_elements: usize, element_size: f64) -> (SpaceFrame, Vec<usize>) {
+/// [`kuilenburg`] with the other members in elements of at most `element_size` (m, 0.1 to 11.03)
+/// instead of [`ELEMENT_SIZE`], and at most 1000 elements a panel: for mesh convergence.
+pub fn meshed(girder_elements: usize, element_size: f64) -> Result<(SpaceFrame, Vec<usize>), String> {
+    if !((0.1..=HANGER_SPACING).contains(&element_size) && (1..=1000).contains(&girder_elements)) {
+        return Err(format!("a mesh of {girder_elements} elements a panel and {element_size} m elements"));
+    }
     let s = sections();
     let per_panel = girder_elements.max(1);
     let dx = HANGER_SPACING / per_panel as f64;
     let panels = HANGERS + 1;
-    let mut b = Builder { frame: SpaceFrame::default(), index: HashMap::new(), element_size: element_size.max(1e-3) };
-    // Main girders: the end panels finely, the others between hangers in elements of at most 3 m.
+    let mut b = Builder { frame: SpaceFrame::default(), index: HashMap::new(), element_size };
+    // Main girders: the end panels finely, the others between hangers in elements of at most the
+    // element size.
     for z in [0.0, WIDTH] {
         let mut stations: Vec<f64> = (0..=per_panel).map(|k| k as f64 * dx).collect();
         stations.extend((2..panels).map(|i| i as f64 * HANGER_SPACING));
@@ -219,5 +223,5 @@ pub fn meshed(girder_elements: usize, element_size: f64) -> (SpaceFrame, Vec<usi
     let (c00, c0w, clw, cl0) =
         (corner(&mut b, 0.0, 0.0), corner(&mut b, 0.0, WIDTH), corner(&mut b, SPAN, WIDTH), corner(&mut b, SPAN, 0.0));
     b.frame.fixed = vec![(c00, 0), (c00, 1), (c00, 2), (c0w, 1), (clw, 1), (cl0, 1), (cl0, 2)];
-    (b.frame, track)
+    Ok((b.frame, track))
 }

@@ -89,13 +89,16 @@ struct Ritz {
 pub fn lowest_modes(mass: &Csr, shifted: &Shifted, wanted: Wanted) -> Result<Found, String> {
     let count = wanted.count.min(mass.n);
     let pick = |ritz: &[Ritz], exhausted: bool| {
+        // Above σ only (a θ ≤ 0 is round-off or a massless direction, not a mode).
+        let above: Vec<usize> = (0..ritz.len()).filter(|&i| ritz[i].lambda > shifted.sigma).collect();
         let kept: Vec<usize> =
-            (0..ritz.len()).take_while(|&i| ritz[i].lambda <= wanted.max_eigenvalue).take(count).collect();
-        let beyond = ritz.get(kept.len()).is_some_and(|r| r.converged && r.lambda > wanted.max_eigenvalue);
+            above.iter().copied().take_while(|&i| ritz[i].lambda <= wanted.max_eigenvalue).take(count).collect();
+        let next = above.get(kept.len()).map(|&i| ritz[i]);
+        let beyond = next.is_some_and(|r| r.converged && r.lambda > wanted.max_eigenvalue);
         let done = kept.iter().all(|&i| ritz[i].converged) && (kept.len() == count || beyond || exhausted);
         done.then_some(kept)
     };
-    iterate(mass, shifted, 2 * count + 20, &pick)
+    iterate(mass, shifted, 2 * count + 20, 4 * count + 100, &pick).map_err(|e| format!("the lowest {count} modes: {e}"))
 }
 
 /// All `expected` eigenpairs with lo < λ ≤ hi, with K − σM factorised for a σ inside the window.
@@ -105,15 +108,14 @@ pub fn window(mass: &Csr, shifted: &Shifted, lo: f64, hi: f64, expected: usize) 
         let found: Vec<usize> = (0..ritz.len()).filter(|&i| inside(&ritz[i]) && ritz[i].converged).collect();
         (found.len() >= expected).then_some(found)
     };
-    // Looks are cheap (a tridiagonal of a hundred): look early and often, stop soon after.
-    let found = iterate(mass, shifted, expected + expected / 5 + 5, &pick)?;
+    let hz = |l: f64| l.max(0.0).sqrt() / std::f64::consts::TAU;
+    let window = format!("between {:.4} and {:.4} Hz", hz(lo), hz(hi));
+    // Looks are cheap (a tridiagonal of a hundred): look early and often, stop soon after; a window
+    // that needs more than four Lanczos vectors a mode is refused, not followed to n.
+    let found = iterate(mass, shifted, expected + expected / 5 + 5, 4 * expected + 60, &pick)
+        .map_err(|e| format!("the {expected} modes {window}: {e}"))?;
     if found.values.len() != expected {
-        return Err(format!(
-            "the inertia counts {expected} modes between {:.4} and {:.4} Hz, the eigensolver {}",
-            lo.max(0.0).sqrt() / std::f64::consts::TAU,
-            hi.sqrt() / std::f64::consts::TAU,
-            found.values.len()
-        ));
+        return Err(format!("the inertia counts {expected} modes {window}, the eigensolver {}", found.values.len()));
     }
     Ok(found)
 }
@@ -124,8 +126,8 @@ type Pick<'a> = dyn Fn(&[Ritz], bool) -> Option<Vec<usize>> + 'a;
 
 /// Lanczos steps on (K − σM)⁻¹M until `pick` (given the Ritz values ascending and whether the Krylov
 /// space is exhausted) names the wanted ones; `first_look` steps before it is first asked, then an
-/// eighth as many again (at least four) each time.
-fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Result<Found, String> {
+/// eighth as many again (at least four) each time, `max_steps` at most.
+fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, max_steps: usize, pick: &Pick) -> Result<Found, String> {
     let n = mass.n;
     if n == 0 {
         return Err("no free degree of freedom".into());
@@ -157,7 +159,7 @@ fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Res
     p.col_mut(0).copy_from(mw.col(0) / norm);
     let mut len = 1;
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (vec![], vec![]);
-    let mut target = first_look.min(n);
+    let mut target = first_look.min(max_steps).min(n);
     loop {
         if q.ncols() < target + 1 {
             // Room for twice the columns at least: few copies however often it looks.
@@ -229,6 +231,9 @@ fn iterate(mass: &Csr, shifted: &Shifted, first_look: usize, pick: &Pick) -> Res
         if exhausted {
             return Err("the Lanczos iteration ended without converging the wanted modes".into());
         }
-        target = (target + (target / 8).max(4)).min(n);
+        if size >= max_steps.min(n) {
+            return Err(format!("not converged in {size} Lanczos steps"));
+        }
+        target = (target + (target / 8).max(4)).min(max_steps).min(n);
     }
 }

@@ -189,9 +189,12 @@ impl SpaceFrame {
         let mass = lanczos::Csr::new(free.len(), &mf);
         // A tenth of a hertz below zero: K − σM is positive definite unless the frame is a mechanism.
         let floor = -(std::f64::consts::TAU * 0.1).powi(2);
+        if pencil.shifted(floor)?.below > 0 {
+            return Err("the stiffness matrix is not positive semi-definite".into());
+        }
         let (values, vectors) = if max_frequency.is_finite() {
-            let top = (std::f64::consts::TAU * max_frequency).powi(2);
-            let n = pencil.shifted(top)?.below;
+            let top = slicing::shift_near(&pencil, (std::f64::consts::TAU * max_frequency).powi(2), 1e-3)?;
+            let (top, n) = (top.sigma, top.below);
             if n > count {
                 return Err(format!("{n} modes lie below {max_frequency} Hz, more than {count}"));
             }
@@ -202,9 +205,6 @@ impl SpaceFrame {
                 (vec![], vec![])
             } else {
                 let shifted = pencil.shifted(floor)?;
-                if shifted.below > 0 {
-                    return Err("the stiffness matrix is not positive semi-definite".into());
-                }
                 let wanted = lanczos::Wanted { count: wanted, max_eigenvalue: f64::INFINITY };
                 let found = lanczos::lowest_modes(&mass, &shifted, wanted)?;
                 // Just above the last mode kept (converged to 1e-10), every mode below must be among

@@ -5,7 +5,6 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
 };
@@ -45,7 +44,8 @@ impl Pencil {
         if k.symbolic().col_ptr() != m.symbolic().col_ptr() || k.symbolic().row_idx() != m.symbolic().row_idx() {
             return Err("K and M do not share one sparsity pattern".into());
         }
-        // Simplicial: one right-hand side at a time is faster through it than through supernodes here.
+        // Simplicial: one right-hand side at a time is faster through it than through supernodes
+        // here, and its D is read directly for the inertia.
         let threshold = SupernodalThreshold::FORCE_SIMPLICIAL;
         let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: threshold, ..Default::default() };
         let symbolic = factorize_symbolic_cholesky(k.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
@@ -77,20 +77,22 @@ impl Pencil {
                 Default::default(),
             )
             .map_err(|_| format!("K − σM is singular at σ = {sigma:e}: the shift is at an eigenvalue"))?;
-        let below = match self.symbolic.raw() {
-            // The simplicial factor keeps D_j as the first entry of column j.
-            SymbolicCholeskyRaw::Simplicial(simplicial) => {
-                let col_ptr = simplicial.col_ptr();
-                (0..self.n()).filter(|&j| factor[col_ptr[j]] < 0.0).count()
-            }
-            // A supernode's dense block keeps D on its diagonal.
-            SymbolicCholeskyRaw::Supernodal(supernodal) => {
-                let ldlt = SupernodalLdltRef::new(supernodal, &factor);
-                (0..supernodal.n_supernodes())
-                    .map(|s| ldlt.supernode(s).val().diagonal().column_vector().iter().filter(|d| **d < 0.0).count())
-                    .sum()
-            }
+        // The simplicial factor keeps D_j as the first entry of column j.
+        let SymbolicCholeskyRaw::Simplicial(simplicial) = self.symbolic.raw() else {
+            return Err("the factorisation is not simplicial".into());
         };
+        let col_ptr = simplicial.col_ptr();
+        let pivots: Vec<f64> = (0..self.n()).map(|j| factor[col_ptr[j]]).collect();
+        // Without pivoting, a pivot tiny against the matrix's scale makes the count doubtful: σ is
+        // then as good as at an eigenvalue (the caller moves it).
+        let scale = matrix.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let smallest = pivots.iter().fold(f64::INFINITY, |m, d| m.min(d.abs()));
+        if smallest.is_nan() || smallest <= 1e-13 * scale {
+            return Err(format!(
+                "K − σM at σ = {sigma:e} has a pivot of {smallest:e} (scale {scale:e}): σ is at an eigenvalue"
+            ));
+        }
+        let below = pivots.iter().filter(|d| **d < 0.0).count();
         let ldlt = faer::sparse::linalg::cholesky::LdltRef::new(&self.symbolic, &factor);
         let scratch = MemBuffer::try_new(ldlt.solve_in_place_scratch::<f64>(1, Par::Seq))
             .map_err(|_| "out of memory for the solves")?;

@@ -41,19 +41,26 @@ pub fn all_below(
         values.extend(found.values);
         vectors.extend(found.vectors);
     }
+    if values.len() != count {
+        return Err(format!("the inertia counts {count} modes, the windows hold {}", values.len()));
+    }
     Ok((values, vectors))
 }
 
-/// The windows (λ, modes below λ) at both ends, each holding at most [`SLICE_MODES`] modes (or too
-/// narrow to halve).
+/// A window's ends: (λ, the number of modes below λ).
 type Window = ((f64, usize), (f64, usize));
 
+/// The windows between `lo` and `hi`, each holding at most [`SLICE_MODES`] modes (or too narrow to
+/// halve), ascending; an inertia that does not grow with σ is an error.
 fn windows(pencil: &Pencil, lo: (f64, usize), hi: (f64, usize)) -> Result<Vec<Window>, String> {
     let mut done = Vec::new();
     let mut pending = vec![(lo, hi)];
     while let Some((lo, hi)) = pending.pop() {
         let narrow = hi.0 - lo.0 <= 1e-9 * hi.0.abs().max(1.0);
-        if hi.1 - lo.1 <= SLICE_MODES || narrow {
+        let inside = hi.1.checked_sub(lo.1).ok_or_else(|| {
+            format!("the inertia falls from {} to {} modes between λ = {:e} and {:e}", lo.1, hi.1, lo.0, hi.0)
+        })?;
+        if inside <= SLICE_MODES || narrow {
             if hi.1 > lo.1 {
                 done.push((lo, hi));
             }
@@ -72,7 +79,7 @@ fn windows(pencil: &Pencil, lo: (f64, usize), hi: (f64, usize)) -> Result<Vec<Wi
     let mut joined: Vec<Window> = Vec::with_capacity(done.len());
     for w in done {
         match joined.last_mut() {
-            Some(last) if last.1.0 == w.0.0 && w.1.1 - last.0.1 <= SLICE_MODES => last.1 = w.1,
+            Some(last) if last.1.0 == w.0.0 && w.1.1 <= last.0.1 + SLICE_MODES => last.1 = w.1,
             _ => joined.push(w),
         }
     }
@@ -81,7 +88,7 @@ fn windows(pencil: &Pencil, lo: (f64, usize), hi: (f64, usize)) -> Result<Vec<Wi
 
 /// K − σM factorised for σ at `lambda`, or nudged by a small fraction of `width` if that is an
 /// eigenvalue to round-off.
-fn shift_near(pencil: &Pencil, lambda: f64, width: f64) -> Result<super::shifted::Shifted<'_>, String> {
+pub fn shift_near(pencil: &Pencil, lambda: f64, width: f64) -> Result<super::shifted::Shifted<'_>, String> {
     let mut last = String::new();
     for nudge in [0.0, 1e-7, -2e-7, 3e-6] {
         match pencil.shifted(lambda + nudge * width) {
