@@ -63,6 +63,9 @@ pub struct Bridge {
     /// `damping_ratio`: modal damping ratio (default 0).
     #[serde(default)]
     pub damping_ratio: f64,
+    /// `rayleigh = [a_M, a_K]`: Rayleigh damping C = a_M M + a_K K (1/s, s) instead of one ratio, so
+    /// that mode n has ζ_n = a_M / 2ω_n + a_K ω_n / 2 (Chopra §11.4; the full system's HHT uses C).
+    pub rayleigh: Option<[f64; 2]>,
 }
 
 /// The span of the Kuilenburgse spoorbrug, m (thesis App. M.1: 154.42 m between the bearings).

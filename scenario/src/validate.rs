@@ -214,6 +214,19 @@ impl Scenario {
         if b.modes > MAX_MODES {
             return fail("bridge.modes", format!("must be at most {MAX_MODES}, got {}", b.modes));
         }
+        if let Some([a_m, a_k]) = b.rayleigh {
+            non_negative("bridge.rayleigh", a_m)?;
+            non_negative("bridge.rayleigh", a_k)?;
+            if a_m > 1e3 || a_k > 1.0 {
+                return fail(
+                    "bridge.rayleigh",
+                    format!("[{}, {}]: a_M at most 1000 1/s, a_K at most 1 s", number(a_m), number(a_k)),
+                );
+            }
+            if b.damping_ratio != 0.0 {
+                return fail("bridge.rayleigh", "give either damping_ratio (every mode) or rayleigh, not both");
+            }
+        }
         non_negative("bridge.damping_ratio", b.damping_ratio)?;
         if b.damping_ratio >= 1.0 {
             return fail(

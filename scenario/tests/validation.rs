@@ -135,3 +135,14 @@ fn arch_keys() {
         "finite-element",
     );
 }
+
+/// Rayleigh damping: two non-negative coefficients, in range, and not beside a damping ratio.
+#[test]
+fn rayleigh_keys() {
+    let with = |line: &str| GOOD.replace("[train]", &format!("{line}\n\n[train]"));
+    let s = Scenario::parse(&with("rayleigh = [0.5, 0.004]"), "test.toml").unwrap();
+    assert_eq!(s.bridge.rayleigh, Some([0.5, 0.004]));
+    assert_refused(&with("rayleigh = [-0.5, 0.004]"), "bridge.rayleigh", ">= 0");
+    assert_refused(&with("rayleigh = [0.5, 5.0]"), "bridge.rayleigh", "at most");
+    assert_refused(&with("rayleigh = [0.5, 0.004]\ndamping_ratio = 0.02"), "bridge.rayleigh", "not both");
+}

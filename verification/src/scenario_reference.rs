@@ -26,6 +26,12 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
             reason: "the reference covers the simply supported beam only (model = \"beam\")".into(),
         });
     }
+    if b.rayleigh.is_some() {
+        return Err(NotCovered {
+            key: "bridge.rayleigh".into(),
+            reason: "the reference takes one modal damping ratio for every mode (damping_ratio)".into(),
+        });
+    }
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
     let crossing = Crossing::of_masses(
         Beam {

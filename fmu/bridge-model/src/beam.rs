@@ -64,6 +64,10 @@ pub struct ModalBeam {
     pub mass_per_length: f64,
     /// Modal damping ratio.
     pub damping_ratio: f64,
+    /// Rayleigh damping C = a_M M + a_K K instead of one ratio: [a_M (1/s), a_K (s)], ζ_n = a_M / 2ω_n
+    /// + a_K ω_n / 2 (Chopra §11.4).
+    #[serde(default)]
+    pub rayleigh: Option<[f64; 2]>,
     /// Modal coordinates q_n.
     pub q: Vec<f64>,
     /// Their rates q̇_n.
@@ -78,7 +82,7 @@ pub struct ModalBeam {
 #[derive(Clone, Debug, Default)]
 pub struct StepCache {
     pub(crate) h: f64,
-    parameters: [f64; 4],
+    parameters: [f64; 6],
     pub(crate) steps: Vec<ModeStep>,
     /// The steps of h/2, for the wheelsets' collocation, and the h they belong to.
     pub(crate) half_steps: Vec<ModeStep>,
@@ -143,6 +147,7 @@ impl ModalBeam {
             bending_stiffness,
             mass_per_length,
             damping_ratio,
+            rayleigh: None,
             q: vec![0.0; modes],
             qd: vec![0.0; modes],
             track: None,
@@ -157,6 +162,7 @@ impl ModalBeam {
             bending_stiffness: 0.0,
             mass_per_length: 0.0,
             damping_ratio,
+            rayleigh: None,
             q: vec![0.0; modes],
             qd: vec![0.0; modes],
             track: Some(track),
@@ -211,12 +217,30 @@ impl ModalBeam {
         x > tolerance && x <= self.length + tolerance
     }
 
-    fn parameters(&self) -> [f64; 4] {
-        [self.length, self.bending_stiffness, self.mass_per_length, self.damping_ratio]
+    fn parameters(&self) -> [f64; 6] {
+        // (Negative coefficients, never valid ones, stand for "none".)
+        let [a_m, a_k] = self.rayleigh.unwrap_or([-1.0; 2]);
+        [self.length, self.bending_stiffness, self.mass_per_length, self.damping_ratio, a_m, a_k]
+    }
+
+    /// Mode n's (from 1) damping ratio: the one ratio, or Rayleigh's.
+    pub fn damping(&self, n: usize) -> f64 {
+        match self.rayleigh {
+            Some([a_m, a_k]) => {
+                let w = self.circular_frequency(n);
+                a_m / (2.0 * w) + a_k * w / 2.0
+            }
+            None => self.damping_ratio,
+        }
+    }
+
+    /// 2 ζ_n ω_n of mode n (from 1), 1/s.
+    pub(crate) fn two_zeta_omega(&self, n: usize) -> f64 {
+        2.0 * self.damping(n) * self.circular_frequency(n)
     }
 
     pub(crate) fn mode_steps(&self, h: f64) -> Vec<ModeStep> {
-        (1..=self.modes()).map(|n| ModeStep::new(self.circular_frequency(n), self.damping_ratio, h)).collect()
+        (1..=self.modes()).map(|n| ModeStep::new(self.circular_frequency(n), self.damping(n), h)).collect()
     }
 
     /// Advances the beam by `h` under the contacts, from time `time` (for recognising a step size
@@ -482,7 +506,7 @@ impl ModalBeam {
             qdd.clear();
             qdd.extend((0..modes).map(|n| {
                 let w = self.circular_frequency(n + 1);
-                force[n] / self.modal_mass() - 2.0 * self.damping_ratio * w * self.qd[n] - w * w * self.q[n]
+                force[n] / self.modal_mass() - self.two_zeta_omega(n + 1) * self.qd[n] - w * w * self.q[n]
             }));
         }
         let mut at_x = 0.0;

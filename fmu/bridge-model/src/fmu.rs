@@ -490,6 +490,8 @@ impl BridgeFmu {
                 (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), Some(fe.mass))
             }
         };
+        let mut beam = beam;
+        beam.rayleigh = b.rayleigh;
         Ok(BridgeFmu {
             beam,
             fe_mass,

@@ -107,7 +107,7 @@ impl ModalBeam {
             let w = self.circular_frequency(m + 1);
             states[(m, 0)] = self.q[m];
             states[(m, 1)] = self.qd[m];
-            states[(m, 2)] = -2.0 * self.damping_ratio * w * self.qd[m] - w * w * self.q[m];
+            states[(m, 2)] = -self.two_zeta_omega(m + 1) * self.qd[m] - w * w * self.q[m];
         }
         let (q, qd, qdd) = (column_of(states, 0), column_of(states, 1), column_of(states, 2));
         if let Some(track) = &self.track {

@@ -111,7 +111,7 @@ impl ModalBeam {
         s.wheel_masses.clear();
         for n in 0..modes {
             let w = self.circular_frequency(n + 1);
-            qdd[n] = -m * (2.0 * self.damping_ratio * w * qd[n] + w * w * q[n]);
+            qdd[n] = -m * (self.two_zeta_omega(n + 1) * qd[n] + w * w * q[n]);
         }
         for c in s.instants.iter().filter(|c| self.on_span(c.x)) {
             self.shapes_into(c.x, &mut s.shape);
@@ -364,7 +364,7 @@ impl ModalBeam {
                 let mut v = 0.0;
                 for mode in 0..modes {
                     let w = self.circular_frequency(mode + 1);
-                    v -= phi[mode] * (2.0 * self.damping_ratio * w * qd[mode] + w * w * q[mode]);
+                    v -= phi[mode] * (self.two_zeta_omega(mode + 1) * qd[mode] + w * w * q[mode]);
                 }
                 v + self.convective(contacts[i].x + contacts[i].speed * (a + sigma), contacts[i].speed, q, qd)
             };

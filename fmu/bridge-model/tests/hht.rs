@@ -36,12 +36,23 @@ fn end(forces: &MovingForces, span: f64) -> f64 {
 /// The peak |midspan deflection| by modal superposition with the modes up to `cut_off` Hz, as the
 /// FMU steps them (the modes that move the track, exact steps for the moving loads).
 fn modal_peak(model: BridgeModel, cut_off: f64, forces: &MovingForces) -> (usize, f64) {
+    modal_peak_damped(model, cut_off, forces, None)
+}
+
+/// [`modal_peak`] with Rayleigh damping [a_M, a_K] (none: undamped).
+fn modal_peak_damped(
+    model: BridgeModel,
+    cut_off: f64,
+    forces: &MovingForces,
+    rayleigh: Option<[f64; 2]>,
+) -> (usize, f64) {
     let (frame, track_nodes) = frame_of(model).unwrap();
     let modes = frame.modes(vbi_scenario::MAX_MODES, Some(cut_off)).unwrap();
     let track = Arc::new(frame.track_modes(&modes, &track_nodes).unwrap().moving_the_track(TRACK_SHARE).unwrap());
     let kept = track.modes();
     let bridge = FeBridge { mass: frame.mass(), frame, modes, track: track.clone() };
     let mut beam = ModalBeam::on_track(bridge.track.clone(), 0.0);
+    beam.rayleigh = rayleigh;
     let span = beam.length;
     let mut cache = StepCache::default();
     let steps = (end(forces, span) / STEP).round() as usize;
@@ -61,10 +72,14 @@ fn modal_peak(model: BridgeModel, cut_off: f64, forces: &MovingForces) -> (usize
 }
 
 fn hht_peak(model: BridgeModel, forces: &MovingForces) -> f64 {
+    hht_peak_damped(model, forces, [0.0, 0.0])
+}
+
+fn hht_peak_damped(model: BridgeModel, forces: &MovingForces, rayleigh: [f64; 2]) -> f64 {
     let (frame, track_nodes) = frame_of(model).unwrap();
     let system = frame.full_system(&track_nodes).unwrap();
     let span = system.span();
-    let method = Hht { alpha: 0.0, rayleigh: [0.0, 0.0], step: STEP };
+    let method = Hht { alpha: 0.0, rayleigh, step: STEP };
     let series = system.passage(forces, method, end(forces, span), &[0.5 * span]).unwrap();
     series[0].iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
@@ -111,4 +126,26 @@ fn on_the_3d_arch_the_modal_peaks_converge_to_hht() {
             assert!((peak / full - 1.0).abs() < 0.01, "{f} Hz: modal {peak} against HHT {full}");
         }
     }
+}
+
+/// Rayleigh damping, the same C = a_M M + a_K K in both methods (ζ = 5 % at 1.1 and 3 Hz, so 20 % at
+/// 30 Hz): on the 2D arch at 125 km/h the damped peaks agree within 1 % with the modes to 60 Hz, and
+/// the damping lowers the peak against the undamped run (the test would see the damping ignored).
+#[test]
+fn with_rayleigh_damping_the_modal_peak_is_hht_s() {
+    let forces = virm6();
+    let (w1, w2, zeta) = (std::f64::consts::TAU * 1.1, std::f64::consts::TAU * 3.0, 0.05);
+    let rayleigh = [2.0 * zeta * w1 * w2 / (w1 + w2), 2.0 * zeta / (w1 + w2)];
+    let full = hht_peak_damped(BridgeModel::Arch2d, &forces, rayleigh);
+    let (_, modal) = modal_peak_damped(BridgeModel::Arch2d, 60.0, &forces, Some(rayleigh));
+    let (_, undamped) = modal_peak(BridgeModel::Arch2d, 60.0, &forces);
+    println!(
+        "Rayleigh {rayleigh:?}: HHT {:.4} mm, modal {:.4} mm ({:+.3} %), undamped {:.4} mm",
+        full * 1e3,
+        modal * 1e3,
+        100.0 * (modal / full - 1.0),
+        undamped * 1e3
+    );
+    assert!((modal / full - 1.0).abs() < 0.01, "modal {modal} against HHT {full}");
+    assert!(modal < undamped, "damped {modal}, undamped {undamped}");
 }
