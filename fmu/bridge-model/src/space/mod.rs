@@ -184,6 +184,17 @@ impl SpaceFrame {
     /// between the last mode kept and the next one found; a mismatch is an error. Every pair's
     /// residual ‖Kφ − λMφ‖ is checked.
     pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
+        // A pool of its own, gone when done: no threads are left in a host that loaded the FMU.
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| format!("no threads for the modal analysis: {e}"))?;
+        pool.install(|| self.modes_here(count, max_frequency))
+    }
+
+    /// [`SpaceFrame::modes`] on the current rayon pool.
+    fn modes_here(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
         let (free, kf, mf) = self.free_matrices()?;
         let pencil = shifted::Pencil::new(free.len(), &kf, &mf)?;
         let mass = lanczos::Csr::new(free.len(), &mf);
