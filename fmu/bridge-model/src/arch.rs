@@ -138,11 +138,8 @@ impl Model {
         let (per_node, translations, mass) = match self {
             Model::Plane(f) => {
                 let (_, m) = f.assemble();
-                let entries: Vec<(usize, usize, f64)> = (0..m.nrows())
-                    .flat_map(|r| (0..m.ncols()).map(move |c| (r, c)))
-                    .map(|(r, c)| (r, c, m[(r, c)]))
-                    .filter(|e| e.2 != 0.0)
-                    .collect();
+                let all: Vec<usize> = (0..f.dofs()).collect();
+                let entries = crate::frame::entries_on(&m, &all);
                 (3, 2, Csr::new(f.dofs(), &entries))
             }
             Model::Space(f) => {

@@ -59,18 +59,7 @@ impl Model {
             Model::Plane(f) => {
                 let (k, m) = f.assemble();
                 let free = f.free(&k);
-                let entries = |a: &nalgebra::DMatrix<f64>| {
-                    let mut e = Vec::new();
-                    for (i, &r) in free.iter().enumerate() {
-                        for (j, &c) in free.iter().enumerate() {
-                            if a[(r, c)] != 0.0 {
-                                e.push((i, j, a[(r, c)]));
-                            }
-                        }
-                    }
-                    e
-                };
-                let (ke, me) = (entries(&k), entries(&m));
+                let (ke, me) = (crate::frame::entries_on(&k, &free), crate::frame::entries_on(&m, &free));
                 (f.dofs(), 3, [1, 2], free, ke, me)
             }
             Model::Space(f) => {

@@ -177,6 +177,39 @@ mod tests {
     use super::*;
     use crate::beam::RailScratch;
 
+    /// Contacts at `xs` moving at `speed`, loads `base`, `base + step`, ….
+    fn contacts(xs: &[f64], speed: f64, base: f64, step: f64) -> Vec<ContactLoad> {
+        xs.iter()
+            .enumerate()
+            .map(|(i, &x)| ContactLoad { x, speed, force: [base + step * i as f64, 0.0, 0.0], unsprung_mass: 0.0 })
+            .collect()
+    }
+
+    /// Asserts that the free part plus G F gives the direct evaluation's rails and acceleration at x,
+    /// within `relative` of the larger (at least `floor`); returns both.
+    fn split_against_direct(
+        beam: &ModalBeam,
+        contacts: &[ContactLoad],
+        x: f64,
+        relative: f64,
+        floor: f64,
+    ) -> (Vec<Rail>, RailResponse) {
+        let (mut scratch, mut rails, mut response) = (RailScratch::default(), Vec::new(), RailResponse::default());
+        let direct = beam.rails_and_acceleration(contacts, x, &mut scratch, &mut rails);
+        beam.rail_response(contacts, x, &mut response);
+        let f: Vec<f64> = contacts.iter().map(|c| c.force[0]).collect();
+        let close = |a: f64, b: f64| (a - b).abs() <= relative * a.abs().max(b.abs()).max(floor);
+        for (i, rail) in rails.iter().enumerate() {
+            let (split, a) = (response.free[i], response.acceleration(i, &f));
+            assert!(
+                close(split.u, rail.u) && close(split.v, rail.v) && close(a, rail.a),
+                "contact {i}: {split:?}, a {a}, against {rail:?}"
+            );
+        }
+        assert!(close(response.acceleration(contacts.len(), &f), direct));
+        (rails, response)
+    }
+
     /// The split equals the direct evaluation (free part plus G F against the modal accelerations
     /// with the loads), contacts off, at and on the span.
     #[test]
@@ -186,26 +219,8 @@ mod tests {
             beam.q[n] = 1e-3 * (0.7 * n as f64).sin() / (n as f64 + 1.0);
             beam.qd[n] = 1e-2 * (1.3 * n as f64).cos() / (n as f64 + 1.0);
         }
-        let contacts: Vec<ContactLoad> = [-3.0, 0.0, 4.1, 12.5, 24.9, 25.0, 27.0]
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| ContactLoad { x, speed: 35.0, force: [1e5 + 1e3 * i as f64, 0.0, 0.0], unsprung_mass: 0.0 })
-            .collect();
-        let (mut scratch, mut rails, mut response) = (RailScratch::default(), Vec::new(), RailResponse::default());
-        let direct_midspan = beam.rails_and_acceleration(&contacts, 12.5, &mut scratch, &mut rails);
-        beam.rail_response(&contacts, 12.5, &mut response);
-        let f: Vec<f64> = contacts.iter().map(|c| c.force[0]).collect();
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-3);
-        for (i, rail) in rails.iter().enumerate() {
-            assert!(close(response.free[i].u, rail.u) && close(response.free[i].v, rail.v), "contact {i}");
-            assert!(
-                close(response.acceleration(i, &f), rail.a),
-                "contact {i}: {} vs {}",
-                response.acceleration(i, &f),
-                rail.a
-            );
-        }
-        assert!(close(response.acceleration(contacts.len(), &f), direct_midspan));
+        let contacts = contacts(&[-3.0, 0.0, 4.1, 12.5, 24.9, 25.0, 27.0], 35.0, 1e5, 1e3);
+        split_against_direct(&beam, &contacts, 12.5, 1e-12, 1e-3);
     }
 
     /// The same on a finite-element track (sine modes sampled at 9 nodes, Hermite between them),
@@ -232,24 +247,9 @@ mod tests {
             beam.q[n] = 1e-3 * (0.9 * n as f64 + 0.3).sin();
             beam.qd[n] = 1e-2 * (1.7 * n as f64 + 0.2).cos();
         }
-        let contacts: Vec<ContactLoad> = [-2.0, 0.0, 4.1, 11.0, 12.0, 23.9, 24.0, 24.0 + 5e-13 * 24.0, 26.0]
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| ContactLoad { x, speed: 30.0, force: [9e4 + 2e3 * i as f64, 0.0, 0.0], unsprung_mass: 0.0 })
-            .collect();
-        let (mut scratch, mut rails, mut response) = (RailScratch::default(), Vec::new(), RailResponse::default());
-        let direct_midspan = beam.rails_and_acceleration(&contacts, 12.0, &mut scratch, &mut rails);
-        beam.rail_response(&contacts, 12.0, &mut response);
-        let f: Vec<f64> = contacts.iter().map(|c| c.force[0]).collect();
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * a.abs().max(b.abs()).max(1e-6);
-        for (i, rail) in rails.iter().enumerate() {
-            let (split, a) = (response.free[i], response.acceleration(i, &f));
-            assert!(
-                close(split.u, rail.u) && close(split.v, rail.v) && close(a, rail.a),
-                "contact {i}: {split:?}, a {a}, against {rail:?}"
-            );
-        }
-        assert!(close(response.acceleration(contacts.len(), &f), direct_midspan));
+        let xs = [-2.0, 0.0, 4.1, 11.0, 12.0, 23.9, 24.0, 24.0 + 5e-13 * 24.0, 26.0];
+        let contacts = contacts(&xs, 30.0, 9e4, 2e3);
+        let (rails, response) = split_against_direct(&beam, &contacts, 12.0, 1e-11, 1e-6);
         // The rail at the left support reads the ground, the load there acts on the span.
         assert_eq!(rails[1], Rail::default());
         assert!(response.gain[2 * contacts.len() + 1] != 0.0, "a load at x = 0 moves the rail at 4.1 m");

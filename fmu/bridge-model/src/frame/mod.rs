@@ -228,3 +228,17 @@ pub fn simply_supported_beam(length: f64, section: Section, elements: usize) -> 
     let members = (0..elements).map(|k| Member { nodes: [k, k + 1], section, link: false }).collect();
     Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (elements, 1)] }
 }
+
+/// The non-zero entries (row, column, value) of a dense matrix on the degrees of freedom `dofs`,
+/// renumbered to their order there.
+pub fn entries_on(a: &DMatrix<f64>, dofs: &[usize]) -> Vec<(usize, usize, f64)> {
+    let mut entries = Vec::new();
+    for (i, &r) in dofs.iter().enumerate() {
+        for (j, &c) in dofs.iter().enumerate() {
+            if a[(r, c)] != 0.0 {
+                entries.push((i, j, a[(r, c)]));
+            }
+        }
+    }
+    entries
+}
