@@ -308,3 +308,56 @@ fn the_3d_passage_peaks_converge_with_the_mode_cut_off() {
     // 15 Hz still misses the girders' local bending: the midspan deflection is over 5 % short.
     assert!(rows[0][1] < 0.95 * rows[2][1], "15 Hz midspan {} against 60 Hz {}", rows[0][1], rows[2][1]);
 }
+
+/// The peaks of a passage: midspan and quarter-span deflection, and the largest body acceleration.
+fn passage_peaks(dir: &Path, name: &str, text: &str) -> [f64; 3] {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let (header, rows) = vbi_run(&path, dir, &[]);
+    let body = (1..=12).map(|i| peak(&column(&header, &rows, &format!("vehicle.body[{i}].a")))).fold(0.0, f64::max);
+    [peak(&column(&header, &rows, "bridge.midspan.u")), peak(&column(&header, &rows, "bridge.quarter.u")), body]
+}
+
+/// The Bridge FMU's second method, `integrator = "hht"` (the thesis's α = −0.1, every mode of the
+/// full system), against its modal superposition, coupled to the VIRM-6 coaches at 1 ms. On the 2D
+/// arch, with the modes up to 150 Hz, all peaks agree within 0.1 %; with 30 Hz (the shipped
+/// scenario) the body acceleration is 2 % low: the modes between 30 and 150 Hz that HHT keeps. On the
+/// 3D arch (modes to 30 Hz; HHT from the shipped `virm6-coach-arch3d-hht.toml`): deflections within
+/// 1 %, the body acceleration within 5 %.
+#[test]
+fn hht_in_the_bridge_fmu_agrees_with_the_modal_passages() {
+    let dir = tempfile::tempdir().unwrap();
+    let read = |model: &str| {
+        std::fs::read_to_string(
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(format!("virm6-coach-{model}.toml")),
+        )
+        .unwrap()
+    };
+    let hht = |text: &str| text.replace("max_frequency = 30.0", "max_frequency = 30.0\nintegrator = \"hht\"");
+    let (plane, space) = (read("arch2d"), read("arch3d"));
+    let cases = [
+        (
+            "2D, modes to 150 Hz",
+            plane.replace("max_frequency = 30.0", "max_frequency = 150.0"),
+            hht(&plane),
+            [1e-3, 1e-3, 5e-3],
+        ),
+        ("3D, modes to 30 Hz", space, read("arch3d-hht"), [1e-2, 1e-2, 5e-2]),
+    ];
+    println!("case | midspan mm modal / HHT | quarter mm | peak body a m/s²");
+    for (name, modal, full, tolerance) in cases {
+        let (a, b) = (passage_peaks(dir.path(), "modal", &modal), passage_peaks(dir.path(), "hht", &full));
+        println!(
+            "{name} | {:.3} / {:.3} | {:.3} / {:.3} | {:.4} / {:.4}",
+            a[0] * 1e3,
+            b[0] * 1e3,
+            a[1] * 1e3,
+            b[1] * 1e3,
+            a[2],
+            b[2]
+        );
+        for k in 0..3 {
+            assert!(b[k] > 0.0 && (b[k] / a[k] - 1.0).abs() < tolerance[k], "{name}, peak {k}: modal {a:?}, HHT {b:?}");
+        }
+    }
+}

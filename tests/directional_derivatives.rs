@@ -95,6 +95,24 @@ fn on_the_3d_arch_the_derivatives_agree_with_finite_differences() {
     derivatives_agree_with_differences(sim);
 }
 
+/// The same with HHT-α in the Bridge FMU (`integrator = "hht"`, 2D arch), where every output
+/// depends on the loads: the displacements and velocities through the implicit step as well.
+#[test]
+fn with_hht_in_the_bridge_every_output_s_derivative_agrees_with_differences() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/virm6-2dof-arch2d.toml");
+    let mut scenario = Scenario::load(&path).unwrap();
+    scenario.bridge.integrator = vbi_scenario::Integrator::Hht;
+    let fmus = ScenarioFmus::new(&scenario).unwrap();
+    let mut sim = fmus.system(false).unwrap();
+    let mut scheme = InterfaceJacobian::new(Box::new(GaussSeidel::two(1, 0)));
+    simulate(&mut sim, &mut scheme, 1e-3, 1.0, &mut [], |_, _| {}).unwrap();
+    let k = sim.index_of("bridge").unwrap();
+    let d = sim.simulator(k).description().clone();
+    let depends = d.dependencies(d.variable("contact[1].u").unwrap().value_reference).clone();
+    assert!(depends.contains(d.variable("contact[2].force").unwrap().value_reference), "u declares the loads");
+    derivatives_agree_with_differences(sim);
+}
+
 fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
     let cases: [(&str, &[&str], &[&str]); 2] = [
         (
@@ -105,7 +123,7 @@ fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
         (
             "bridge",
             &["contact[1].force", "contact[2].force", "contact[1].x"],
-            &["contact[1].a", "contact[2].a", "contact[1].u", "contact[1].v", "midspan.a"],
+            &["contact[1].a", "contact[2].a", "contact[1].u", "contact[1].v", "midspan.a", "midspan.u", "quarter.u"],
         ),
     ];
     for (name, knowns, unknowns) in cases {
@@ -128,8 +146,10 @@ fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
             sim.simulator_mut(k).set_real(&[kv], &held).unwrap();
             for (j, u) in unknowns.iter().enumerate() {
                 let fd = (high[j] - low[j]) / (2.0 * step);
-                // Central differences err by O(step²) on curvature and by rounding / step.
-                let allowed = 1e-6 * fd.abs().max(dd[j].abs()) + 1e-12 * high[j].abs().max(1.0) / step;
+                // Central differences err by O(step²) on curvature and by rounding / step; in a position
+                // both are differences (the layer's own step), of functions curved by the shape functions.
+                let relative = if known.ends_with(".x") { 1e-5 } else { 1e-6 };
+                let allowed = relative * fd.abs().max(dd[j].abs()) + 1e-12 * high[j].abs().max(1.0) / step;
                 assert!(
                     (dd[j] - fd).abs() <= allowed,
                     "{name}: ∂{u}/∂{known} = {} by the FMU, {fd} by differences",

@@ -66,7 +66,30 @@ pub struct Bridge {
     /// `rayleigh = [a_M, a_K]`: Rayleigh damping C = a_M M + a_K K (1/s, s) instead of one ratio, so
     /// that mode n has ζ_n = a_M / 2ω_n + a_K ω_n / 2 (Chopra §11.4; the full system's HHT uses C).
     pub rayleigh: Option<[f64; 2]>,
+    /// `integrator`: modal | hht (finite-element models; default modal).
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// `hht_alpha`: HHT-α's α in [−1/3, 0] (with `integrator = "hht"`; default
+    /// [`THESIS_HHT_ALPHA`]).
+    pub hht_alpha: Option<f64>,
 }
+
+/// How the Bridge FMU integrates a finite-element bridge in time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// Modal superposition of the kept modes, each mode's step exact (thesis App. D.3).
+    #[default]
+    Modal,
+    /// HHT-α on the full finite-element system (Hilber, Hughes & Taylor 1977; the thesis's Ansys
+    /// runs, App. L.1).
+    Hht,
+}
+
+/// The thesis's HHT-α: its APDL listings set Ansys's amplitude decay factor γ = 0.1 (App. L.4,
+/// `gamma_d`; App. L.1's text says 0.01), which Ansys applies as α_f = γ, i.e. α = −γ (Ansys
+/// `TINTP`).
+pub const THESIS_HHT_ALPHA: f64 = -0.1;
 
 /// The span of the Kuilenburgse spoorbrug, m (thesis App. M.1: 154.42 m between the bearings).
 pub const KUILENBURG_SPAN: f64 = 154.42;
@@ -239,7 +262,8 @@ pub struct Run {
     pub order: Option<Vec<String>>,
     /// `gravity`, m/s² (default 9.81).
     pub gravity: f64,
-    /// `unsprung`: which FMU carries the unsprung masses (wheelsets) that follow the rail.
+    /// `unsprung`: which FMU carries the unsprung masses (wheelsets) that follow the rail (default
+    /// bridge; vehicle with `integrator = "hht"`).
     pub unsprung: UnsprungSide,
 }
 

@@ -11,8 +11,8 @@ pub use validate::{MAX_MODES, MAX_STEPS, number};
 
 pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
 pub use file::{
-    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, KUILENBURG_SPAN, Run, Scenario, Train, TrainModel,
-    UnsprungSide, Vehicle,
+    Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Integrator, KUILENBURG_SPAN, Run, Scenario,
+    THESIS_HHT_ALPHA, Train, TrainModel, UnsprungSide, Vehicle,
 };
 
 use std::path::Path;
@@ -51,10 +51,19 @@ pub enum ScenarioError {
 impl Scenario {
     /// Parses and validates a scenario from TOML text; `origin` names it in error messages.
     pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+        let mut scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             origin: origin.to_string(),
             message: e.to_string().trim_end().to_string(),
         })?;
+        // HHT-α's full system has no place for the wheelsets: unless `[run] unsprung` says
+        // otherwise, the vehicle carries them.
+        let unsprung_given = || {
+            let table: Option<toml::Table> = toml::from_str(text).ok();
+            table.and_then(|t| t.get("run").and_then(|r| r.get("unsprung")).map(|_| ())).is_some()
+        };
+        if scenario.bridge.integrator == Integrator::Hht && !unsprung_given() {
+            scenario.run.unsprung = UnsprungSide::Vehicle;
+        }
         scenario.validate().map_err(|(key, reason)| ScenarioError::Invalid {
             origin: origin.to_string(),
             key,

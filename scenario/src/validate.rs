@@ -1,6 +1,6 @@
 //! Range and consistency checks; each error names the key.
 
-use crate::file::{BridgeModel, Scenario, TrainModel};
+use crate::file::{BridgeModel, Integrator, Scenario, THESIS_HHT_ALPHA, TrainModel, UnsprungSide};
 
 type Check = Result<(), (String, String)>;
 
@@ -232,6 +232,44 @@ impl Scenario {
             return fail(
                 "bridge.damping_ratio",
                 format!("must be < 1 (underdamped modes), got {}", number(b.damping_ratio)),
+            );
+        }
+        self.validate_integrator()
+    }
+
+    /// `integrator` and `hht_alpha`: HHT-α works on a finite-element bridge's full system, with
+    /// Rayleigh damping (a modal ratio has no full-system matrix), the wheelsets in the vehicle.
+    fn validate_integrator(&self) -> Check {
+        let b = &self.bridge;
+        if b.integrator != Integrator::Hht {
+            if b.hht_alpha.is_some() {
+                return fail("bridge.hht_alpha", "belongs to integrator = \"hht\"");
+            }
+            return Ok(());
+        }
+        if b.model == BridgeModel::Beam {
+            return fail(
+                "bridge.integrator",
+                "\"hht\" integrates a finite-element model's full system (arch2d, arch3d); the beam is modal",
+            );
+        }
+        if b.damping_ratio != 0.0 {
+            return fail(
+                "bridge.damping_ratio",
+                "HHT-α's full system takes Rayleigh damping (rayleigh = [a_M, a_K]), not a modal ratio",
+            );
+        }
+        if self.run.unsprung == UnsprungSide::Bridge {
+            return fail(
+                "run.unsprung",
+                "\"bridge\" is modal only: with integrator = \"hht\" the vehicle carries the wheelsets",
+            );
+        }
+        let alpha = b.hht_alpha.unwrap_or(THESIS_HHT_ALPHA);
+        if !(-1.0 / 3.0..=0.0).contains(&alpha) {
+            return fail(
+                "bridge.hht_alpha",
+                format!("must be in [-1/3, 0] (unconditionally stable, second order), got {}", number(alpha)),
             );
         }
         Ok(())

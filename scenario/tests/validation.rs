@@ -146,3 +146,26 @@ fn rayleigh_keys() {
     assert_refused(&with("rayleigh = [0.5, 5.0]"), "bridge.rayleigh", "at most");
     assert_refused(&with("rayleigh = [0.5, 0.004]\ndamping_ratio = 0.02"), "bridge.rayleigh", "not both");
 }
+
+/// HHT-α in the Bridge FMU: a finite-element model's, α in [−1/3, 0] (the thesis's −0.1 by
+/// default), Rayleigh damping only, the wheelsets in the vehicle; `hht_alpha` only beside it.
+#[test]
+fn integrator_keys() {
+    let arch = GOOD
+        .replace("length = 25.0\nEI = 8.323e9\nmass_per_length = 2303.0", "model = \"arch3d\"\nintegrator = \"hht\"");
+    let s = Scenario::parse(&arch, "test.toml").unwrap();
+    assert_eq!((s.bridge.integrator, s.bridge.hht_alpha), (vbi_scenario::Integrator::Hht, None));
+    let with = |line: &str| arch.replace("[train]", &format!("{line}\n\n[train]"));
+    assert_eq!(Scenario::parse(&with("hht_alpha = -0.3"), "t.toml").unwrap().bridge.hht_alpha, Some(-0.3));
+    assert_refused(&with("hht_alpha = -0.5"), "bridge.hht_alpha", "[-1/3, 0]");
+    assert_refused(&with("hht_alpha = 0.1"), "bridge.hht_alpha", "[-1/3, 0]");
+    assert_refused(&with("damping_ratio = 0.02"), "bridge.damping_ratio", "Rayleigh");
+    assert_refused(
+        &arch.replace("[run]", "").replace("[train]", "[run]\nunsprung = \"bridge\"\n\n[train]"),
+        "run.unsprung",
+        "hht",
+    );
+    assert_refused(&GOOD.replace("[train]", "integrator = \"hht\"\n\n[train]"), "bridge.integrator", "finite-element");
+    assert_refused(&GOOD.replace("[train]", "hht_alpha = -0.1\n\n[train]"), "bridge.hht_alpha", "hht");
+    assert_refused(&arch.replace("\"hht\"", "\"newmark\""), "integrator", "unknown variant");
+}

@@ -268,3 +268,20 @@ fn built(bridge: &Bridge) -> Result<Arc<FeBridge>, String> {
     let track = Arc::new(frame.track_modes(&modes, &track_nodes)?.moving_the_track(TRACK_SHARE)?);
     Ok(Arc::new(FeBridge { mass: frame.mass(), frame, modes, track }))
 }
+
+/// The full system of a finite-element model with its track (for HHT-α), built once per process.
+pub fn full_system(model: BridgeModel) -> Result<Arc<crate::hht::FullSystem>, String> {
+    type Slot = OnceLock<Result<Arc<crate::hht::FullSystem>, String>>;
+    static PLANE: Slot = OnceLock::new();
+    static SPACE: Slot = OnceLock::new();
+    let slot = match model {
+        BridgeModel::Arch2d => &PLANE,
+        BridgeModel::Arch3d => &SPACE,
+        BridgeModel::Beam => return Err("the beam is modal, not a finite-element model".into()),
+    };
+    slot.get_or_init(|| {
+        let (frame, track) = frame_of(model)?;
+        frame.full_system(&track).map(Arc::new)
+    })
+    .clone()
+}

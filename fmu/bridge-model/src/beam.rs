@@ -53,6 +53,15 @@ pub struct RailScratch {
     instant: InstantScratch,
 }
 
+/// Whether the rail under a contact at x (moving toward larger x) on a span of `length` is the
+/// span's, as the limit from before: a contact at a support, within rounding (1e-13 L), is still on
+/// its old side, off the span at the left one and on it at the right one, so that a master that
+/// stops at a wheel's entry or exit reads the rail the wheel ran on until then.
+pub fn rail_on_span(x: f64, length: f64) -> bool {
+    let tolerance = 1e-13 * length;
+    x > tolerance && x <= length + tolerance
+}
+
 /// The beam and its modal state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModalBeam {
@@ -208,13 +217,9 @@ impl ModalBeam {
         (0.0..=self.length).contains(&x)
     }
 
-    /// Whether the rail under a contact at x (moving toward larger x) is the span's, as the limit from
-    /// before: a contact at a support, within rounding (1e-13 L), is still on its old side, off the
-    /// span at the left one and on it at the right one, so that a master that stops at a wheel's
-    /// entry or exit reads the rail the wheel ran on until then.
+    /// Whether the rail under a contact at x is the span's ([`rail_on_span`]).
     pub fn rail_on_span(&self, x: f64) -> bool {
-        let tolerance = 1e-13 * self.length;
-        x > tolerance && x <= self.length + tolerance
+        rail_on_span(x, self.length)
     }
 
     fn parameters(&self) -> [f64; 6] {

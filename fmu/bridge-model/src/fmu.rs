@@ -2,9 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
-use vbi_scenario::{BridgeModel, Scenario, UnsprungSide};
+use vbi_scenario::{BridgeModel, Integrator, Scenario, UnsprungSide};
 
 use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
+use crate::direct::DirectBridge;
 use crate::rails::RailResponse;
 
 const PARAMETERS: usize = 5;
@@ -55,6 +56,9 @@ pub struct BridgeFmu {
     /// step (a master that sets the positions again at the communication point does not change it).
     #[serde(default)]
     step_speed: Vec<f64>,
+    /// HHT-α on the full system instead of the modal superposition (`integrator = "hht"`).
+    #[serde(default)]
+    direct: Option<DirectBridge>,
     #[serde(skip)]
     cache: StepCache,
     #[serde(skip)]
@@ -114,13 +118,22 @@ impl BridgeFmu {
         }
     }
 
-    fn output(&mut self, k: usize) -> f64 {
+    fn output(&mut self, k: usize) -> Result<f64, String> {
         if !self.outputs.valid {
             let mut o = std::mem::take(&mut self.outputs);
             self.loads_into(&mut o.loads, false);
             let b = &self.beam;
             o.values.clear();
-            if self.wheelsets_on_bridge() {
+            if let Some(direct) = &mut self.direct {
+                let response = direct.response(&o.loads, 0.5 * b.length, 0.25 * b.length);
+                match response {
+                    Ok(r) => o.values.extend((0..3 * self.contacts + 3).map(|k| r.value(k, &self.force))),
+                    Err(e) => {
+                        self.outputs = o;
+                        return Err(e);
+                    }
+                }
+            } else if self.wheelsets_on_bridge() {
                 let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
                 o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
                 o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
@@ -137,7 +150,18 @@ impl BridgeFmu {
             o.valid = true;
             self.outputs = o;
         }
-        self.outputs.values[k]
+        Ok(self.outputs.values[k])
+    }
+
+    /// Forgets the outputs' split into a free part and a gain when `moved` (a position, a speed or a
+    /// parameter changed; not a load).
+    fn moved(&mut self, moved: bool) {
+        if moved {
+            self.outputs.response_valid = false;
+            if let Some(d) = &mut self.direct {
+                d.moved();
+            }
+        }
     }
 
     /// Whether wheelsets ride on the bridge side (their inertia enters the modal mass matrix).
@@ -158,7 +182,7 @@ impl BridgeFmu {
 
 impl Model for BridgeFmu {
     const IDENTIFIER: &'static str = "Bridge";
-    const DESCRIPTION: &'static str = "Railway bridge by modal superposition: a simply supported Euler-Bernoulli beam (Komen 2016, App. D.3) or the finite-element modes of the 2D and 3D tied arch (App. M, N); moving contacts, exact modal steps";
+    const DESCRIPTION: &'static str = "Railway bridge by modal superposition: a simply supported Euler-Bernoulli beam (Komen 2016, App. D.3) or the finite-element modes of the 2D and 3D tied arch (App. M, N); moving contacts, exact modal steps; or the arches' full systems by HHT-alpha (App. L.1)";
 
     fn from_config(config: &str) -> Result<Self, String> {
         Self::configured(config, true)
@@ -209,17 +233,19 @@ impl Model for BridgeFmu {
                 "N",
                 format!("wheel load of contact {c}, downward positive; acts while 0 <= x <= L"),
             ));
+            // HHT's end state depends on the end loads: every output feeds them through.
+            let state = if self.direct.is_some() { all_inputs.clone() } else { vec![x_index(i)] };
             v.push(Variable::output(
                 format!("contact[{c}].u"),
                 "m",
                 format!("rail displacement under contact {c}"),
-                vec![x_index(i)],
+                state.clone(),
             ));
             v.push(Variable::output(
                 format!("contact[{c}].v"),
                 "m/s",
                 format!("total time derivative of the rail displacement under contact {c} (convective term included)"),
-                vec![x_index(i)],
+                state,
             ));
             v.push(Variable::output(
                 format!("contact[{c}].a"),
@@ -228,8 +254,9 @@ impl Model for BridgeFmu {
                 all_inputs.clone(),
             ));
         }
-        v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", vec![]));
-        v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", vec![]));
+        let sections = if self.direct.is_some() { all_inputs.clone() } else { vec![] };
+        v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", sections.clone()));
+        v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", sections));
         v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs));
         for i in 0..self.contacts {
             let mut p = Variable::parameter(
@@ -264,12 +291,13 @@ impl Model for BridgeFmu {
             Slot::Parameter(_) => self.train_speed,
             Slot::X(i) => self.x[i],
             Slot::Force(i) => self.force[i],
-            Slot::U(i) => self.output(3 * i),
-            Slot::V(i) => self.output(3 * i + 1),
-            Slot::A(i) => self.output(3 * i + 2),
-            Slot::MidspanU => self.output(3 * n),
-            Slot::QuarterU => self.output(3 * n + 1),
-            Slot::MidspanA => self.output(3 * n + 2),
+            // (A failed evaluation is no finite number: the layer fails the call, naming the variable.)
+            Slot::U(i) => self.output(3 * i).unwrap_or(f64::NAN),
+            Slot::V(i) => self.output(3 * i + 1).unwrap_or(f64::NAN),
+            Slot::A(i) => self.output(3 * i + 2).unwrap_or(f64::NAN),
+            Slot::MidspanU => self.output(3 * n).unwrap_or(f64::NAN),
+            Slot::QuarterU => self.output(3 * n + 1).unwrap_or(f64::NAN),
+            Slot::MidspanA => self.output(3 * n + 2).unwrap_or(f64::NAN),
             Slot::Unsprung(i) => self.unsprung[i],
         }
     }
@@ -287,7 +315,7 @@ impl Model for BridgeFmu {
         }
         self.outputs.valid = false;
         // The loads enter the outputs through the gain only.
-        self.outputs.response_valid &= matches!(self.slot(vr), Slot::Force(_));
+        self.moved(!matches!(self.slot(vr), Slot::Force(_)));
         match self.slot(vr) {
             Slot::Parameter(0) => self.beam.length = value,
             Slot::Parameter(1) => self.beam.bending_stiffness = value,
@@ -318,12 +346,41 @@ impl Model for BridgeFmu {
         let forces: Option<Vec<usize>> =
             knowns.iter().map(|&k| if let Slot::Force(j) = self.slot(k) { Some(j) } else { None }).collect();
         let forces = forces?;
+        let mut f = vec![0.0; self.contacts];
+        for (&j, &s) in forces.iter().zip(seed) {
+            f[j] += s;
+        }
+        if self.direct.is_some() {
+            // G times the seed, for every output (the end state is affine in the loads).
+            let mut loads = std::mem::take(&mut self.outputs.loads);
+            self.loads_into(&mut loads, false);
+            let (b, n) = (&self.beam, self.contacts);
+            let (midspan, quarter) = (0.5 * b.length, 0.25 * b.length);
+            let rows: Vec<Option<usize>> = unknowns
+                .iter()
+                .map(|&u| match self.slot(u) {
+                    Slot::U(i) => Some(3 * i),
+                    Slot::V(i) => Some(3 * i + 1),
+                    Slot::A(i) => Some(3 * i + 2),
+                    Slot::MidspanU => Some(3 * n),
+                    Slot::QuarterU => Some(3 * n + 1),
+                    Slot::MidspanA => Some(3 * n + 2),
+                    _ => None,
+                })
+                .collect();
+            let direct = self.direct.as_mut()?;
+            let result = direct.response(&loads, midspan, quarter).map(|response| {
+                for (o, row) in out.iter_mut().zip(rows) {
+                    *o = row.map_or(0.0, |k| response.gain_times(k, &f));
+                }
+            });
+            self.outputs.loads = loads;
+            return Some(result);
+        }
         if !self.wheelsets_on_bridge() {
             // G times the seed (the response is the one the outputs use).
-            self.output(0);
-            let mut f = vec![0.0; self.contacts];
-            for (&j, &s) in forces.iter().zip(seed) {
-                f[j] += s;
+            if let Err(e) = self.output(0) {
+                return Some(Err(e));
             }
             let (r, n) = (&self.outputs.response, self.contacts);
             for (o, &u) in out.iter_mut().zip(unknowns) {
@@ -374,7 +431,7 @@ impl Model for BridgeFmu {
 
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
         self.outputs.valid = false;
-        self.outputs.response_valid &= matches!(self.slot(vr), Slot::Force(_));
+        self.moved(!matches!(self.slot(vr), Slot::Force(_)));
         match (self.slot(vr), order) {
             (Slot::X(i), 1) => self.x_rate[i] = Some(value),
             // Contacts move at constant speed: a second derivative is checked at the step.
@@ -397,11 +454,19 @@ impl Model for BridgeFmu {
             restored.beam.bending_stiffness = self.beam.bending_stiffness;
             restored.beam.mass_per_length = self.beam.mass_per_length;
         }
+        if let (Some(ours), Some(theirs)) = (&self.direct, &mut restored.direct) {
+            ours.keep_configuration(theirs);
+        }
     }
 
     fn fits(&self, saved: &Self) -> Result<(), String> {
         if saved.fe_mass.map(f64::to_bits) != self.fe_mass.map(f64::to_bits) {
             return Err("it is of another bridge model".into());
+        }
+        match (&self.direct, &saved.direct) {
+            (Some(ours), Some(theirs)) => ours.fits(theirs)?,
+            (None, None) => {}
+            _ => return Err("it is of another integrator (modal or hht)".into()),
         }
         let n = self.contacts;
         let sizes = [
@@ -440,7 +505,11 @@ impl Model for BridgeFmu {
         }
         let mut loads = std::mem::take(&mut self.outputs.loads);
         self.loads_into(&mut loads, true);
-        if let Err(e) = self.beam.advance(time, step, &loads, &mut self.cache) {
+        let stepped = match &mut self.direct {
+            Some(direct) => direct.step(&loads, step),
+            None => self.beam.advance(time, step, &loads, &mut self.cache),
+        };
+        if let Err(e) = stepped {
             self.outputs.loads = loads;
             return Err(e);
         }
@@ -492,7 +561,17 @@ impl BridgeFmu {
         };
         let mut beam = beam;
         beam.rayleigh = b.rayleigh;
+        let direct = match b.integrator {
+            Integrator::Hht if with_modes => {
+                let system = crate::arch::full_system(b.model)?;
+                let alpha = b.hht_alpha.unwrap_or(vbi_scenario::THESIS_HHT_ALPHA);
+                Some(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?)
+            }
+            Integrator::Hht => Some(DirectBridge::describing()),
+            Integrator::Modal => None,
+        };
         Ok(BridgeFmu {
+            direct,
             beam,
             fe_mass,
             contacts: n,
@@ -524,6 +603,18 @@ impl BridgeFmu {
         }
         if !(0.0..1.0).contains(&b.damping_ratio) {
             return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
+        }
+        if self.direct.is_some() && self.wheelsets_on_bridge() {
+            return Err(
+                "the parameters `contact[i].unsprung_mass` must be 0 with HHT-α (the vehicle carries the wheelsets)"
+                    .into(),
+            );
+        }
+        if self.direct.is_some() && b.damping_ratio != 0.0 {
+            return Err(format!(
+                "parameter `damping_ratio` must be 0 with HHT-α (the full system takes Rayleigh damping), got {}",
+                b.damping_ratio
+            ));
         }
         if !self.train_speed.is_finite() {
             return Err(format!("parameter `speed` must be a finite number, got {}", self.train_speed));

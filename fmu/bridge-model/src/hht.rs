@@ -21,13 +21,16 @@ use crate::track::TrackModes;
 /// freedom as unit "modes" (so that the track's Hermite interpolation gives consistent nodal loads
 /// and displacements under a point anywhere along it).
 pub struct FullSystem {
-    n: usize,
-    k: Vec<(usize, usize, f64)>,
-    m: Vec<(usize, usize, f64)>,
+    pub(crate) n: usize,
+    pub(crate) k: Vec<(usize, usize, f64)>,
+    pub(crate) m: Vec<(usize, usize, f64)>,
+    /// K and M in compressed rows, for their products.
+    pub(crate) k_rows: Csr,
+    pub(crate) m_rows: Csr,
     /// One pseudo-mode per track degree of freedom (v, θ of each track node).
     track: TrackModes,
     /// The free index of each pseudo-mode's degree of freedom (None where it is fixed).
-    index: Vec<Option<usize>>,
+    pub(crate) index: Vec<Option<usize>>,
 }
 
 /// Constant forces moving along the track at one speed: force i (N, downward) at x = v t − offset_i.
@@ -82,7 +85,9 @@ impl Model {
         }
         let unit = Modes { omega: vec![1.0; count], shapes };
         let track = self.track_modes(&unit, track)?;
-        Ok(FullSystem { n: free.len(), k, m, track, index })
+        let n = free.len();
+        let (k_rows, m_rows) = (Csr::new(n, &k), Csr::new(n, &m));
+        Ok(FullSystem { n, k, m, k_rows, m_rows, track, index })
     }
 }
 
@@ -92,8 +97,38 @@ impl FullSystem {
         self.track.span()
     }
 
+    /// Whether a load at x acts on the span.
+    pub(crate) fn loads(&self, x: f64) -> bool {
+        (0.0..=self.span()).contains(&x)
+    }
+
+    /// The element under x (its pseudo-modes 2e … 2e + 3) and its Hermite rows N, N', N''.
+    pub(crate) fn element(&self, x: f64) -> (usize, [[f64; 4]; 3]) {
+        self.track.weights(x)
+    }
+
+    /// The four free indices (None where fixed) of the element under x, and its Hermite rows.
+    fn element_at(&self, x: f64) -> ([Option<usize>; 4], [[f64; 4]; 3]) {
+        let (e, rows) = self.track.weights(x);
+        (std::array::from_fn(|c| self.index[2 * e + c]), rows)
+    }
+
+    /// The rail under a contact at x moving at `speed` (u, total du/dt and d²u/dt²) from the
+    /// displacements, velocities and accelerations; zero where the rail is the ground's
+    /// ([`crate::beam::rail_on_span`]).
+    pub(crate) fn rail(&self, x: f64, speed: f64, [u, v, a]: [&[f64]; 3]) -> [f64; 3] {
+        if !crate::beam::rail_on_span(x, self.span()) {
+            return [0.0; 3];
+        }
+        let (dofs, [h0, h1, h2]) = self.element_at(x);
+        let at =
+            |w: &[f64], row: &[f64; 4]| -> f64 { dofs.iter().zip(row).filter_map(|(d, r)| d.map(|i| w[i] * r)).sum() };
+        let s = speed;
+        [at(u, &h0), at(v, &h0) + s * at(u, &h1), at(a, &h0) + 2.0 * s * at(v, &h1) + s * s * at(u, &h2)]
+    }
+
     /// Adds the consistent nodal loads of a downward force `f` at x on the track to `rhs`.
-    fn add_load(&self, x: f64, f: f64, rhs: &mut [f64]) {
+    pub(crate) fn add_load(&self, x: f64, f: f64, rhs: &mut [f64]) {
         self.track.for_each(x, |j, phi, _, _| {
             if let Some(i) = self.index[j] {
                 rhs[i] -= f * phi;
@@ -150,7 +185,7 @@ impl FullSystem {
             .collect();
         let s = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets).map_err(|e| format!("{e:?}"))?;
         let llt = s.sp_cholesky(Side::Lower).map_err(|_| "the effective matrix is not positive definite")?;
-        let (k, m) = (Csr::new(n, &self.k), Csr::new(n, &self.m));
+        let (k, m) = (&self.k_rows, &self.m_rows);
         let span = self.span();
         let loads = |t: f64, out: &mut Vec<f64>| {
             out.iter_mut().for_each(|v| *v = 0.0);

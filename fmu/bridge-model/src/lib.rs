@@ -4,10 +4,12 @@
 //! part plus a gain in the loads ([`rails`]), and its FMI variable table ([`fmu`]); and the finite-element tied arches of the Kuilenburgse spoorbrug: plane ([`frame`]) and
 //! space frames ([`space`]), whose modes along the track ([`track`]) the same modal superposition
 //! steps ([`arch`] builds them from a scenario), and HHT-α on their full systems as the second
-//! method ([`hht`]). The exported FMU is the crate `vbi-bridge-fmu`.
+//! method ([`hht`]), stepped by the FMU one communication step at a time ([`direct`]). The
+//! exported FMU is the crate `vbi-bridge-fmu`.
 
 pub mod arch;
 pub mod beam;
+pub mod direct;
 pub mod fmu;
 pub mod frame;
 pub mod hht;

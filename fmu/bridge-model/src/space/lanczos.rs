@@ -12,6 +12,7 @@ use faer::{Accum, Mat, Par, Side};
 use super::shifted::Shifted;
 
 /// A sparse symmetric matrix in compressed rows, duplicates summed.
+#[derive(Clone, Debug)]
 pub struct Csr {
     n: usize,
     start: Vec<usize>,

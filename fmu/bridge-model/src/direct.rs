@@ -1,0 +1,318 @@
+//! The Bridge FMU's second method (`integrator = "hht"`): HHT-α on a finite-element bridge's full
+//! system ([`crate::hht`]'s equations), one communication step at a time.
+//!
+//! The step from t₀ to t₁ = t₀ + h needs the loads at t₁, which are the inputs at the next
+//! communication point: the step is held open until then. With a₁ = S⁻¹ (r + c N F) (S the effective
+//! matrix, r what the state at t₀ gives, N the loads' Hermite weights, c = 1 + α), the end state is
+//! affine in the loads, and so are the rails under the contacts: u = u_free + G F (and v, a), as for
+//! the modal superposition's accelerations ([`crate::rails`]), but with the displacements and
+//! velocities fed through as well. The step closes (is committed) when the next one starts, with
+//! the loads then set. Before the first step the point is t₀ itself: M a₀ = N F − C v₀ − K u₀.
+//!
+//! G_ij = N_iᵀ S⁻¹ N_j needs S⁻¹ only on the track's degrees of freedom: that table is solved once
+//! per step length, and G then costs 16 products an entry (as the modal track's flexibility does).
+
+use std::sync::Arc;
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Llt;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::beam::ContactLoad;
+use crate::hht::FullSystem;
+
+/// Effective matrices kept for this many step lengths (a master's last step is often shorter).
+const KEPT_FACTORS: usize = 4;
+
+/// HHT-α on the full system, its pending step affine in the loads at the step's end.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct DirectBridge {
+    /// The system (the configuration's; not saved with the state).
+    #[serde(skip)]
+    system: Option<Arc<FullSystem>>,
+    alpha: f64,
+    rayleigh: [f64; 2],
+    /// The state at the pending step's start: displacements, velocities, accelerations, nodal loads.
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    f: Vec<f64>,
+    /// The pending step's length, s (0 before the first step).
+    h: f64,
+    #[serde(skip)]
+    work: Work,
+}
+
+/// What a pending step and the contacts' positions give, recomputed when they change.
+#[derive(Clone, Default)]
+struct Work {
+    factors: Vec<(u64, Arc<Factor>)>,
+    /// ũ, ṽ and the end accelerations without loads, valid for one pending step.
+    predicted: Option<[Vec<f64>; 3]>,
+    response: Option<Response>,
+}
+
+/// The effective matrix of one step length, factorised, and its inverse on the track's degrees of
+/// freedom (row-major over the track's pseudo-modes, zero where one is fixed).
+struct Factor {
+    llt: Llt<usize, f64>,
+    track: Vec<f64>,
+}
+
+/// The outputs as free part plus gain, in the Bridge FMU's order: per contact u, v, a, then
+/// midspan.u, quarter.u, midspan.a.
+#[derive(Clone, Debug, Default)]
+pub struct Response {
+    /// Without loads.
+    pub free: Vec<f64>,
+    /// Row-major, one row per output, one column per contact (m, m/s, m/s² per N).
+    pub gain: Vec<f64>,
+}
+
+impl Response {
+    /// Output k under the loads `f` (one per contact, N, downward).
+    pub fn value(&self, k: usize, f: &[f64]) -> f64 {
+        self.free[k] + self.gain_times(k, f)
+    }
+
+    /// Row k of the gain times `f`.
+    pub fn gain_times(&self, k: usize, f: &[f64]) -> f64 {
+        let n = f.len();
+        self.gain[k * n..(k + 1) * n].iter().zip(f).map(|(g, f)| g * f).sum()
+    }
+}
+
+impl DirectBridge {
+    /// At rest, undeformed, on `system`, with α ∈ [−1/3, 0] and C = a_M M + a_K K.
+    pub fn new(system: Arc<FullSystem>, alpha: f64, rayleigh: [f64; 2]) -> Result<Self, String> {
+        if !(-1.0 / 3.0..=0.0).contains(&alpha) || rayleigh.iter().any(|c| !(*c >= 0.0 && c.is_finite())) {
+            return Err(format!("HHT needs α in [−1/3, 0] and Rayleigh coefficients ≥ 0, got α {alpha}, {rayleigh:?}"));
+        }
+        let n = system.n;
+        Ok(DirectBridge {
+            system: Some(system),
+            alpha,
+            rayleigh,
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            f: vec![0.0; n],
+            h: 0.0,
+            work: Work::default(),
+        })
+    }
+
+    /// Without a system: for the variable table only (never stepped).
+    pub fn describing() -> Self {
+        DirectBridge {
+            system: None,
+            alpha: 0.0,
+            rayleigh: [0.0; 2],
+            u: vec![],
+            v: vec![],
+            a: vec![],
+            f: vec![],
+            h: 0.0,
+            work: Work::default(),
+        }
+    }
+
+    fn system(&self) -> &FullSystem {
+        self.system.as_deref().unwrap_or_else(|| unreachable!("the configuration keeps the system"))
+    }
+
+    /// β and γ of α.
+    fn newmark(&self) -> (f64, f64) {
+        ((1.0 - self.alpha).powi(2) / 4.0, 0.5 - self.alpha)
+    }
+
+    /// The loads' coefficient c in S a₁ = r + c N F.
+    fn load_factor(&self) -> f64 {
+        if self.h > 0.0 { 1.0 + self.alpha } else { 1.0 }
+    }
+
+    /// The factorised S = M + (1 + α)(γ h C + β h² K) of the pending step (M before the first).
+    fn factor(&mut self) -> Result<Arc<Factor>, String> {
+        let key = self.h.to_bits();
+        if let Some((_, f)) = self.work.factors.iter().find(|(k, _)| *k == key) {
+            return Ok(f.clone());
+        }
+        let (beta, gamma) = self.newmark();
+        let ([a_m, a_k], h, c) = (self.rayleigh, self.h, 1.0 + self.alpha);
+        let (sm, sk) =
+            if h > 0.0 { (1.0 + c * gamma * h * a_m, c * (gamma * h * a_k + beta * h * h)) } else { (1.0, 0.0) };
+        let s = self.system();
+        let triplets: Vec<Triplet<usize, usize, f64>> = (s.m.iter().map(|&(r, col, v)| Triplet::new(r, col, sm * v)))
+            .chain(s.k.iter().filter(|_| sk != 0.0).map(|&(r, col, v)| Triplet::new(r, col, sk * v)))
+            .collect();
+        let matrix =
+            SparseColMat::<usize, f64>::try_new_from_triplets(s.n, s.n, &triplets).map_err(|e| format!("{e:?}"))?;
+        let llt = matrix
+            .sp_cholesky(Side::Lower)
+            .map_err(|_| format!("HHT's effective matrix for the step {h} s is not positive definite"))?;
+        let count = s.index.len();
+        let mut unit = Mat::<f64>::zeros(s.n, count);
+        for (p, i) in s.index.iter().enumerate() {
+            if let Some(i) = *i {
+                unit[(i, p)] = 1.0;
+            }
+        }
+        llt.solve_in_place(unit.as_mut());
+        let track = (0..count * count).map(|e| s.index[e / count].map_or(0.0, |i| unit[(i, e % count)])).collect();
+        let factor = Arc::new(Factor { llt, track });
+        if self.work.factors.len() == KEPT_FACTORS {
+            self.work.factors.remove(0);
+        }
+        self.work.factors.push((key, factor.clone()));
+        Ok(factor)
+    }
+
+    /// ũ, ṽ and the accelerations at the pending step's end without loads.
+    fn predict(&mut self) -> Result<(), String> {
+        if self.work.predicted.is_some() {
+            return Ok(());
+        }
+        let llt = self.factor()?;
+        let (beta, gamma) = self.newmark();
+        let (h, alpha, [a_m, a_k]) = (self.h, self.alpha, self.rayleigh);
+        let s = self.system();
+        let n = s.n;
+        let (k, m) = (&s.k_rows, &s.m_rows);
+        let tilde_u: Vec<f64> = (0..n).map(|i| self.u[i] + h * self.v[i] + h * h * (0.5 - beta) * self.a[i]).collect();
+        let tilde_v: Vec<f64> = (0..n).map(|i| self.v[i] + h * (1.0 - gamma) * self.a[i]).collect();
+        // r = −α F₀ − (1 + α)(C ṽ + K ũ) + α (C v₀ + K u₀); before the first step r = −(C v₀ + K u₀).
+        let (w_tilde, w_start) = if h > 0.0 { (1.0 + alpha, -alpha) } else { (1.0, 0.0) };
+        let combined_u: Vec<f64> = (0..n).map(|i| w_tilde * tilde_u[i] + w_start * self.u[i]).collect();
+        let combined_v: Vec<f64> = (0..n).map(|i| w_tilde * tilde_v[i] + w_start * self.v[i]).collect();
+        let (mut ku, mut mv, mut kv) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        k.apply(&combined_u, &mut ku);
+        m.apply(&combined_v, &mut mv);
+        k.apply(&combined_v, &mut kv);
+        let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| w_start * self.f[i] - ku[i] - a_m * mv[i] - a_k * kv[i]);
+        llt.llt.solve_in_place(rhs.as_mut());
+        let free_a = (0..n).map(|i| rhs[(i, 0)]).collect();
+        self.work.predicted = Some([tilde_u, tilde_v, free_a]);
+        Ok(())
+    }
+
+    /// The outputs' free part and gain for contacts at their positions and speeds (loads ignored)
+    /// and the points `midspan`, `quarter`; computed once per point and positions.
+    pub fn response(&mut self, contacts: &[ContactLoad], midspan: f64, quarter: f64) -> Result<&Response, String> {
+        if self.work.response.is_none() {
+            self.predict()?;
+            let factor = self.factor()?;
+            let (c, count) = (self.load_factor(), contacts.len());
+            let (beta, gamma) = self.newmark();
+            let h = self.h;
+            let s = self.system();
+            let Some([tilde_u, tilde_v, free_a]) = &self.work.predicted else { unreachable!("predicted above") };
+            // The displacement and velocity per unit end acceleration (none before the first step).
+            let (du, dv) = if h > 0.0 { (beta * h * h, gamma * h) } else { (0.0, 0.0) };
+            let (free_u, free_v): (Vec<f64>, Vec<f64>) =
+                (0..s.n).map(|i| (tilde_u[i] + du * free_a[i], tilde_v[i] + dv * free_a[i])).unzip();
+            // The loads' elements and weights: −c N_j (a downward load), none off the span.
+            let columns: Vec<Option<(usize, [f64; 4])>> = contacts
+                .iter()
+                .map(|l| s.loads(l.x).then(|| s.element(l.x)).map(|(e, [h0, _, _])| (e, h0.map(|w| -c * w))))
+                .collect();
+            let table = &factor.track;
+            let width = s.index.len();
+            let gains = |x: f64, speed: f64| -> Vec<[f64; 3]> {
+                let (e, rows) = s.element(x);
+                columns
+                    .iter()
+                    .map(|column| {
+                        let Some((f, load)) = column else { return [0.0; 3] };
+                        // The end acceleration at the reading element's four degrees of freedom.
+                        let y: [f64; 4] = std::array::from_fn(|a| {
+                            let row = &table[(2 * e + a) * width + 2 * f..(2 * e + a) * width + 2 * f + 4];
+                            row.iter().zip(load).map(|(t, w)| t * w).sum()
+                        });
+                        let [n0, n1, n2] = rows.map(|r| r.iter().zip(&y).map(|(w, y)| w * y).sum::<f64>());
+                        [du * n0, dv * n0 + speed * du * n1, n0 + 2.0 * speed * dv * n1 + speed * speed * du * n2]
+                    })
+                    .collect()
+            };
+            let rows = 3 * count + 3;
+            let mut response = Response { free: Vec::with_capacity(rows), gain: Vec::with_capacity(rows * count) };
+            for contact in contacts {
+                response.free.extend(s.rail(contact.x, contact.speed, [&free_u, &free_v, free_a]));
+                let on = crate::beam::rail_on_span(contact.x, s.span());
+                let g = if on { gains(contact.x, contact.speed) } else { vec![[0.0; 3]; count] };
+                for r in 0..3 {
+                    response.gain.extend(g.iter().map(|g| g[r]));
+                }
+            }
+            for (x, r) in [(midspan, 0), (quarter, 0), (midspan, 2)] {
+                response.free.push(s.rail(x, 0.0, [&free_u, &free_v, free_a])[r]);
+                response.gain.extend(gains(x, 0.0).iter().map(|g| g[r]));
+            }
+            self.work.response = Some(response);
+        }
+        Ok(self.work.response.as_ref().unwrap_or_else(|| unreachable!("computed above")))
+    }
+
+    /// Forgets the response (a contact's position or speed changed).
+    pub fn moved(&mut self) {
+        self.work.response = None;
+    }
+
+    /// Closes the pending step with the loads now set on `contacts`, and opens one of length `h`.
+    pub fn step(&mut self, contacts: &[ContactLoad], h: f64) -> Result<(), String> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("HHT needs a positive finite step, got {h}"));
+        }
+        self.predict()?;
+        let llt = self.factor()?;
+        let c = self.load_factor();
+        let s = self.system.clone().unwrap_or_else(|| unreachable!("the configuration keeps the system"));
+        let mut loads = vec![0.0; s.n];
+        for contact in contacts.iter().filter(|l| s.loads(l.x)) {
+            s.add_load(contact.x, contact.force[0], &mut loads);
+        }
+        let mut rhs = Mat::<f64>::from_fn(s.n, 1, |i, _| c * loads[i]);
+        llt.llt.solve_in_place(rhs.as_mut());
+        let (beta, gamma) = self.newmark();
+        let (du, dv) = if self.h > 0.0 { (beta * self.h * self.h, gamma * self.h) } else { (0.0, 0.0) };
+        let Some([tilde_u, tilde_v, free_a]) = self.work.predicted.take() else { unreachable!("predicted above") };
+        for i in 0..s.n {
+            self.a[i] = free_a[i] + rhs[(i, 0)];
+            self.u[i] = tilde_u[i] + du * self.a[i];
+            self.v[i] = tilde_v[i] + dv * self.a[i];
+        }
+        if self.u.iter().chain(&self.v).chain(&self.a).any(|x| !x.is_finite()) {
+            return Err("HHT's state is no longer finite".into());
+        }
+        self.f = loads;
+        self.h = h;
+        self.work.response = None;
+        Ok(())
+    }
+
+    /// Keeps the configuration's system and parameters in a restored state.
+    pub fn keep_configuration(&self, restored: &mut Self) {
+        restored.system = self.system.clone();
+        restored.alpha = self.alpha;
+        restored.rayleigh = self.rayleigh;
+    }
+
+    /// Why a saved state does not fit this bridge, if it does not.
+    pub fn fits(&self, saved: &Self) -> Result<(), String> {
+        let n = self.system().n;
+        for (what, v) in
+            [("displacements", &saved.u), ("velocities", &saved.v), ("accelerations", &saved.a), ("loads", &saved.f)]
+        {
+            if v.len() != n {
+                return Err(format!("it has {} HHT {what}, this bridge {n}", v.len()));
+            }
+        }
+        if saved.u.iter().chain(&saved.v).chain(&saved.a).chain(&saved.f).chain([&saved.h]).any(|x| !x.is_finite())
+            || saved.h < 0.0
+        {
+            return Err("a value of its HHT state is not a finite number".into());
+        }
+        Ok(())
+    }
+}
