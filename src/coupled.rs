@@ -18,12 +18,14 @@ use crate::package::{fmu_libraries, prepared};
 /// to diverge: stable runs of the shipped scenarios stay below 1e-3 (the 25 m case: 2e-4).
 pub const ENERGY_LIMIT: f64 = 0.5;
 
-/// The largest rail acceleration under a wheel that a run accepts, m/s² (100 g). A wheel stepping
-/// onto the 3D arch's end cross girder, which flexes, rings the rail in the full system's high modes
-/// for some ten steps (HHT-α at 1 ms: 146 m/s² in one step, within 1 % of the 0.5 ms peaks
-/// elsewhere); an unstable coupling grows past any bound within a few steps more, and the energy and
-/// stability guards watch its growth.
-pub const RAIL_ACCELERATION_LIMIT: f64 = 981.0;
+/// The largest rail acceleration under a wheel that a run accepts, m/s² (10 g).
+pub const RAIL_ACCELERATION_LIMIT: f64 = 98.1;
+
+/// The same with HHT-α on a finite-element bridge's full system, m/s² (100 g): a wheel stepping onto
+/// the 3D arch's end cross girder, which flexes, rings the rail in the full system's high modes for
+/// some ten steps (146 m/s² in one step at 1 ms); an unstable coupling grows past any bound within a
+/// few steps more, and the energy guard watches its growth.
+pub const HHT_RAIL_ACCELERATION_LIMIT: f64 = 981.0;
 
 /// The largest rail velocity under a wheel that a run accepts, m/s: 100 times what a train at
 /// 100 m/s over a deck sloped by 1e-3 sees.
@@ -53,6 +55,8 @@ pub struct ScenarioFmus {
     pub connect_accelerations: bool,
     /// When each contact enters and leaves the span ([`wheel_events`]).
     pub events: Vec<(usize, f64)>,
+    /// The range guard's rail acceleration limit, m/s².
+    pub rail_acceleration_limit: f64,
 }
 
 /// The times at which a contact enters or leaves the span: the rail velocity and acceleration under
@@ -93,6 +97,10 @@ impl ScenarioFmus {
             files: [vehicle_file, bridge_file],
             connect_accelerations: scenario.run.unsprung == UnsprungSide::Vehicle,
             events: wheel_events(scenario),
+            rail_acceleration_limit: match scenario.bridge.integrator {
+                vbi_scenario::Integrator::Hht => HHT_RAIL_ACCELERATION_LIMIT,
+                vbi_scenario::Integrator::Modal => RAIL_ACCELERATION_LIMIT,
+            },
         })
     }
 
@@ -105,6 +113,7 @@ impl ScenarioFmus {
             files: [vehicle.to_path_buf(), bridge.to_path_buf()],
             connect_accelerations: true,
             events: vec![],
+            rail_acceleration_limit: RAIL_ACCELERATION_LIMIT,
         })
     }
 
@@ -188,12 +197,12 @@ impl ScenarioFmus {
     }
 
     /// The plausibility guard of the wheel–rail contacts: the rail under a wheel accelerating faster
-    /// than [`RAIL_ACCELERATION_LIMIT`] or moving faster than [`RAIL_VELOCITY_LIMIT`] means the
+    /// than [`RAIL_ACCELERATION_LIMIT`] ([`HHT_RAIL_ACCELERATION_LIMIT`] with HHT-α) or moving faster than [`RAIL_VELOCITY_LIMIT`] means the
     /// coupling became unstable (a real deck stays far below: EN 1990 A2.4.4.2.1 limits its
     /// acceleration to 3.5 m/s² on ballasted track).
     pub fn range_guard(&self, sim: &System) -> Result<RangeGuard> {
         let bounds = (1..=self.contacts)
-            .flat_map(|i| [("a", RAIL_ACCELERATION_LIMIT), ("v", RAIL_VELOCITY_LIMIT)].map(move |b| (i, b)))
+            .flat_map(|i| [("a", self.rail_acceleration_limit), ("v", RAIL_VELOCITY_LIMIT)].map(move |b| (i, b)))
             .filter_map(|(i, (variable, limit))| {
                 sim.connection_into(&format!("vehicle.contact[{i}].{variable}")).map(|c| (c, limit))
             })

@@ -84,7 +84,7 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
 #[test]
 fn both_fmus_directional_derivatives_agree_with_finite_differences() {
     let (_, _, sim) = virm6_after_one_second(UnsprungSide::Vehicle);
-    derivatives_agree_with_differences(sim);
+    derivatives_agree_with_differences(sim, 1e-6);
 }
 
 /// The same on the 3D arch with every mode up to 30 Hz (779 modes), where the interface's Newton
@@ -92,7 +92,7 @@ fn both_fmus_directional_derivatives_agree_with_finite_differences() {
 #[test]
 fn on_the_3d_arch_the_derivatives_agree_with_finite_differences() {
     let (_, _, sim) = after("virm6-1dof-arch3d.toml", UnsprungSide::Vehicle, Some(30.0), 0.5);
-    derivatives_agree_with_differences(sim);
+    derivatives_agree_with_differences(sim, 1e-6);
 }
 
 /// The same with HHT-α in the Bridge FMU (`integrator = "hht"`, 2D arch), where every output
@@ -110,10 +110,14 @@ fn with_hht_in_the_bridge_every_output_s_derivative_agrees_with_differences() {
     let d = sim.simulator(k).description().clone();
     let depends = d.dependencies(d.variable("contact[1].u").unwrap().value_reference).clone();
     assert!(depends.contains(d.variable("contact[2].force").unwrap().value_reference), "u declares the loads");
-    derivatives_agree_with_differences(sim);
+    // In a position both sides are differences (the layer's own step, not the test's) of outputs
+    // curved by the shape functions: 1.7e-6 apart in ∂a/∂x, measured.
+    derivatives_agree_with_differences(sim, 1e-5);
 }
 
-fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
+/// Checks both FMUs' derivatives against central differences, within `in_position` (relative) where
+/// the known is a contact's position (both sides differences then), 1e-6 otherwise.
+fn derivatives_agree_with_differences(mut sim: vbi_cosim::System, in_position: f64) {
     let cases: [(&str, &[&str], &[&str]); 2] = [
         (
             "vehicle",
@@ -146,9 +150,8 @@ fn derivatives_agree_with_differences(mut sim: vbi_cosim::System) {
             sim.simulator_mut(k).set_real(&[kv], &held).unwrap();
             for (j, u) in unknowns.iter().enumerate() {
                 let fd = (high[j] - low[j]) / (2.0 * step);
-                // Central differences err by O(step²) on curvature and by rounding / step; in a position
-                // both are differences (the layer's own step), of functions curved by the shape functions.
-                let relative = if known.ends_with(".x") { 1e-5 } else { 1e-6 };
+                // Central differences err by O(step²) on curvature and by rounding / step.
+                let relative = if known.ends_with(".x") { in_position } else { 1e-6 };
                 let allowed = relative * fd.abs().max(dd[j].abs()) + 1e-12 * high[j].abs().max(1.0) / step;
                 assert!(
                     (dd[j] - fd).abs() <= allowed,

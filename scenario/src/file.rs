@@ -271,7 +271,7 @@ pub struct Run {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UnsprungSide {
-    /// The Bridge FMU (the default): their inertia loads the beam there, and no acceleration crosses
+    /// The Bridge FMU (the default, but with `integrator = "hht"`): their inertia loads the beam there, and no acceleration crosses
     /// the interface.
     #[default]
     Bridge,

@@ -48,16 +48,20 @@ pub struct DirectBridge {
 /// What a pending step and the contacts' positions give, recomputed when they change.
 #[derive(Clone, Default)]
 struct Work {
+    /// The factors of the last step lengths, by the length's bits.
     factors: Vec<(u64, Arc<Factor>)>,
     /// ũ, ṽ and the end accelerations without loads, valid for one pending step.
     predicted: Option<[Vec<f64>; 3]>,
+    /// The outputs' split, valid for one point and the contacts' positions and speeds.
     response: Option<Response>,
 }
 
 /// The effective matrix of one step length, factorised, and its inverse on the track's degrees of
 /// freedom (row-major over the track's pseudo-modes, zero where one is fixed).
 struct Factor {
+    /// S = L Lᵀ.
     llt: Llt<usize, f64>,
+    /// S⁻¹ on the track's pseudo-modes.
     track: Vec<f64>,
 }
 
@@ -65,6 +69,8 @@ struct Factor {
 /// midspan.u, quarter.u, midspan.a.
 #[derive(Clone, Debug, Default)]
 pub struct Response {
+    /// The contacts (the gain's columns).
+    pub contacts: usize,
     /// Without loads.
     pub free: Vec<f64>,
     /// Row-major, one row per output, one column per contact (m, m/s, m/s² per N).
@@ -77,9 +83,9 @@ impl Response {
         self.free[k] + self.gain_times(k, f)
     }
 
-    /// Row k of the gain times `f`.
+    /// Row k of the gain times `f` (one per contact; missing ones count as 0).
     pub fn gain_times(&self, k: usize, f: &[f64]) -> f64 {
-        let n = f.len();
+        let n = self.contacts;
         self.gain[k * n..(k + 1) * n].iter().zip(f).map(|(g, f)| g * f).sum()
     }
 }
@@ -119,8 +125,16 @@ impl DirectBridge {
         }
     }
 
-    fn system(&self) -> &FullSystem {
-        self.system.as_deref().unwrap_or_else(|| unreachable!("the configuration keeps the system"))
+    fn system(&self) -> Result<&FullSystem, String> {
+        self.system
+            .as_deref()
+            .ok_or_else(|| "this HHT bridge has no system (a description's or an unrestored state)".into())
+    }
+
+    fn shared_system(&self) -> Result<Arc<FullSystem>, String> {
+        self.system
+            .clone()
+            .ok_or_else(|| "this HHT bridge has no system (a description's or an unrestored state)".into())
     }
 
     /// β and γ of α.
@@ -143,7 +157,7 @@ impl DirectBridge {
         let ([a_m, a_k], h, c) = (self.rayleigh, self.h, 1.0 + self.alpha);
         let (sm, sk) =
             if h > 0.0 { (1.0 + c * gamma * h * a_m, c * (gamma * h * a_k + beta * h * h)) } else { (1.0, 0.0) };
-        let s = self.system();
+        let s = self.system()?;
         let triplets: Vec<Triplet<usize, usize, f64>> = (s.m.iter().map(|&(r, col, v)| Triplet::new(r, col, sm * v)))
             .chain(s.k.iter().filter(|_| sk != 0.0).map(|&(r, col, v)| Triplet::new(r, col, sk * v)))
             .collect();
@@ -177,7 +191,7 @@ impl DirectBridge {
         let llt = self.factor()?;
         let (beta, gamma) = self.newmark();
         let (h, alpha, [a_m, a_k]) = (self.h, self.alpha, self.rayleigh);
-        let s = self.system();
+        let s = self.system()?;
         let n = s.n;
         let (k, m) = (&s.k_rows, &s.m_rows);
         let tilde_u: Vec<f64> = (0..n).map(|i| self.u[i] + h * self.v[i] + h * h * (0.5 - beta) * self.a[i]).collect();
@@ -206,7 +220,7 @@ impl DirectBridge {
             let (c, count) = (self.load_factor(), contacts.len());
             let (beta, gamma) = self.newmark();
             let h = self.h;
-            let s = self.system();
+            let s = self.system()?;
             let Some([tilde_u, tilde_v, free_a]) = &self.work.predicted else { unreachable!("predicted above") };
             // The displacement and velocity per unit end acceleration (none before the first step).
             let (du, dv) = if h > 0.0 { (beta * h * h, gamma * h) } else { (0.0, 0.0) };
@@ -236,7 +250,8 @@ impl DirectBridge {
                     .collect()
             };
             let rows = 3 * count + 3;
-            let mut response = Response { free: Vec::with_capacity(rows), gain: Vec::with_capacity(rows * count) };
+            let mut response =
+                Response { contacts: count, free: Vec::with_capacity(rows), gain: Vec::with_capacity(rows * count) };
             for contact in contacts {
                 response.free.extend(s.rail(contact.x, contact.speed, [&free_u, &free_v, free_a]));
                 let on = crate::beam::rail_on_span(contact.x, s.span());
@@ -267,7 +282,7 @@ impl DirectBridge {
         self.predict()?;
         let llt = self.factor()?;
         let c = self.load_factor();
-        let s = self.system.clone().unwrap_or_else(|| unreachable!("the configuration keeps the system"));
+        let s = self.shared_system()?;
         let mut loads = vec![0.0; s.n];
         for contact in contacts.iter().filter(|l| s.loads(l.x)) {
             s.add_load(contact.x, contact.force[0], &mut loads);
@@ -276,16 +291,18 @@ impl DirectBridge {
         llt.llt.solve_in_place(rhs.as_mut());
         let (beta, gamma) = self.newmark();
         let (du, dv) = if self.h > 0.0 { (beta * self.h * self.h, gamma * self.h) } else { (0.0, 0.0) };
-        let Some([tilde_u, tilde_v, free_a]) = self.work.predicted.take() else { unreachable!("predicted above") };
+        let Some([mut u, mut v, mut a]) = self.work.predicted.clone() else { unreachable!("predicted above") };
         for i in 0..s.n {
-            self.a[i] = free_a[i] + rhs[(i, 0)];
-            self.u[i] = tilde_u[i] + du * self.a[i];
-            self.v[i] = tilde_v[i] + dv * self.a[i];
+            a[i] += rhs[(i, 0)];
+            u[i] += du * a[i];
+            v[i] += dv * a[i];
         }
-        if self.u.iter().chain(&self.v).chain(&self.a).any(|x| !x.is_finite()) {
+        // Committed only when finite: a failed step leaves the state and the open step as they were.
+        if u.iter().chain(&v).chain(&a).any(|x| !x.is_finite()) {
             return Err("HHT's state is no longer finite".into());
         }
-        self.f = loads;
+        (self.u, self.v, self.a, self.f) = (u, v, a, loads);
+        self.work.predicted = None;
         self.h = h;
         self.work.response = None;
         Ok(())
@@ -300,7 +317,7 @@ impl DirectBridge {
 
     /// Why a saved state does not fit this bridge, if it does not.
     pub fn fits(&self, saved: &Self) -> Result<(), String> {
-        let n = self.system().n;
+        let n = self.system()?.n;
         for (what, v) in
             [("displacements", &saved.u), ("velocities", &saved.v), ("accelerations", &saved.a), ("loads", &saved.f)]
         {

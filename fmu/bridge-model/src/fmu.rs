@@ -335,7 +335,8 @@ impl Model for BridgeFmu {
     /// to each modal acceleration (eq. D.11, M_n = m L / 2 for the beam, 1 for mass-normalised
     /// finite-element modes), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
     /// at the contacts and at midspan, through the modal mass matrix M I + Σ m φφᵀ when wheelsets
-    /// ride on the span; the displacements and velocities do not depend on them.
+    /// ride on the span; the displacements and velocities do not depend on them. With HHT-α every
+    /// output is affine in the loads at the open step's end ([`crate::direct`]): G times the seed.
     fn directional_derivative(
         &mut self,
         unknowns: &[usize],
@@ -423,8 +424,8 @@ impl Model for BridgeFmu {
         Some(Ok(()))
     }
 
-    /// The accelerations are linear in the contact forces (modal superposition, thesis eq. D.11);
-    /// the positions enter through the mode shapes, nonlinearly.
+    /// The accelerations are linear in the contact forces (modal superposition, thesis eq. D.11;
+    /// with HHT-α every output is); the positions enter through the shape functions, nonlinearly.
     fn affine_in(&self, vr: usize) -> bool {
         matches!(self.slot(vr), Slot::Force(_))
     }

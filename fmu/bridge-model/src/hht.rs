@@ -21,11 +21,15 @@ use crate::track::TrackModes;
 /// freedom as unit "modes" (so that the track's Hermite interpolation gives consistent nodal loads
 /// and displacements under a point anywhere along it).
 pub struct FullSystem {
+    /// Free degrees of freedom.
     pub(crate) n: usize,
+    /// K's entries (row, column, value) on them.
     pub(crate) k: Vec<(usize, usize, f64)>,
+    /// M's entries.
     pub(crate) m: Vec<(usize, usize, f64)>,
-    /// K and M in compressed rows, for their products.
+    /// K in compressed rows, for its products.
     pub(crate) k_rows: Csr,
+    /// M in compressed rows.
     pub(crate) m_rows: Csr,
     /// One pseudo-mode per track degree of freedom (v, θ of each track node).
     track: TrackModes,
