@@ -111,12 +111,20 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The verification report: the reference against the thesis's published results, and studies.
+    /// The verification report: every study, each figure beside its reference with a tolerance,
+    /// written as DIR/report.md (with SVG plots) and DIR/report.json; a non-zero exit when a figure
+    /// does not hold. With a STUDY, that study's tables on standard output instead.
     Verify {
-        /// Which part (default: all).
-        #[arg(value_enum, default_value_t = Study::All)]
-        study: Study,
-        /// The scenario of the mode-convergence study.
+        /// One study's tables only (the report is not written).
+        #[arg(value_enum)]
+        study: Option<Study>,
+        /// The subset fit for CI (convergence down to 1 ms, no VIRM-6 study, the 2D arch only).
+        #[arg(long)]
+        quick: bool,
+        /// Where the report goes.
+        #[arg(long, default_value = "target/verification")]
+        out: PathBuf,
+        /// The scenario of a STUDY's mode-convergence, amplification or co-simulation tables.
         #[arg(long, default_value = "scenarios/thesis-e1-single-25m.toml")]
         scenario: PathBuf,
     },
@@ -192,7 +200,7 @@ fn sweep(cli: SweepCli) -> anyhow::Result<()> {
     })
 }
 
-/// Parts of the verification report.
+/// The studies whose tables `vbi verify STUDY` prints.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Study {
     /// Everything below.
@@ -237,8 +245,9 @@ fn main() -> ExitCode {
             let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
             commands::modes::run(&scenario, count, max_frequency, json)
         }
-        Command::Verify { study: Study::Cosim, scenario } => commands::verify::cosim_report(&scenario),
-        Command::Verify { study, scenario } => commands::verify::run(
+        Command::Verify { study: None, quick, out, .. } => commands::verify_report::run(quick, &out),
+        Command::Verify { study: Some(Study::Cosim), scenario, .. } => commands::verify::cosim_report(&scenario),
+        Command::Verify { study: Some(study), scenario, .. } => commands::verify::run(
             matches!(study, Study::All | Study::Matlab),
             matches!(study, Study::All | Study::Modes),
             matches!(study, Study::All | Study::Amplification),

@@ -8,3 +8,4 @@ pub mod reference;
 pub mod run;
 pub mod sweep;
 pub mod verify;
+pub mod verify_report;

@@ -7,4 +7,7 @@ pub mod komen2016;
 pub mod matlab_comparison;
 pub mod matlab_scripts;
 pub mod mode_convergence;
+pub mod plot;
+pub mod report;
 pub mod scenario_reference;
+pub mod sections;

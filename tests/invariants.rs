@@ -1,0 +1,164 @@
+//! The co-simulation's invariants as properties (issue 12, item 3): random beams and trains through
+//! both FMUs with the default coupling, 64 cases each (`PROPTEST_CASES` raises it; a failing case is
+//! shrunk and printed with its inputs, and `PROPTEST_SEED`-style reruns come from proptest's
+//! printed seed).
+//! - The response is linear in gravity: twice g gives twice every output, to rounding.
+//! - A force creeping over a beam gives its static deflection, P L³ / 48 EI at midspan, within
+//!   what its speed parameter and the modal truncation leave.
+//! - The co-simulation agrees with the reference solution within the error its macro step
+//!   predicts (the convergence study's constant at H = 1 ms, with a margin).
+
+use proptest::prelude::*;
+use vbi::coupled::{ScenarioFmus, scheme_of};
+use vbi_cosim::observer::{Column, Recorder};
+use vbi_cosim::simulate;
+use vbi_scenario::Scenario;
+
+fn cases() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(64);
+    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+}
+
+/// A simply supported beam: span, EI, mass per length, damping ratio.
+#[derive(Clone, Copy, Debug)]
+struct Beam {
+    length: f64,
+    ei: f64,
+    mass: f64,
+    damping: f64,
+}
+
+impl Beam {
+    /// The first natural frequency, Hz (App. D.3).
+    fn first_frequency(&self) -> f64 {
+        std::f64::consts::PI / (2.0 * self.length * self.length) * (self.ei / self.mass).sqrt()
+    }
+}
+
+/// A 1-DOF sprung mass: offset behind the first, mass, stiffness, damping.
+#[derive(Clone, Copy, Debug)]
+struct Mass {
+    offset: f64,
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+}
+
+fn beam() -> impl Strategy<Value = Beam> {
+    (10.0..50.0f64, 2.0..8.0f64, 2000.0..8000.0f64, 0.0..0.05f64).prop_map(|(length, f1, mass, damping)| {
+        // EI from the first frequency: f₁ = π / 2L² √(EI / m).
+        let ei = mass * (2.0 * length * length * f1 / std::f64::consts::PI).powi(2);
+        Beam { length, ei, mass, damping }
+    })
+}
+
+fn masses() -> impl Strategy<Value = Vec<Mass>> {
+    prop::collection::vec((0.0..10.0f64, 2000.0..30000.0f64, 0.5..8.0f64, 0.0..0.3f64), 1..3).prop_map(|m| {
+        let mut offset = 0.0;
+        m.into_iter()
+            .enumerate()
+            .map(|(i, (gap, mass, f, zeta))| {
+                offset += if i == 0 { 0.0 } else { gap };
+                // Stiffness and damping from the mass's own frequency and damping ratio.
+                let stiffness = mass * (2.0 * std::f64::consts::PI * f).powi(2);
+                Mass { offset, mass, stiffness, damping: 2.0 * zeta * (stiffness * mass).sqrt() }
+            })
+            .collect()
+    })
+}
+
+/// The scenario text of a beam, a speed, a train (masses or one force) and a run.
+fn scenario(beam: &Beam, speed: f64, train: &str, gravity: f64, step: f64, end: f64) -> Scenario {
+    let text = format!(
+        "[bridge]\nlength = {}\nEI = {:e}\nmass_per_length = {}\nmodes = 10\ndamping_ratio = {}\n\n\
+         [train]\nspeed = {speed}\n{train}\n[run]\nstep = {step}\nend = {end}\ngravity = {gravity}\n",
+        beam.length, beam.ei, beam.mass, beam.damping
+    );
+    Scenario::parse(&text, "case.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+fn vehicles(masses: &[Mass]) -> String {
+    masses
+        .iter()
+        .map(|m| {
+            format!(
+                "[[train.vehicle]]\noffset = {}\nmass = {}\nstiffness = {:e}\ndamping = {}\n",
+                m.offset, m.mass, m.stiffness, m.damping
+            )
+        })
+        .collect()
+}
+
+/// The recorded columns of a run with the scenario's own coupling.
+fn run(s: &Scenario, names: &[&str]) -> Vec<Vec<f64>> {
+    let fmus = ScenarioFmus::new(s).unwrap();
+    let mut sim = fmus.system(false).unwrap();
+    let columns = names.iter().map(|n| Column::of(&sim, n).unwrap()).collect();
+    let mut recorder = Recorder::in_memory(columns, 1);
+    let mut scheme = scheme_of(&s.run, sim.names()).unwrap();
+    simulate(&mut sim, scheme.as_mut(), s.run.step, s.end_time(), &mut [&mut recorder], |_, _| {}).unwrap();
+    recorder.finish().unwrap();
+    let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
+    (1..=names.len()).map(|c| rows.iter().map(|r| r[c]).collect()).collect()
+}
+
+fn peak(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+proptest! {
+    #![proptest_config(cases())]
+
+    /// The models are linear and start from rest: twice g, twice every output (rounding and the
+    /// interface's Newton, exact for affine outputs, leave 1e-9 of the peak).
+    #[test]
+    fn the_response_is_linear_in_gravity(beam in beam(), masses in masses(), speed in 10.0..60.0f64) {
+        let end = ((beam.length + masses.last().map_or(0.0, |m| m.offset)) / speed).min(1.0);
+        let names = ["bridge.midspan.u", "vehicle.body[1].a", "vehicle.contact[1].force"];
+        let one = run(&scenario(&beam, speed, &vehicles(&masses), 9.81, 1e-3, end), &names);
+        let two = run(&scenario(&beam, speed, &vehicles(&masses), 19.62, 1e-3, end), &names);
+        for (k, name) in names.iter().enumerate() {
+            let scale = peak(&two[k]);
+            prop_assert!(scale > 0.0, "{name} never moves");
+            let worst = one[k].iter().zip(&two[k]).map(|(a, b)| (2.0 * a - b).abs()).fold(0.0, f64::max);
+            prop_assert!(worst <= 1e-9 * scale, "{name}: |2 y(g) − y(2g)| = {worst:e} of a peak {scale:e}");
+        }
+    }
+
+    /// A force creeping over the beam: when it is at midspan the deflection there is the static
+    /// P L³ / 48 EI (the ten modes' series leaves 1.5e-4 of it, the speed parameter α = v / 2 f₁ L
+    /// a dynamic part of the order of α, here 1e-4 … 1e-3).
+    #[test]
+    fn a_creeping_force_gives_the_static_deflection(beam in beam(), force in 1e4..3e5f64, alpha in 1e-4..1e-3f64) {
+        let speed = alpha * 2.0 * beam.first_frequency() * beam.length;
+        let half = 0.5 * beam.length / speed;
+        let step = half / 2000.0;
+        let train = format!("[[train.force]]\noffset = 0.0\nforce = {force}\n");
+        let s = scenario(&beam, speed, &train, 9.81, step, 2.0 * half);
+        let midspan = &run(&s, &["bridge.midspan.u"])[0];
+        let at_middle = midspan[2000];
+        let expected = -force * beam.length.powi(3) / (48.0 * beam.ei);
+        let off = (at_middle / expected - 1.0).abs();
+        prop_assert!(off <= 3.0 * alpha + 2e-4, "midspan {at_middle:e} against the static {expected:e}: {off:e} off (α {alpha:e})");
+    }
+
+    /// The co-simulation against the reference solution of the same model: at H = 1 ms with the
+    /// default coupling (Gauss–Seidel of degree 1, the interface closed) the peak midspan deflection
+    /// within 0.3 % and the first body's peak acceleration within 3 % (the convergence study's
+    /// errors at 1 ms are below a tenth of that on App. E.1.3 and K.2).
+    #[test]
+    fn the_cosimulation_agrees_with_the_reference(beam in beam(), masses in masses(), speed in 10.0..60.0f64) {
+        use vbi_verification::scenario_reference::reference_problem;
+        let end = ((beam.length + masses.last().map_or(0.0, |m| m.offset)) / speed).min(1.5);
+        let s = scenario(&beam, speed, &vehicles(&masses), 9.81, 1e-3, end);
+        let ours = run(&s, &["bridge.midspan.u", "vehicle.body[1].a"]);
+        let (crossing, mut options) = reference_problem(&s).unwrap();
+        options.step = 1e-3;
+        options.tolerances = vbi_reference::Tolerances { rtol: 1e-10, atol: 1e-14 };
+        let reference = vbi_reference::solve(&crossing, &options).unwrap();
+        let (a, b) = (peak(&ours[0]), peak(&reference.midspan_u));
+        prop_assert!((a / b - 1.0).abs() <= 3e-3, "midspan peak {a:e}, reference {b:e}");
+        let (a, b) = (peak(&ours[1]), peak(&reference.bodies[0].a));
+        prop_assert!((a / b - 1.0).abs() <= 3e-2, "body peak {a:e}, reference {b:e}");
+    }
+}

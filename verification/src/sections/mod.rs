@@ -1,0 +1,5 @@
+//! The studies of the verification report, each a [`crate::report::Section`].
+
+pub mod convergence;
+pub mod modes;
+pub mod thesis;
