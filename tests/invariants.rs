@@ -7,6 +7,9 @@
 //!   what its speed parameter and the modal truncation leave.
 //! - The co-simulation agrees with the reference solution within the error its macro step
 //!   predicts (the convergence study's constant at H = 1 ms, with a margin).
+//! - A suspension made very stiff tends to the moving mass (the same mass as wheelsets that follow
+//!   the rail).
+//! - A symmetric bridge crossed in the other direction gives the same midspan history.
 
 use proptest::prelude::*;
 use vbi::coupled::{ScenarioFmus, scheme_of};
@@ -160,5 +163,61 @@ proptest! {
         prop_assert!((a / b - 1.0).abs() <= 3e-3, "midspan peak {a:e}, reference {b:e}");
         let (a, b) = (peak(&ours[1]), peak(&reference.bodies[0].a));
         prop_assert!((a / b - 1.0).abs() <= 3e-2, "body peak {a:e}, reference {b:e}");
+    }
+
+    /// A sprung mass on a suspension 30 times stiffer in frequency than the beam's first mode (and
+    /// damped at 30 %, so that its own bounce dies out) gives the midspan history of the same mass
+    /// riding on the rail as wheelsets: the difference is the suspension's quasi-static compliance,
+    /// of the order of (f₁ / f_v)² ≈ 1e-3 of the peak; 1 % allowed.
+    #[test]
+    fn a_stiff_suspension_tends_to_the_moving_mass(beam in beam(), mass in 2000.0..30000.0f64, speed in 10.0..60.0f64) {
+        let end = (beam.length / speed).min(1.5);
+        let f_v = 30.0 * beam.first_frequency();
+        let stiffness = mass * (2.0 * std::f64::consts::PI * f_v).powi(2);
+        let stiff = Mass { offset: 0.0, mass, stiffness, damping: 0.6 * (stiffness * mass).sqrt() };
+        let sprung = run(&scenario(&beam, speed, &vehicles(&[stiff]), 9.81, 1e-4, end), &["bridge.midspan.u"]);
+        let rolling = format!("[[train.vehicle]]\noffset = 0.0\nmass = 1e-6\nstiffness = 1.0\nunsprung_mass = {mass}\n");
+        let moving = run(&scenario(&beam, speed, &rolling, 9.81, 1e-4, end), &["bridge.midspan.u"]);
+        let scale = peak(&moving[0]);
+        let worst = sprung[0].iter().zip(&moving[0]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        prop_assert!(scale > 0.0 && worst <= 1e-2 * scale, "stiff suspension against the moving mass: {worst:e} of a peak {scale:e}");
+    }
+
+    /// The beam crossed from its far end (the contact's position falling, its speed −v as the input
+    /// derivative) by the same force gives the same midspan history: the odd modes are symmetric,
+    /// the even ones antisymmetric and still at midspan (to rounding: 1e-9 of the peak).
+    #[test]
+    fn the_beam_crossed_the_other_way_mirrors_the_midspan_history(beam in beam(), force in 1e4..3e5f64, speed in 10.0..60.0f64) {
+        use vbi_bridge_model::BridgeFmu;
+        use vbi_fmi2::Model;
+        let train = format!("[[train.force]]\noffset = 0.0\nforce = {force}\n");
+        let end = 1.5 * beam.length / speed;
+        let text = format!(
+            "[bridge]\nlength = {}\nEI = {:e}\nmass_per_length = {}\nmodes = 10\ndamping_ratio = {}\n\n\
+             [train]\nspeed = {speed}\n{train}\n[run]\nstep = 0.001\nend = {end}\n",
+            beam.length, beam.ei, beam.mass, beam.damping
+        );
+        let steps = (end / 1e-3) as usize;
+        // Value references: five parameters, then the contact's x, force, u, v, a, then midspan.u.
+        let (x, f, midspan) = (5, 6, 10);
+        let history = |backwards: bool| -> Vec<f64> {
+            let mut fmu = BridgeFmu::from_config(&text).unwrap();
+            fmu.exit_initialization().unwrap();
+            (0..steps)
+                .map(|k| {
+                    let along = speed * k as f64 * 1e-3;
+                    fmu.set_real(x, if backwards { beam.length - along } else { along });
+                    fmu.set_input_derivative(x, 1, if backwards { -speed } else { speed }).unwrap();
+                    fmu.set_real(f, force);
+                    let w = fmu.get_real(midspan);
+                    fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                    w
+                })
+                .collect()
+        };
+        let (forth, back) = (history(false), history(true));
+        let scale = peak(&forth);
+        let worst = forth.iter().zip(&back).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        prop_assert!(scale > 0.0 && worst <= 1e-9 * scale, "crossed the other way: {worst:e} of a peak {scale:e}");
     }
 }
