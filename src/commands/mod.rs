@@ -8,4 +8,5 @@ pub mod reference;
 pub mod run;
 pub mod sweep;
 pub mod verify;
+pub mod verify_passages;
 pub mod verify_report;

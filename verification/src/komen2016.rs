@@ -76,7 +76,14 @@ impl PublishedSeries {
             .strip_prefix("timestep:")
             .and_then(|v| v.trim().parse().ok())
             .ok_or_else(|| format(1, format!("expected `timestep: <dt>`, found `{first}`")))?;
-        let names: Vec<String> = lines.nth(2).unwrap_or_default().split(',').map(|s| s.trim().to_string()).collect();
+        // (The Ansys files end their header and rows with a comma.)
+        let names: Vec<String> = lines
+            .nth(2)
+            .unwrap_or_default()
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect();
         let mut columns = vec![Vec::new(); names.len()];
         for (i, line) in lines.enumerate() {
             let values: Vec<&str> = line.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
