@@ -118,7 +118,7 @@ enum Command {
         /// One study's tables only (the report is not written).
         #[arg(value_enum)]
         study: Option<Study>,
-        /// The subset fit for CI (convergence down to 1 ms, no VIRM-6 study, the 2D arch only).
+        /// The subset fit for CI (App. E.1.3 and K.2 at 25 m, no VIRM-6 convergence, the 2D arch only).
         #[arg(long)]
         quick: bool,
         /// Where the report goes.

@@ -1,7 +1,6 @@
 //! The co-simulation's invariants as properties (issue 12, item 3): random beams and trains through
 //! both FMUs with the default coupling, 64 cases each (`PROPTEST_CASES` raises it; a failing case is
-//! shrunk and printed with its inputs, and `PROPTEST_SEED`-style reruns come from proptest's
-//! printed seed).
+//! shrunk and printed with its inputs).
 //! - The response is linear in gravity: twice g gives twice every output, to rounding.
 //! - A force creeping over a beam gives its static deflection, P L³ / 48 EI at midspan, within
 //!   what its speed parameter and the modal truncation leave.

@@ -1,6 +1,7 @@
 //! The verification report's passages (issue 12, item 4): the VIRM-6 at 125 km/h over the 2D and 3D
 //! tied arches with each train model, through both FMUs, beside the thesis author's Ansys runs
-//! (`komen2016/ansys/{2d,3d}_arch_nv_12_*`), and the thesis's conclusions about them tested.
+//! (`komen2016/ansys/{2d,3d}_arch_nv_12_*`), and the thesis's conclusions about them tested: the
+//! full coach against the 2-DOF bogies, the 3D model against the 2D one.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -12,7 +13,8 @@ use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
 use vbi_verification::komen2016::{PublishedSeries, data_folder};
-use vbi_verification::report::{Figure, Section, Tolerance, number};
+use vbi_verification::report::{Figure, Section, Tolerance, peak};
+use vbi_verification::sections::thesis::THESIS_TOLERANCE;
 
 /// Peaks of one passage: midspan and quarter-span deflection (m), the largest body acceleration.
 #[derive(Clone, Copy, Debug)]
@@ -20,10 +22,6 @@ struct Peaks {
     midspan: f64,
     quarter: f64,
     body: f64,
-}
-
-fn peak(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 /// A shipped scenario run through both FMUs with its own coupling.
@@ -42,7 +40,7 @@ fn passage(file: &str) -> Result<Peaks> {
     recorder.finish()?;
     let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
     let column = |c: usize| rows.iter().map(|r| r[c + 1]).collect::<Vec<f64>>();
-    let body = (2..names.len()).map(|c| peak(&column(c))).fold(0.0, f64::max);
+    let body = peak(&(2..names.len()).map(|c| peak(&column(c))).collect::<Vec<_>>());
     Ok(Peaks { midspan: peak(&column(0)), quarter: peak(&column(1)), body })
 }
 
@@ -54,7 +52,7 @@ fn ansys(run: &str) -> Result<Peaks> {
     Ok(Peaks {
         midspan: peak(&deflections.columns[0]),
         quarter: peak(&deflections.columns[1]),
-        body: bodies.columns.iter().map(|c| peak(c)).fold(0.0, f64::max),
+        body: peak(&bodies.columns.iter().map(|c| peak(c)).collect::<Vec<_>>()),
     })
 }
 
@@ -91,6 +89,8 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
             format!("komen2016/ansys/2d_arch_nv_12_{run}"),
         ));
         if model != "coach" {
+            // 10 %: Ansys's accelerations are second differences of displacements at 6.35 ms, damped
+            // by its HHT (γ = 0.1); ours are the models' own.
             figures.push(Figure::new(
                 format!("passages.arch2d.{model}.body"),
                 format!("2D arch, {name}: peak body acceleration"),
@@ -103,13 +103,20 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
         }
         plane.push(ours);
     }
-    let mut claims = String::from("| the thesis's conclusion | thesis | ours | holds here |\n|---|---|---|---|\n");
-    let coach_ratio = plane[2].body / plane[1].body;
-    let _ = writeln!(
-        claims,
-        "| the full coach gives 20–30 % more body acceleration than the 2-DOF bogies (2D) | 1.20–1.30 (Ansys: {:.2}) | {} | no: our coach is a rigid body in bounce and pitch, Ansys's a massless beam with point masses whose accelerations are second differences at 6.35 ms (App. L.4.3) |",
-        ansys("2d_arch_nv_12_full_coach")?.body / ansys("2d_arch_nv_12_2dofs")?.body,
-        number(coach_ratio)
+    let coach = "our coach is a rigid body in bounce and pitch on its bogies; Ansys's a massless beam of I = 10 000 m⁴ \
+                 with point masses, its accelerations second differences of displacements at 6.35 ms (App. L.4.3), \
+                 2.4 times its own 2-DOF bogies";
+    figures.push(
+        Figure::new(
+            "passages.arch2d.coach-over-2dof",
+            "2D arch: peak body acceleration of the full coaches over the 2-DOF bogies'",
+            plane[2].body / plane[1].body,
+            1.25,
+            Tolerance::Relative(THESIS_TOLERANCE),
+            "",
+            "the thesis's conclusion: the full coach gives 20–30 % more (ch. 3, 8)",
+        )
+        .known(coach),
     );
     if space {
         for ((name, model, run), flat) in models.iter().zip(&plane) {
@@ -127,17 +134,26 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
                 theirs.body
             );
             let ratio = ours.body / flat.body;
+            figures.push(Figure::new(
+                format!("passages.arch3d.{model}.more-than-2d"),
+                format!("{name}: peak body acceleration, 3D over 2D"),
+                ratio,
+                1.0,
+                Tolerance::AtLeast,
+                "",
+                "the thesis's conclusion: the 3D model gives more than the 2D one (ch. 3)",
+            ));
             figures.push(
                 Figure::new(
-                    format!("passages.arch3d.{model}.ratio-to-2d"),
-                    format!("{name}: peak body acceleration, 3D over 2D"),
+                    format!("passages.arch3d.{model}.forty-percent"),
+                    format!("{name}: peak body acceleration, 3D over 2D, against the thesis's largest"),
                     ratio,
-                    1.2,
-                    Tolerance::Absolute(0.2),
+                    1.4,
+                    Tolerance::Relative(THESIS_TOLERANCE),
                     "",
-                    "the thesis: the 3D model gives up to 40 % more (ch. 3)",
+                    "the thesis's conclusion: up to 40 % more in 3D (ch. 3)",
                 )
-                .noting("more in 3D, as the thesis says, but 7–20 %, not 40 %"),
+                .known("the thesis's 40 % compares Ansys runs whose 3D 1-DOF and coach accelerations are four and eight times its 2-DOF run (its post-processing's noise, L.2); Ansys's own 2-DOF runs give 1.10"),
             );
             if *model == "2dof" {
                 figures.push(
@@ -146,11 +162,11 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
                         format!("3D arch, {name}: peak body acceleration"),
                         ours.body,
                         theirs.body,
-                        Tolerance::Relative(0.16),
+                        Tolerance::Relative(0.10),
                         "m/s²",
                         format!("komen2016/ansys/3d_arch_nv_12_{run}"),
                     )
-                    .noting("13 % above: the girders' local modes between 10 and 30 Hz, which Ansys's HHT (γ = 0.1 at 6.35 ms) damps"),
+                    .known("the longitudinal girders' local modes between 10 and 30 Hz: with modes only to 10 Hz ours is 0.200; Ansys's HHT (γ = 0.1 at 6.35 ms) damps them numerically"),
                 );
             }
         }
@@ -167,7 +183,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
                reasons at length."
             .into(),
         figures,
-        tables: vec![table, claims],
+        tables: vec![table],
         seconds: started.elapsed().as_secs_f64(),
         ..Default::default()
     })

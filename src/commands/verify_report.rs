@@ -157,7 +157,13 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let report = Report { quick, sections };
     report.write(out)?;
     let (all, failures) = (report.figures().count(), report.failures());
-    eprintln!("{all} figures, {} holding; the report is in {}", all - failures.len(), out.join("report.md").display());
+    let known = report.known_differences().len();
+    eprintln!(
+        "{all} figures: {} hold, {known} known differences from the thesis, {} fail; the report is in {}",
+        all - failures.len() - known,
+        failures.len(),
+        out.join("report.md").display()
+    );
     if !failures.is_empty() {
         for f in &failures {
             eprintln!("  does not hold: {} ({} = {:e}, reference {:e})", f.id, f.what, f.value, f.reference);

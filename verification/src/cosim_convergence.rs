@@ -90,7 +90,8 @@ impl Study {
                 .zip(reference)
                 .filter(|(r, _)| r[0] <= until * (1.0 + 1e-12))
                 .map(|(r, e)| (r[column] - e).abs())
-                .fold(0.0, f64::max)
+                // (A sample that is no number makes the error none: it must not pass as small.)
+                .fold(0.0, |m: f64, d| if d.is_nan() || m.is_nan() { f64::NAN } else { m.max(d) })
         };
         Ok(ErrorRow {
             step: h,

@@ -1,6 +1,8 @@
 //! The verification report (`vbi verify`): figures, each a value beside its reference with a
 //! tolerance, a source and whether it holds; grouped in sections with tables and log–log plots;
-//! written as `report.md` (with SVG plots) and `report.json`.
+//! written as `report.md` (with SVG plots) and `report.json`. A figure that does not hold either
+//! fails the report or, where the difference is known and its cause found (a thesis value our
+//! models do not reproduce, with the reason), is listed as a known difference.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -18,17 +20,18 @@ pub enum Tolerance {
     Absolute(f64),
     /// |value − reference| ≤ this × |reference|.
     Relative(f64),
-    /// value ≤ reference (a bound).
-    AtMost,
+    /// value ≥ reference (a bound).
+    AtLeast,
 }
 
 impl Tolerance {
     fn holds(self, value: f64, reference: f64) -> bool {
         value.is_finite()
+            && reference.is_finite()
             && match self {
                 Tolerance::Absolute(t) => (value - reference).abs() <= t,
                 Tolerance::Relative(t) => (value - reference).abs() <= t * reference.abs(),
-                Tolerance::AtMost => value <= reference,
+                Tolerance::AtLeast => value >= reference,
             }
     }
 
@@ -36,7 +39,7 @@ impl Tolerance {
         match self {
             Tolerance::Absolute(t) => format!("± {} {unit}", number(t)).trim_end().to_string(),
             Tolerance::Relative(t) => format!("± {} %", number(100.0 * t)),
-            Tolerance::AtMost => "at most".into(),
+            Tolerance::AtLeast => "at least".into(),
         }
     }
 }
@@ -63,6 +66,10 @@ pub struct Figure {
     /// Why they differ, where they do by design or by a known cause.
     #[serde(skip_serializing_if = "String::is_empty")]
     pub note: String,
+    /// For a figure that does not hold: the difference is known and this is its cause (it does not
+    /// fail the report).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub known_difference: Option<String>,
 }
 
 impl Figure {
@@ -86,6 +93,7 @@ impl Figure {
             unit: unit.into(),
             source: source.into(),
             note: String::new(),
+            known_difference: None,
         }
     }
 
@@ -93,6 +101,19 @@ impl Figure {
     pub fn noting(mut self, note: impl Into<String>) -> Self {
         self.note = note.into();
         self
+    }
+
+    /// With the known cause of a difference, should the figure not hold.
+    pub fn known(mut self, cause: impl Into<String>) -> Self {
+        if !self.pass {
+            self.known_difference = Some(cause.into());
+        }
+        self
+    }
+
+    /// Whether it fails the report: it does not hold and its difference is not known.
+    pub fn fails(&self) -> bool {
+        !self.pass && self.known_difference.is_none()
     }
 }
 
@@ -130,9 +151,14 @@ impl Report {
         self.sections.iter().flat_map(|s| &s.figures)
     }
 
-    /// The figures that fail.
+    /// The figures that fail the report.
     pub fn failures(&self) -> Vec<&Figure> {
-        self.figures().filter(|f| !f.pass).collect()
+        self.figures().filter(|f| f.fails()).collect()
+    }
+
+    /// The figures that do not hold for a known cause.
+    pub fn known_differences(&self) -> Vec<&Figure> {
+        self.figures().filter(|f| f.known_difference.is_some()).collect()
     }
 
     /// Writes `report.md`, `report.json` and the plots into `dir` (created if missing).
@@ -163,10 +189,31 @@ impl Report {
              thesis's part by more than a few percent the tolerance covers the difference and the note \
              gives the reason, so that the figure still fails if ours moves.\n"
         );
-        let verdict = if failed == 0 { "all hold".to_string() } else { format!("**{failed} do not hold**") };
-        let _ = writeln!(md, "**{all} figures, {verdict}.**\n");
+        let known = self.known_differences();
+        let holding = all - failed - known.len();
+        let verdict = if failed == 0 { "none fails".to_string() } else { format!("**{failed} fail**") };
+        let _ = writeln!(
+            md,
+            "**{all} figures: {holding} hold, {} are known differences from the thesis (below, each with its cause), {verdict}.**\n",
+            known.len()
+        );
+        if !known.is_empty() {
+            let _ = writeln!(md, "Known differences (ours against the thesis's value; why):\n");
+            for f in &known {
+                let _ = writeln!(
+                    md,
+                    "- {}: {} against {}{}: {}",
+                    cell(&f.what),
+                    number(f.value),
+                    number(f.reference),
+                    if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) },
+                    cell(f.known_difference.as_deref().unwrap_or_default())
+                );
+            }
+            md.push('\n');
+        }
         if failed > 0 {
-            let _ = writeln!(md, "Not holding:\n");
+            let _ = writeln!(md, "Failing:\n");
             for f in self.failures() {
                 let _ = writeln!(
                     md,
@@ -185,7 +232,11 @@ impl Report {
             if !s.figures.is_empty() {
                 md.push_str("| figure | ours | reference | tolerance | source | holds |\n|---|---|---|---|---|---|\n");
                 for f in &s.figures {
-                    let what = if f.note.is_empty() { f.what.clone() } else { format!("{} ({})", f.what, f.note) };
+                    let what = if f.note.is_empty() {
+                        cell(&f.what)
+                    } else {
+                        format!("{} ({})", cell(&f.what), cell(&f.note))
+                    };
                     let unit = if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) };
                     let _ = writeln!(
                         md,
@@ -193,8 +244,12 @@ impl Report {
                         number(f.value),
                         number(f.reference),
                         f.tolerance.describe(&f.unit),
-                        f.source,
-                        if f.pass { "yes" } else { "**no**" }
+                        cell(&f.source),
+                        match (f.pass, &f.known_difference) {
+                            (true, _) => "yes",
+                            (false, Some(_)) => "no: known difference",
+                            (false, None) => "**no**",
+                        }
                     );
                 }
                 md.push('\n');
@@ -209,6 +264,16 @@ impl Report {
         }
         md
     }
+}
+
+/// Text for a Markdown table cell (a `|` would end the cell).
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace('\n', " ")
+}
+
+/// The largest |v|; not a number if any is (a NaN sample must not pass as a small error).
+pub fn peak(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m: f64, v| if v.is_nan() || m.is_nan() { f64::NAN } else { m.max(v.abs()) })
 }
 
 /// A number as a reader wants it: four significant digits, an exponent where positional would be long.
@@ -233,8 +298,10 @@ mod tests {
     fn tolerances_hold_as_stated() {
         assert!(Tolerance::Absolute(0.15).holds(2.1, 2.0) && !Tolerance::Absolute(0.15).holds(2.2, 2.0));
         assert!(Tolerance::Relative(0.01).holds(-1.009, -1.0) && !Tolerance::Relative(0.01).holds(-1.02, -1.0));
-        assert!(Tolerance::AtMost.holds(1.0, 1.0) && !Tolerance::AtMost.holds(1.1, 1.0));
+        assert!(Tolerance::AtLeast.holds(1.0, 1.0) && !Tolerance::AtLeast.holds(0.9, 1.0));
         assert!(!Tolerance::Absolute(1.0).holds(f64::NAN, 0.0), "a value that is no number never holds");
+        assert!(!Tolerance::Relative(0.1).holds(1.0, f64::INFINITY), "nor one against an infinite reference");
+        assert!(peak(&[1.0, f64::NAN, -2.0]).is_nan() && peak(&[1.0, -2.0]) == 2.0);
     }
 
     #[test]
@@ -247,9 +314,23 @@ mod tests {
         };
         assert_eq!(report.failures().len(), 1);
         let md = report.markdown();
-        assert!(md.contains("1 do not hold") && md.contains("`x.order`"), "{md}");
+        assert!(md.contains("**1 fail**") && md.contains("`x.order`"), "{md}");
         let json: serde_json::Value = serde_json::to_value(&report).unwrap();
         assert_eq!(json["sections"][0]["figures"][0]["pass"], false);
         assert_eq!(json["sections"][0]["figures"][1]["tolerance"]["value"], 0.15);
+    }
+
+    #[test]
+    fn a_known_difference_is_listed_not_failed() {
+        let thesis =
+            Figure::new("f1", "frequency", 1.137, 1.38, Tolerance::Relative(0.05), "Hz", "App. M").known("softer");
+        let agreeing = Figure::new("f2", "frequency", 1.91, 1.91, Tolerance::Relative(0.05), "Hz", "App. M").known("—");
+        assert!(!thesis.pass && !thesis.fails() && agreeing.pass && agreeing.known_difference.is_none());
+        let report = Report {
+            quick: false,
+            sections: vec![Section { title: "S".into(), figures: vec![thesis, agreeing], ..Default::default() }],
+        };
+        assert!(report.failures().is_empty() && report.known_differences().len() == 1);
+        assert!(report.markdown().contains("1 are known differences"), "{}", report.markdown());
     }
 }

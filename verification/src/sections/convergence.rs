@@ -115,12 +115,13 @@ pub fn section(case: &Case, make: SystemFactory, tick: &dyn Fn()) -> Result<Sect
             }
             // A run that stops at a coarse step is a finding of the table (a heavy train and a high degree
             // at 8 ms); one in the fitted range fails the study.
-            if let Some(Err(e)) = runs[runs.len().saturating_sub(FIT_STEPS)..].iter().find(|r| r.is_err()) {
+            let fitted = &runs[runs.len().saturating_sub(FIT_STEPS)..];
+            if let Some(Err(e)) = fitted.iter().find(|r| r.is_err()) {
                 figures.push(
                     Figure::new(
                         format!("convergence.{}.{id}.degree{degree}.runs", case.id),
                         format!("{name}, degree {degree}: runs in the fitted range that stop"),
-                        1.0,
+                        fitted.iter().filter(|r| r.is_err()).count() as f64,
                         0.0,
                         Tolerance::Absolute(0.0),
                         "",

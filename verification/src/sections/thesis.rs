@@ -13,6 +13,9 @@ use vbi_scenario::BridgeModel;
 use crate::matlab_comparison::{compare_run, thesis_runs};
 use crate::report::{Figure, Section, Tolerance};
 
+/// How far a value of ours may lie from the thesis's before its cause must be found (issue 10).
+pub const THESIS_TOLERANCE: f64 = 0.05;
+
 /// The published Matlab runs: each run's peak midspan deflection and, for two masses, each mass's
 /// peak displacement, against the published files.
 pub fn matlab_section() -> Result<Section> {
@@ -77,22 +80,21 @@ pub fn arch_section(space: bool) -> Result<Section> {
         "App. M.2 (the 2D model's mass)",
     ));
     let f = plane.modes(3, None).map_err(anyhow::Error::msg)?.frequencies();
-    let antisymmetric = "the antisymmetric stiffness: ours agrees with the thesis's hand calculation and its 3D model, \
-                         not with its 2D Ansys runs, whose APDL builds the same model (README)";
-    for (k, (thesis, tolerance, note)) in
-        [(1.38, 0.20, antisymmetric), (1.91, 0.01, ""), (3.12, 0.15, antisymmetric)].into_iter().enumerate()
-    {
+    let antisymmetric = "our antisymmetric stiffness agrees with the thesis's hand calculation and its 3D model \
+                         (1.10 Hz), not with its 2D Ansys runs, whose APDL builds the same model from the same data \
+                         (README, \"The tied-arch bridges\")";
+    for (k, thesis) in [1.38, 1.91, 3.12].into_iter().enumerate() {
         figures.push(
             Figure::new(
                 format!("thesis.arch2d.f{}", k + 1),
                 format!("2D model: natural frequency {}", k + 1),
                 f[k],
                 thesis,
-                Tolerance::Relative(tolerance),
+                Tolerance::Relative(THESIS_TOLERANCE),
                 "Hz",
                 "App. M.3.3 (Ansys 2D)",
             )
-            .noting(note),
+            .known(antisymmetric),
         );
     }
     if space {
@@ -122,7 +124,7 @@ pub fn arch_section(space: bool) -> Result<Section> {
                 format!("3D model: the vertical mode nearest Table N.4's {thesis} Hz"),
                 nearest.unwrap_or(f64::NAN),
                 thesis,
-                Tolerance::Relative(0.05),
+                Tolerance::Relative(THESIS_TOLERANCE),
                 "Hz",
                 "Table N.4 (Ansys 3D)",
             ));
