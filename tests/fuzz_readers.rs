@@ -6,14 +6,15 @@
 //! finite run of bounded size; a system's connections name its components; a restored state steps
 //! and answers finite values, or the FMU refuses).
 
-use std::ffi::{c_char, c_void};
+mod common;
+
+use std::ffi::c_char;
 use std::io::Write;
 
 use proptest::prelude::*;
 use vbi_fmi2::Model;
 use vbi_fmi2::entry;
-use vbi_fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
-use vbi_fmi2::instance::{Instance, Logger};
+use vbi_fmi2::ffi::{Fmi2Component, Fmi2Status};
 
 /// One change to a byte string, at a position taken modulo its length.
 #[derive(Clone, Debug)]
@@ -217,31 +218,9 @@ fn zipped(ssd: &[u8]) -> Vec<u8> {
     zip.finish().unwrap().into_inner()
 }
 
-unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: Fmi2Status, _: *const c_char, _: *const c_char) {}
-
 /// An initialized instance of M for the VIRM-6 configuration, stepped 20 ms with loads on.
 fn stepped<M: Model>() -> Fmi2Component {
-    let callbacks = Fmi2CallbackFunctions {
-        // SAFETY: the layer calls the logger with the fixed arguments only (no variadic ones).
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
-                vbi_fmi2::ffi::Fmi2CallbackLogger,
-            >(quiet)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let config = config();
-    let model = M::from_config(&config).unwrap();
-    let guid = vbi_fmi2::guid::guid(M::IDENTIFIER, &config);
-    let c = Box::into_raw(Box::new(Instance::new("fuzz".into(), Logger::new(&callbacks), false, model).with_guid(guid)))
-        as Fmi2Component;
-    assert_eq!(entry::setup_experiment::<M>(c, 0.0), Fmi2Status::Ok);
-    assert_eq!(entry::enter_initialization_mode::<M>(c), Fmi2Status::Ok);
-    assert_eq!(entry::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
+    let c = common::initialized_instance::<M>(&config());
     for k in 0..20 {
         assert_eq!(entry::do_step::<M>(c, k as f64 * 1e-3, 1e-3), Fmi2Status::Ok);
     }

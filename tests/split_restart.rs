@@ -5,14 +5,15 @@
 //! libraries export (fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate,
 //! fmi2SetFMUstate); 64 cases each (`PROPTEST_CASES` for more).
 
-use std::ffi::{c_char, c_void};
+mod common;
+
+use std::ffi::c_char;
 
 use proptest::prelude::*;
 use vbi_bridge_model::BridgeFmu;
 use vbi_fmi2::Model;
 use vbi_fmi2::entry;
-use vbi_fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
-use vbi_fmi2::instance::{Instance, Logger};
+use vbi_fmi2::ffi::{Fmi2Component, Fmi2Status};
 use vehicle::VehicleFmu;
 
 const STEP: f64 = 1e-3;
@@ -22,13 +23,11 @@ fn cases() -> ProptestConfig {
     ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
 }
 
-unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: Fmi2Status, _: *const c_char, _: *const c_char) {}
-
 /// The scenario texts the cases draw from.
 fn config(which: usize, speed: f64) -> String {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/");
     let read = |f: &str| std::fs::read_to_string(format!("{dir}{f}")).unwrap();
-    let text = match which % 5 {
+    let text = match which {
         0 => read("thesis-k2-two-25m.toml"),
         1 => read("virm6-coach-25m.toml").replace("model = \"coach\"", "model = \"2dof\""),
         2 => read("virm6-coach-25m.toml"),
@@ -44,28 +43,7 @@ fn config(which: usize, speed: f64) -> String {
 
 /// An initialized instance of M for `config`.
 fn instance<M: Model>(config: &str) -> Fmi2Component {
-    let callbacks = Fmi2CallbackFunctions {
-        // SAFETY: the layer calls the logger with the fixed arguments only (no variadic ones).
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
-                vbi_fmi2::ffi::Fmi2CallbackLogger,
-            >(quiet)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let model = M::from_config(config).unwrap();
-    let guid = vbi_fmi2::guid::guid(M::IDENTIFIER, config);
-    let c =
-        Box::into_raw(Box::new(Instance::new("split".into(), Logger::new(&callbacks), false, model).with_guid(guid)))
-            as Fmi2Component;
-    assert_eq!(entry::setup_experiment::<M>(c, 0.0), Fmi2Status::Ok);
-    assert_eq!(entry::enter_initialization_mode::<M>(c), Fmi2Status::Ok);
-    assert_eq!(entry::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
-    c
+    common::initialized_instance::<M>(config)
 }
 
 /// The value references of M's variables of a causality: inputs or outputs.

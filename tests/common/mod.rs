@@ -62,3 +62,43 @@ pub fn with_entry_edited(from: &std::path::Path, to: &std::path::Path, name: &st
         |entry, data| if entry == name { edit(String::from_utf8(data).unwrap()).into_bytes() } else { data },
     );
 }
+
+/// A logger that drops every message.
+unsafe extern "C" fn quiet(
+    _: *mut std::ffi::c_void,
+    _: *const std::ffi::c_char,
+    _: vbi_fmi2::ffi::Fmi2Status,
+    _: *const std::ffi::c_char,
+    _: *const std::ffi::c_char,
+) {
+}
+
+/// An instance of M for `config` through the layer the shared libraries export, initialized
+/// (fmi2SetupExperiment at 0, through initialization mode), logging nowhere.
+pub fn initialized_instance<M: vbi_fmi2::Model>(config: &str) -> vbi_fmi2::ffi::Fmi2Component {
+    use std::ffi::{c_char, c_void};
+    use vbi_fmi2::entry;
+    use vbi_fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+    use vbi_fmi2::instance::{Instance, Logger};
+    let callbacks = Fmi2CallbackFunctions {
+        // SAFETY: the layer calls the logger with the fixed arguments only (no variadic ones).
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
+                vbi_fmi2::ffi::Fmi2CallbackLogger,
+            >(quiet)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let model = M::from_config(config).unwrap();
+    let guid = vbi_fmi2::guid::guid(M::IDENTIFIER, config);
+    let c = Box::into_raw(Box::new(Instance::new("test".into(), Logger::new(&callbacks), false, model).with_guid(guid)))
+        as vbi_fmi2::ffi::Fmi2Component;
+    assert_eq!(entry::setup_experiment::<M>(c, 0.0), Fmi2Status::Ok);
+    assert_eq!(entry::enter_initialization_mode::<M>(c), Fmi2Status::Ok);
+    assert_eq!(entry::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
+    c
+}

@@ -33,15 +33,8 @@ const LEAD: f64 = 0.5;
 /// The bogies' static loads, as the test of the modal superposition against HHT takes them,
 /// starting [`LEAD`] before the bridge.
 fn loads(scenario: &Scenario) -> MovingForces {
-    let consist = scenario.consist().unwrap();
-    let g = scenario.run.gravity;
-    let forces = consist
-        .coaches
-        .iter()
-        .flat_map(|c| c.bogies.iter().map(move |b| g * (0.5 * c.body_mass + b.frame_mass + b.wheelset_mass)))
-        .collect();
-    let offsets = scenario.contact_offsets().iter().map(|o| o + LEAD).collect();
-    MovingForces { offsets, forces, speed: scenario.train.speed_ms() }
+    let forces = MovingForces::static_bogie_loads(scenario).unwrap();
+    MovingForces { offsets: forces.offsets.iter().map(|o| o + LEAD).collect(), ..forces }
 }
 
 /// Value references: parameters, then per contact x, force, u, v, a, then midspan.u.

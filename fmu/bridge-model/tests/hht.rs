@@ -18,14 +18,7 @@ const STEP: f64 = 1e-3;
 fn virm6() -> MovingForces {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/virm6-2dof-arch2d.toml");
     let scenario = Scenario::load(&path).unwrap();
-    let consist = scenario.consist().unwrap();
-    let g = scenario.run.gravity;
-    let forces = consist
-        .coaches
-        .iter()
-        .flat_map(|c| c.bogies.iter().map(move |b| g * (0.5 * c.body_mass + b.frame_mass + b.wheelset_mass)))
-        .collect();
-    MovingForces { offsets: scenario.contact_offsets(), forces, speed: SPEED }
+    MovingForces { speed: SPEED, ..MovingForces::static_bogie_loads(&scenario).unwrap() }
 }
 
 /// The end time: the last bogie off the span.
