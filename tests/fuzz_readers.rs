@@ -227,18 +227,6 @@ fn stepped<M: Model>() -> Fmi2Component {
     c
 }
 
-fn serialized<M: Model>(c: Fmi2Component) -> Vec<u8> {
-    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
-    unsafe {
-        assert_eq!(entry::get_fmu_state::<M>(c, &mut state), Fmi2Status::Ok);
-        assert_eq!(entry::serialized_fmu_state_size::<M>(c, state, &mut size), Fmi2Status::Ok);
-        let mut bytes = vec![0 as c_char; size];
-        assert_eq!(entry::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
-        entry::free_fmu_state::<M>(c, &mut state);
-        bytes.into_iter().map(|b| b as u8).collect()
-    }
-}
-
 /// A serialized state of M mutated, and, if `reseal`, given a matching checksum again (a forged
 /// state, past the integrity check, that tests the decoding and what the FMU does with its values):
 /// deserializing it is refused (fmi2Error) or, if accepted, the instance set to it steps and answers
@@ -246,7 +234,7 @@ fn serialized<M: Model>(c: Fmi2Component) -> Vec<u8> {
 fn damaged_states_are_refused<M: Model>(edits: &[Mutation], reseal: bool) -> Result<(), TestCaseError> {
     use sha2::{Digest, Sha256};
     let c = stepped::<M>();
-    let good = serialized::<M>(c);
+    let good = common::serialized_state::<M>(c);
     let (tag, digest) = (8, 32);
     let bytes = if reseal {
         let mut body = good[..tag].to_vec();

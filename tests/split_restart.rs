@@ -100,16 +100,14 @@ fn run<M: Model>(c: Fmi2Component, config: &str, from: usize, to: usize, speed: 
 
 /// The state of `c` serialized, restored into a fresh instance.
 fn moved_to_a_fresh_instance<M: Model>(c: Fmi2Component, config: &str) -> Fmi2Component {
-    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
+    let bytes: Vec<c_char> = common::serialized_state::<M>(c).into_iter().map(|b| b as c_char).collect();
     let fresh = instance::<M>(config);
     unsafe {
-        assert_eq!(entry::get_fmu_state::<M>(c, &mut state), Fmi2Status::Ok);
-        assert_eq!(entry::serialized_fmu_state_size::<M>(c, state, &mut size), Fmi2Status::Ok);
-        let mut bytes = vec![0 as c_char; size];
-        assert_eq!(entry::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
-        entry::free_fmu_state::<M>(c, &mut state);
         let mut restored = std::ptr::null_mut();
-        assert_eq!(entry::deserialize_fmu_state::<M>(fresh, bytes.as_ptr(), size, &mut restored), Fmi2Status::Ok);
+        assert_eq!(
+            entry::deserialize_fmu_state::<M>(fresh, bytes.as_ptr(), bytes.len(), &mut restored),
+            Fmi2Status::Ok
+        );
         assert_eq!(entry::set_fmu_state::<M>(fresh, restored), Fmi2Status::Ok);
         entry::free_fmu_state::<M>(fresh, &mut restored);
     }

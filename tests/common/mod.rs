@@ -102,3 +102,18 @@ pub fn initialized_instance<M: vbi_fmi2::Model>(config: &str) -> vbi_fmi2::ffi::
     assert_eq!(entry::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
     c
 }
+
+/// fmi2GetFMUstate then fmi2SerializeFMUstate of an instance of M: the state's bytes.
+pub fn serialized_state<M: vbi_fmi2::Model>(c: vbi_fmi2::ffi::Fmi2Component) -> Vec<u8> {
+    use vbi_fmi2::entry;
+    use vbi_fmi2::ffi::Fmi2Status;
+    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
+    unsafe {
+        assert_eq!(entry::get_fmu_state::<M>(c, &mut state), Fmi2Status::Ok);
+        assert_eq!(entry::serialized_fmu_state_size::<M>(c, state, &mut size), Fmi2Status::Ok);
+        let mut bytes = vec![0 as std::ffi::c_char; size];
+        assert_eq!(entry::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
+        entry::free_fmu_state::<M>(c, &mut state);
+        bytes.into_iter().map(|b| b as u8).collect()
+    }
+}
