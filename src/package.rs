@@ -155,6 +155,9 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
+    // The library is stored, not deflated: packaging and unpacking it is then a copy (a debug build's
+    // 100 MB took a second to deflate for every configuration; a study makes many).
+    let stored = options.compression_method(zip::CompressionMethod::Stored);
     let entries: [(String, &[u8]); 4] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
         (format!("binaries/{}/{identifier}{}", platform(), std::env::consts::DLL_SUFFIX), &binary),
@@ -162,7 +165,7 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
         ("documentation/index.html".into(), html.as_bytes()),
     ];
     for (name, data) in entries {
-        zip.start_file(name.as_str(), options)?;
+        zip.start_file(name.as_str(), if name.starts_with("binaries/") { stored } else { options })?;
         zip.write_all(data)?;
     }
     zip.finish()?;

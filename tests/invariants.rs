@@ -91,9 +91,11 @@ fn vehicles(masses: &[Mass]) -> String {
         .collect()
 }
 
-/// The recorded columns of a run with the scenario's own coupling.
+/// The recorded columns of a run with the scenario's own coupling. Its FMUs leave the cache after
+/// it (every case is a new configuration: kept, they would fill the disk).
 fn run(s: &Scenario, names: &[&str]) -> Vec<Vec<f64>> {
     let fmus = ScenarioFmus::new(s).unwrap();
+    let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
     let mut sim = fmus.system(false).unwrap();
     let columns = names.iter().map(|n| Column::of(&sim, n).unwrap()).collect();
     let mut recorder = Recorder::in_memory(columns, 1);
@@ -102,6 +104,17 @@ fn run(s: &Scenario, names: &[&str]) -> Vec<Vec<f64>> {
     recorder.finish().unwrap();
     let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
     (1..=names.len()).map(|c| rows.iter().map(|r| r[c]).collect()).collect()
+}
+
+/// Removes the cache entries it holds when dropped.
+struct Cleanup(Vec<std::path::PathBuf>);
+
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        for dir in &self.0 {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
 }
 
 fn peak(v: &[f64]) -> f64 {
