@@ -14,8 +14,6 @@ use vbi_verification::scenario_reference::reference_problem;
 /// The co-simulation's convergence to the reference: every scheme, degree and macro step, with the
 /// iterations and the interface energy residual.
 pub fn cosim_report(path: &Path) -> Result<()> {
-    use vbi_cosim::acceleration::IqnIls;
-    use vbi_cosim::scheme::{GaussSeidel, Implicit, Jacobi, SchemeFactory};
     use vbi_verification::cosim_convergence::{Study, observed_order};
     let scenario = Scenario::load(path)?;
     let mut study = Study::new(&scenario, 8e-3, vbi::coupled::system_factory(&scenario)?)?;
@@ -29,16 +27,8 @@ pub fn cosim_report(path: &Path) -> Result<()> {
     );
     println!("{:<38} {:>8} {:>11} {:>11} {:>6} {:>11}", "scheme", "H ms", "|du| m", "|da| m/s2", "iter", "dE J");
     for degree in 0..=2usize {
-        let makers: Vec<(String, SchemeFactory)> = vec![
-            ("jacobi".into(), Box::new(move || Box::new(Jacobi { degree }))),
-            ("gauss-seidel, vehicle first".into(), Box::new(move || Box::new(GaussSeidel::two(degree, 0)))),
-            ("gauss-seidel, bridge first".into(), Box::new(move || Box::new(GaussSeidel::two(degree, 1)))),
-            (
-                "implicit, iqn-ils, tolerance 1e-12".into(),
-                Box::new(move || Box::new(Implicit::new(degree, Box::new(IqnIls::new(0.5, 8)), 1e-12, 50))),
-            ),
-        ];
-        for (name, make) in &makers {
+        let makers = vbi_verification::sections::convergence::every_scheme(degree);
+        for (name, _, make) in &makers {
             let mut rows = Vec::new();
             for &h in &steps {
                 let row = study.errors(make().as_mut(), h)?;

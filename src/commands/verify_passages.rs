@@ -56,6 +56,20 @@ fn ansys(run: &str) -> Result<Peaks> {
     })
 }
 
+/// A table row of ours beside Ansys's peaks, each midspan value followed by where it is taken.
+fn row(table: &mut String, label: &str, [at_ours, at_theirs]: [&str; 2], ours: &Peaks, theirs: &Peaks) {
+    let _ = writeln!(
+        table,
+        "| {label} | {:.2}{at_ours} / {:.2}{at_theirs} | {:.2} / {:.2} | {:.3} / {:.3} |",
+        ours.midspan * 1e3,
+        theirs.midspan * 1e3,
+        ours.quarter * 1e3,
+        theirs.quarter * 1e3,
+        ours.body,
+        theirs.body
+    );
+}
+
 /// The passages over the 2D arch, and over the 3D one when `space`.
 pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
     let started = Instant::now();
@@ -69,16 +83,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
     for (name, model, run) in models {
         let (ours, theirs) = (passage(&format!("virm6-{model}-arch2d.toml"))?, ansys(&format!("2d_arch_nv_12_{run}"))?);
         tick();
-        let _ = writeln!(
-            table,
-            "| 2D, {name} | {:.2} / {:.2} | {:.2} / {:.2} | {:.3} / {:.3} |",
-            ours.midspan * 1e3,
-            theirs.midspan * 1e3,
-            ours.quarter * 1e3,
-            theirs.quarter * 1e3,
-            ours.body,
-            theirs.body
-        );
+        row(&mut table, &format!("2D, {name}"), ["", ""], &ours, &theirs);
         figures.push(Figure::new(
             format!("passages.arch2d.{model}.midspan"),
             format!("2D arch, {name}: peak midspan deflection"),
@@ -123,16 +128,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
             let (ours, theirs) =
                 (passage(&format!("virm6-{model}-arch3d.toml"))?, ansys(&format!("3d_arch_nv_12_{run}"))?);
             tick();
-            let _ = writeln!(
-                table,
-                "| 3D, {name} | {:.2} (track line) / {:.2} (z = 0) | {:.2} / {:.2} | {:.3} / {:.3} |",
-                ours.midspan * 1e3,
-                theirs.midspan * 1e3,
-                ours.quarter * 1e3,
-                theirs.quarter * 1e3,
-                ours.body,
-                theirs.body
-            );
+            row(&mut table, &format!("3D, {name}"), [" (track line)", " (z = 0)"], &ours, &theirs);
             let ratio = ours.body / flat.body;
             figures.push(Figure::new(
                 format!("passages.arch3d.{model}.more-than-2d"),
