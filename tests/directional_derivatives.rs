@@ -122,12 +122,21 @@ fn derivatives_agree_with_differences(mut sim: vbi_cosim::System, in_position: f
         (
             "vehicle",
             &["contact[1].u", "contact[1].v", "contact[1].a", "contact[2].a"],
-            &["contact[1].force", "contact[2].force", "body[1].a", "body[2].a"],
+            &["contact[1].force", "contact[2].force", "body[1].a", "body[2].a", "energy"],
         ),
         (
             "bridge",
             &["contact[1].force", "contact[2].force", "contact[1].x"],
-            &["contact[1].a", "contact[2].a", "contact[1].u", "contact[1].v", "midspan.a", "midspan.u", "quarter.u"],
+            &[
+                "contact[1].a",
+                "contact[2].a",
+                "contact[1].u",
+                "contact[1].v",
+                "midspan.a",
+                "midspan.u",
+                "quarter.u",
+                "energy",
+            ],
         ),
     ];
     for (name, knowns, unknowns) in cases {
@@ -152,7 +161,10 @@ fn derivatives_agree_with_differences(mut sim: vbi_cosim::System, in_position: f
                 let fd = (high[j] - low[j]) / (2.0 * step);
                 // Central differences err by O(step²) on curvature and by rounding / step.
                 let relative = if known.ends_with(".x") { in_position } else { 1e-6 };
-                let allowed = relative * fd.abs().max(dd[j].abs()) + 1e-12 * high[j].abs().max(1.0) / step;
+                // The energy sums products over the whole system (HHT's thousands of degrees of
+                // freedom, with cancellation): its rounding is taken as 1e-10 of it.
+                let rounding = if *u == "energy" { 1e-10 } else { 1e-12 };
+                let allowed = relative * fd.abs().max(dd[j].abs()) + rounding * high[j].abs().max(1.0) / step;
                 assert!(
                     (dd[j] - fd).abs() <= allowed,
                     "{name}: ∂{u}/∂{known} = {} by the FMU, {fd} by differences",

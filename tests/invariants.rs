@@ -9,6 +9,9 @@
 //! - A suspension made very stiff tends to the moving mass (the same mass as wheelsets that follow
 //!   the rail).
 //! - A symmetric bridge crossed in the other direction gives the same midspan history.
+//! - An undamped train standing on an undamped beam, its weight put on at t = 0, keeps the energy
+//!   of the two FMUs (the Vehicle FMU's includes its weight's potential) at zero under the implicit
+//!   scheme, up to the interface residual and the interface polynomials' error.
 
 use proptest::prelude::*;
 use vbi::coupled::{ScenarioFmus, scheme_of};
@@ -115,6 +118,88 @@ impl Drop for Cleanup {
             let _ = std::fs::remove_dir_all(dir);
         }
     }
+}
+
+/// A train of the thesis's kinds: explicit 1-DOF masses, or the VIRM-6 as 2-DOF bogies or coaches.
+#[derive(Clone, Debug)]
+enum Train {
+    Masses(Vec<Mass>),
+    Virm6(&'static str),
+}
+
+/// A beam for the VIRM-6 (391 t): span 20–50 m, f₁ 3–8 Hz, 10–30 t/m.
+fn heavy_beam() -> impl Strategy<Value = Beam> {
+    (20.0..50.0f64, 3.0..8.0f64, 1e4..3e4f64).prop_map(|(length, f1, mass)| {
+        let ei = mass * (2.0 * length * length * f1 / std::f64::consts::PI).powi(2);
+        Beam { length, ei, mass, damping: 0.0 }
+    })
+}
+
+/// A standing case: a beam, a train on it (random masses on a light beam, or the VIRM-6 in each
+/// of its models on a heavy one), the front's place as a fraction of the span, the wheelsets' FMU.
+fn standing_case() -> impl Strategy<Value = (Beam, Train, f64, &'static str)> {
+    let train = prop_oneof![
+        (beam(), masses().prop_map(Train::Masses)),
+        (
+            heavy_beam(),
+            prop_oneof![Just(Train::Virm6("1dof")), Just(Train::Virm6("2dof")), Just(Train::Virm6("coach"))]
+        ),
+    ];
+    (train, 0.3..1.0f64, prop_oneof![Just("bridge"), Just("vehicle")]).prop_map(|((b, t), at, u)| (b, t, at, u))
+}
+
+/// The energy history (vehicle + bridge, J), the bridge's alone, and the interface residual (J) of
+/// `train` standing undamped with its front at `start` on the undamped `beam`, its weight put on at
+/// t = 0, under the implicit scheme (IQN-ILS) at macro step `step` for 1 s; `unsprung` names the FMU
+/// that carries the wheelsets.
+fn standing_energy(
+    bridge: &str,
+    train: &Train,
+    start: f64,
+    unsprung: &str,
+    step: f64,
+    coupling: &str,
+) -> (Vec<f64>, Vec<f64>, f64) {
+    let train_text = match train {
+        Train::Masses(m) => vehicles(&m.iter().map(|m| Mass { damping: 0.0, ..*m }).collect::<Vec<_>>()),
+        Train::Virm6(model) => format!("model = \"{model}\"\npreset = \"virm6\"\n"),
+    };
+    let text = format!(
+        "{bridge}\n\
+         [train]\nspeed = 1e-6\n{train_text}\n[run]\nstep = {step}\nend = 1.0\n{coupling}\n\
+         tolerance = 1e-10\nmax_iterations = 100\nunsprung = \"{unsprung}\"\n"
+    );
+    let s = Scenario::parse(&text, "case.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let fmus = ScenarioFmus::new(&s).unwrap();
+    let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
+    let mut sim = fmus.system(false).unwrap();
+    // Standing: no speed, the front at `start`, every damper of the train at 0.
+    for k in 0..sim.len() {
+        let simulator = sim.simulator_mut(k);
+        let mut set: Vec<(u32, f64)> = Vec::new();
+        for v in simulator.description().variables.iter() {
+            let value = match v.name.as_str() {
+                "speed" => Some(0.0),
+                "start" => Some(start),
+                name if name.ends_with("damping") && !name.ends_with("damping_ratio") => Some(0.0),
+                _ => None,
+            };
+            set.extend(value.map(|value| (v.value_reference, value)));
+        }
+        let (vrs, values): (Vec<u32>, Vec<f64>) = set.into_iter().unzip();
+        simulator.set_real(&vrs, &values).unwrap();
+    }
+    let names = ["vehicle.energy", "bridge.energy"];
+    let columns = names.iter().map(|n| Column::of(&sim, n).unwrap()).collect();
+    let mut recorder = Recorder::in_memory(columns, 1);
+    let mut energy = fmus.energy_monitor(&sim).unwrap();
+    let mut scheme = scheme_of(&s.run, sim.names()).unwrap();
+    simulate(&mut sim, scheme.as_mut(), step, 1.0, &mut [&mut recorder, &mut energy], |_, _| {}).unwrap();
+    recorder.finish().unwrap();
+    let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
+    let total = rows.iter().map(|r| r[1] + r[2]).collect();
+    let bridge = rows.iter().map(|r| r[2]).collect();
+    (total, bridge, energy.residual().0)
 }
 
 fn peak(v: &[f64]) -> f64 {
@@ -232,4 +317,60 @@ proptest! {
         let worst = forth.iter().zip(&back).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         prop_assert!(scale > 0.0 && worst <= 1e-9 * scale, "crossed the other way: {worst:e} of a peak {scale:e}");
     }
+
+    /// An undamped train standing on an undamped beam, its weight put on at t = 0: the two FMUs'
+    /// energies (the train's with its weight's potential, so zero at the start) sum to zero at
+    /// every communication point, up to what the implicit scheme's interface polynomials leave
+    /// (the residual between the sides is below 1e-7 J). That error falls with the step as a
+    /// power (measured on the VIRM-6 over the 25 m beam, 2 → 1 → 0.5 ms: 1.1, 0.047, 0.0032 J of
+    /// 3.5 kJ with the wheelsets on the bridge; 134, 23, 4.8 J with them on the vehicle, where
+    /// the wheel load carries m ẅ of the rail's acceleration). At 1 ms: 1e-4 of the bridge's
+    /// largest energy with the wheelsets on the bridge, 5e-3 with them on the vehicle (64 cases
+    /// measured up to 3.4e-5 and 1.1e-3).
+    #[test]
+    fn a_standing_undamped_train_keeps_the_energy(case in standing_case()) {
+        let (beam, train, at, unsprung) = case;
+        let text = format!("[bridge]\nlength = {}\nEI = {:e}\nmass_per_length = {}\nmodes = 10\n", beam.length, beam.ei, beam.mass);
+        let (total, bridge, residual) = standing_energy(&text, &train, at * beam.length, unsprung, 1e-3, "coupling = \"implicit\"");
+        let (scale, worst) = (peak(&bridge), peak(&total));
+        let allowed = if unsprung == "bridge" { 1e-4 } else { 5e-3 };
+        prop_assert!(scale > 0.0, "the bridge never moves");
+        prop_assert!(residual <= 1e-6 * scale, "interface residual {residual:e} J of {scale:e} J");
+        prop_assert!(worst <= allowed * scale, "|E| up to {worst:e} J, {:e} of the bridge's {scale:e} J (allowed {allowed:e})", worst / scale);
+    }
+}
+
+/// The VIRM-6 coaches standing undamped on the 2D arch (front at 60 m), 1 s under the implicit
+/// scheme: the modal superposition keeps the energy (1e-5 of the bridge's largest; measured
+/// 3e-7); HHT-α with α = 0 (the trapezoidal rule, which conserves a linear system's energy)
+/// within 1e-3 (measured 1.1e-4, the error of the wheelsets' m ẅ across the interface, falling
+/// 3× at half the step); the thesis's α = −0.1 dissipates (−3e-4 measured) and never gains.
+#[test]
+fn the_arch_keeps_its_energy_by_modes_and_by_trapezoidal_hht_and_loses_it_by_hht_alpha() {
+    let implicit = "coupling = \"implicit\"";
+    let coaches = Train::Virm6("coach");
+    let run = |bridge: &str, unsprung: &str, step: f64| {
+        let (total, bridge, residual) = standing_energy(bridge, &coaches, 60.0, unsprung, step, implicit);
+        let scale = peak(&bridge);
+        assert!(scale > 0.0 && residual <= 1e-6 * scale, "residual {residual:e} J of {scale:e} J");
+        (total, scale)
+    };
+    let (modal, scale) = run("[bridge]\nmodel = \"arch2d\"\n", "bridge", 1e-3);
+    assert!(peak(&modal) <= 1e-5 * scale, "modal: |E| up to {:e} J of {scale:e} J", peak(&modal));
+    let trapezoidal = "[bridge]\nmodel = \"arch2d\"\nintegrator = \"hht\"\nhht_alpha = 0.0\n";
+    let (coarse, scale) = run(trapezoidal, "vehicle", 1e-3);
+    let (fine, _) = run(trapezoidal, "vehicle", 5e-4);
+    assert!(peak(&coarse) <= 1e-3 * scale, "HHT α = 0: |E| up to {:e} J of {scale:e} J", peak(&coarse));
+    assert!(
+        peak(&fine) <= 0.5 * peak(&coarse),
+        "HHT α = 0: {:e} J at 0.5 ms, {:e} J at 1 ms",
+        peak(&fine),
+        peak(&coarse)
+    );
+    let (damped, scale) = run("[bridge]\nmodel = \"arch2d\"\nintegrator = \"hht\"\n", "vehicle", 1e-3);
+    let (gain, last) = (damped.iter().fold(0.0f64, |m, e| m.max(*e)), damped.last().copied().unwrap_or(f64::NAN));
+    assert!(
+        gain <= 1e-3 * scale && last <= -1e-4 * scale,
+        "HHT α = −0.1: gains up to {gain:e} J, ends at {last:e} J of {scale:e} J"
+    );
 }

@@ -274,11 +274,8 @@ impl DirectBridge {
         self.work.response = None;
     }
 
-    /// Closes the pending step with the loads now set on `contacts`, and opens one of length `h`.
-    pub fn step(&mut self, contacts: &[ContactLoad], h: f64) -> Result<(), String> {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("HHT needs a positive finite step, got {h}"));
-        }
+    /// The pending step's end state (u, v, a) and nodal loads under the loads now set on `contacts`.
+    fn end_state(&mut self, contacts: &[ContactLoad]) -> Result<([Vec<f64>; 3], Vec<f64>), String> {
         self.predict()?;
         let llt = self.factor()?;
         let c = self.load_factor();
@@ -297,6 +294,15 @@ impl DirectBridge {
             u[i] += du * a[i];
             v[i] += dv * a[i];
         }
+        Ok(([u, v, a], loads))
+    }
+
+    /// Closes the pending step with the loads now set on `contacts`, and opens one of length `h`.
+    pub fn step(&mut self, contacts: &[ContactLoad], h: f64) -> Result<(), String> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("HHT needs a positive finite step, got {h}"));
+        }
+        let ([u, v, a], loads) = self.end_state(contacts)?;
         // Committed only when finite: a failed step leaves the state and the open step as they were.
         if u.iter().chain(&v).chain(&a).any(|x| !x.is_finite()) {
             return Err("HHT's state is no longer finite".into());
@@ -306,6 +312,42 @@ impl DirectBridge {
         self.h = h;
         self.work.response = None;
         Ok(())
+    }
+
+    /// The kinetic and strain energy ½ vᵀ M v + ½ uᵀ K u, J, at the pending step's end under the
+    /// loads now set on `contacts` (one solve with the effective matrix).
+    pub fn energy(&mut self, contacts: &[ContactLoad]) -> Result<f64, String> {
+        let ([u, v, _], _) = self.end_state(contacts)?;
+        let (ku, mv) = self.stiffness_and_mass_times(&u, &v)?;
+        Ok(0.5 * (dot(&u, &ku) + dot(&v, &mv)))
+    }
+
+    /// The energy's derivative along load changes `seed` (one per contact, N): with δa = S⁻¹ c N δF,
+    /// δE = uᵀK (β h² δa) + vᵀM (γ h δa) (before the first step the state does not move).
+    pub fn energy_derivative(&mut self, contacts: &[ContactLoad], seed: &[f64]) -> Result<f64, String> {
+        let ([u, v, _], _) = self.end_state(contacts)?;
+        let (ku, mv) = self.stiffness_and_mass_times(&u, &v)?;
+        let llt = self.factor()?;
+        let c = self.load_factor();
+        let s = self.shared_system()?;
+        let mut loads = vec![0.0; s.n];
+        for (contact, ds) in contacts.iter().zip(seed).filter(|(l, _)| s.loads(l.x)) {
+            s.add_load(contact.x, *ds, &mut loads);
+        }
+        let mut da = Mat::<f64>::from_fn(s.n, 1, |i, _| c * loads[i]);
+        llt.llt.solve_in_place(da.as_mut());
+        let (beta, gamma) = self.newmark();
+        let (du, dv) = if self.h > 0.0 { (beta * self.h * self.h, gamma * self.h) } else { (0.0, 0.0) };
+        Ok((0..s.n).map(|i| (du * ku[i] + dv * mv[i]) * da[(i, 0)]).sum())
+    }
+
+    /// K u and M v.
+    fn stiffness_and_mass_times(&self, u: &[f64], v: &[f64]) -> Result<(Vec<f64>, Vec<f64>), String> {
+        let s = self.system()?;
+        let (mut ku, mut mv) = (vec![0.0; s.n], vec![0.0; s.n]);
+        s.k_rows.apply(u, &mut ku);
+        s.m_rows.apply(v, &mut mv);
+        Ok((ku, mv))
     }
 
     /// Keeps the configuration's system and parameters in a restored state.
@@ -332,4 +374,8 @@ impl DirectBridge {
         }
         Ok(())
     }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -29,6 +29,7 @@ enum Slot {
     QuarterU,
     MidspanA,
     Unsprung(usize),
+    Energy,
 }
 
 /// The bridge FMU's model.
@@ -100,7 +101,8 @@ impl BridgeFmu {
             0 => Slot::MidspanU,
             1 => Slot::QuarterU,
             2 => Slot::MidspanA,
-            j => Slot::Unsprung(j - 3),
+            j if j - 3 < self.contacts => Slot::Unsprung(j - 3),
+            _ => Slot::Energy,
         }
     }
 
@@ -162,6 +164,33 @@ impl BridgeFmu {
                 d.moved();
             }
         }
+    }
+
+    /// The bridge's kinetic and strain energy, J: Σ M_n (q̇_n² + ω_n² q_n²) / 2 over the kept modes
+    /// (M_n the modal mass, eq. D.20), or HHT's ½ vᵀMv + ½ uᵀKu, and ½ m ṙ² of the wheelsets it
+    /// carries.
+    fn energy(&mut self) -> Result<f64, String> {
+        if self.direct.is_some() {
+            let mut loads = std::mem::take(&mut self.outputs.loads);
+            self.loads_into(&mut loads, false);
+            let energy = self.direct.as_mut().map_or(Ok(f64::NAN), |d| d.energy(&loads));
+            self.outputs.loads = loads;
+            return energy;
+        }
+        let b = &self.beam;
+        let modal: f64 = (0..b.modes())
+            .map(|n| {
+                let w = b.circular_frequency(n + 1);
+                0.5 * b.modal_mass() * (b.qd[n].powi(2) + (w * b.q[n]).powi(2))
+            })
+            .sum();
+        let mut wheelsets = 0.0;
+        for i in 0..self.contacts {
+            if self.unsprung[i] > 0.0 {
+                wheelsets += 0.5 * self.unsprung[i] * self.output(3 * i + 1)?.powi(2);
+            }
+        }
+        Ok(modal + wheelsets)
     }
 
     /// Whether wheelsets ride on the bridge side (their inertia enters the modal mass matrix).
@@ -268,6 +297,17 @@ impl Model for BridgeFmu {
             p.variability = Variability::Fixed;
             v.push(p);
         }
+        let energy_inputs = match (&self.direct, self.wheelsets_on_bridge()) {
+            (Some(_), _) => (0..self.contacts).flat_map(|i| [x_index(i), x_index(i) + 1]).collect(),
+            (None, true) => (0..self.contacts).map(x_index).collect(),
+            (None, false) => vec![],
+        };
+        v.push(Variable::output(
+            "energy",
+            "J",
+            "kinetic and strain energy of the bridge (the kept modes, or HHT's full system), with the wheelsets' kinetic energy where this FMU carries them",
+            energy_inputs,
+        ));
         for p in v.iter_mut().take(PARAMETERS) {
             p.variability = Variability::Fixed;
         }
@@ -299,6 +339,7 @@ impl Model for BridgeFmu {
             Slot::QuarterU => self.output(3 * n + 1).unwrap_or(f64::NAN),
             Slot::MidspanA => self.output(3 * n + 2).unwrap_or(f64::NAN),
             Slot::Unsprung(i) => self.unsprung[i],
+            Slot::Energy => self.energy().unwrap_or(f64::NAN),
         }
     }
 
@@ -369,12 +410,19 @@ impl Model for BridgeFmu {
                     _ => None,
                 })
                 .collect();
+            let energy: Vec<bool> = unknowns.iter().map(|&u| self.slot(u) == Slot::Energy).collect();
             let direct = self.direct.as_mut()?;
-            let result = direct.response(&loads, midspan, quarter).map(|response| {
-                for (o, row) in out.iter_mut().zip(rows) {
+            let mut result = direct.response(&loads, midspan, quarter).map(|response| {
+                for (o, row) in out.iter_mut().zip(&rows) {
                     *o = row.map_or(0.0, |k| response.gain_times(k, &f));
                 }
             });
+            if energy.contains(&true) && result.is_ok() {
+                // The energy is quadratic in the loads: its own derivative.
+                result = direct.energy_derivative(&loads, &f).map(|de| {
+                    out.iter_mut().zip(&energy).filter(|(_, e)| **e).for_each(|(o, _)| *o = de);
+                });
+            }
             self.outputs.loads = loads;
             return Some(result);
         }
@@ -425,9 +473,10 @@ impl Model for BridgeFmu {
     }
 
     /// The accelerations are linear in the contact forces (modal superposition, thesis eq. D.11;
-    /// with HHT-α every output is); the positions enter through the shape functions, nonlinearly.
-    fn affine_in(&self, vr: usize) -> bool {
-        matches!(self.slot(vr), Slot::Force(_))
+    /// with HHT-α every output is but the energy, which is quadratic); the positions enter through
+    /// the shape functions, nonlinearly.
+    fn affine_in(&self, output: usize, input: usize) -> bool {
+        self.slot(output) != Slot::Energy && matches!(self.slot(input), Slot::Force(_))
     }
 
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {

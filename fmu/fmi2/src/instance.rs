@@ -240,7 +240,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetDirectionalDerivative: `out` = (∂ unknowns / ∂ knowns) · `seed`, from the model's own
-    /// outputs, unless the model gives it in closed form: for inputs in which the outputs are affine
+    /// outputs, unless the model gives it in closed form: for inputs in which every unknown is affine
     /// (Model::affine_in) the difference at u + seed and u, exact up to rounding; for the others a
     /// central difference along their part of the seed, with a step of 1e-6 · max(1, |u|) of theirs
     /// (error of the order of the step squared).
@@ -290,8 +290,9 @@ impl<M: Model> Instance<M> {
         let mut low = vec![0.0; outputs.len()];
         // The affine knowns and the others apart: J s = J_affine s_affine + J_other s_other.
         for affine in [true, false] {
-            let part: Vec<usize> =
-                (0..inputs.len()).filter(|&k| self.model.affine_in(inputs[k]) == affine && seed[k] != 0.0).collect();
+            let model = &self.model;
+            let affine_in = |k: usize| outputs.iter().all(|&o| model.affine_in(o, inputs[k]));
+            let part: Vec<usize> = (0..inputs.len()).filter(|&k| affine_in(k) == affine && seed[k] != 0.0).collect();
             if part.is_empty() {
                 continue;
             }

@@ -86,9 +86,9 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     ) -> Option<Result<(), String>> {
         None
     }
-    /// Whether every output is affine in input `vr` at a fixed state (then the layer's directional
-    /// derivative in it is exact: the difference of the outputs at u + seed and at u).
-    fn affine_in(&self, _vr: usize) -> bool {
+    /// Whether output `output` is affine in input `input` at a fixed state (then the layer's
+    /// directional derivative in it is exact: the difference of the outputs at u + seed and at u).
+    fn affine_in(&self, _output: usize, _input: usize) -> bool {
         false
     }
 }

@@ -63,12 +63,17 @@ enum Slot {
     CoachU(usize),
     CoachA(usize),
     CoachPitch(usize),
+    Energy,
+    Start,
 }
 
 /// The vehicle FMU's model.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct VehicleFmu {
     speed: f64,
+    /// Position of the front (offset 0) at t = 0, m.
+    #[serde(default)]
+    start: f64,
     gravity: f64,
     offsets: Vec<f64>,
     units: Vec<Unit>,
@@ -143,6 +148,26 @@ impl VehicleFmu {
     }
 }
 
+impl VehicleFmu {
+    /// The train's mechanical energy at the current state and rail inputs, J: per unit
+    /// [`LinearUnit::energy`] (x from static equilibrium, so gravity on the sprung dofs cancels with
+    /// the springs' preload), and per contact the potential W r of its static load W on the rail
+    /// (r upward). Coupled to a bridge that outputs its own energy, the sum changes only by the work
+    /// of the coupling's interface residual and of what keeps the train at its speed.
+    fn energy(&self) -> f64 {
+        let mut total = 0.0;
+        for unit in &self.units {
+            let rail: Vec<(f64, f64)> =
+                unit.spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])).collect();
+            let (x, xd) = unit.z.split_at(unit.built.dofs());
+            total += unit.built.energy(x, xd, &rail);
+            total +=
+                unit.built.contacts.iter().zip(&rail).map(|(support, (r, _))| support.static_load * r).sum::<f64>();
+        }
+        total
+    }
+}
+
 impl Model for VehicleFmu {
     const IDENTIFIER: &'static str = "Vehicle";
     const DESCRIPTION: &'static str = "Railway vehicle: 1-DOF sprung masses, 2-DOF bogies or full coaches (Komen 2016, App. C.3), exact steps for polynomial rail inputs";
@@ -171,6 +196,7 @@ impl Model for VehicleFmu {
         let n = offsets.len();
         let mut fmu = VehicleFmu {
             speed: s.train.speed_ms(),
+            start: 0.0,
             gravity: g,
             offsets,
             units,
@@ -245,7 +271,7 @@ impl Model for VehicleFmu {
             v.push(Variable::output(
                 format!("contact[{i}].x"),
                 "m",
-                format!("position of contact {i}: speed * t - offset ({} m)", self.offsets[c]),
+                format!("position of contact {i}: start + speed * t - offset ({} m)", self.offsets[c]),
                 vec![],
             ));
             v.push(Variable::output(
@@ -292,6 +318,14 @@ impl Model for VehicleFmu {
                 vec![],
             ));
         }
+        let rails: Vec<usize> = (0..self.offsets.len()).flat_map(|c| [index(c, 0), index(c, 1)]).collect();
+        v.push(Variable::output(
+            "energy",
+            "J",
+            "mechanical energy: kinetic and suspension strain energy from static equilibrium on rigid track, the wheelsets' kinetic energy where this FMU carries them, and the potential of the static wheel loads on the rails",
+            rails,
+        ));
+        v.push(Variable::parameter("start", self.start, "m", "position of the front (offset 0) at t = 0"));
         v
     }
 
@@ -307,13 +341,15 @@ impl Model for VehicleFmu {
             Slot::RailU(c) => self.rail[c][0],
             Slot::RailV(c) => self.rail[c][1],
             Slot::RailA(c) => self.rail[c][2],
-            Slot::X(c) => self.speed * self.time - self.offsets[c],
+            Slot::X(c) => self.start + self.speed * self.time - self.offsets[c],
             Slot::Force(c) => self.outputs().per_contact[c][0],
             Slot::BodyU(c) => self.outputs().per_contact[c][1],
             Slot::BodyA(c) => self.outputs().per_contact[c][2],
             Slot::CoachU(j) => self.outputs().per_coach[j][0],
             Slot::CoachA(j) => self.outputs().per_coach[j][1],
             Slot::CoachPitch(j) => self.outputs().per_coach[j][2],
+            Slot::Energy => self.energy(),
+            Slot::Start => self.start,
         }
     }
 
@@ -321,6 +357,7 @@ impl Model for VehicleFmu {
         self.outputs.valid = false;
         match self.slots[vr] {
             Slot::Speed => self.speed = value,
+            Slot::Start => self.start = value,
             Slot::Gravity => self.gravity = value,
             Slot::UnitParameter(u, k) => self.units[u].spec.parameters[k] = value,
             Slot::RailU(c) => self.rail[c][0] = value,
@@ -333,9 +370,11 @@ impl Model for VehicleFmu {
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
     /// The wheel loads and body motions are linear in the rail displacement, velocity and
-    /// acceleration (thesis App. C.3: linear suspensions, unsprung masses following the rail).
-    fn affine_in(&self, vr: usize) -> bool {
-        matches!(self.slots[vr], Slot::RailU(_) | Slot::RailV(_) | Slot::RailA(_))
+    /// acceleration (thesis App. C.3: linear suspensions, unsprung masses following the rail); the
+    /// energy is quadratic.
+    fn affine_in(&self, output: usize, input: usize) -> bool {
+        self.slots[output] != Slot::Energy
+            && matches!(self.slots[input], Slot::RailU(_) | Slot::RailV(_) | Slot::RailA(_))
     }
 
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String> {
@@ -382,7 +421,7 @@ impl Model for VehicleFmu {
         let values = saved.offsets.iter().chain(saved.rail.iter().flatten()).chain(saved.rail_rates.iter().flatten());
         let values =
             values.chain(saved.acceleration_rates.iter().flatten()).chain(saved.units.iter().flat_map(|u| &u.z));
-        if values.chain([&saved.speed, &saved.gravity, &saved.time]).any(|v| !v.is_finite()) {
+        if values.chain([&saved.speed, &saved.start, &saved.gravity, &saved.time]).any(|v| !v.is_finite()) {
             return Err("a value in it is not a finite number".into());
         }
         if saved.speed < 0.0 || saved.gravity < 0.0 {
@@ -398,6 +437,9 @@ impl Model for VehicleFmu {
         }
         if self.gravity < 0.0 {
             return Err(format!("parameter `gravity` must be >= 0, got {}", self.gravity));
+        }
+        if !self.start.is_finite() {
+            return Err(format!("parameter `start` must be a finite position, got {}", self.start));
         }
         for k in 0..self.units.len() {
             self.units[k].spec.validate()?;
@@ -496,6 +538,7 @@ impl VehicleFmu {
         for j in 0..self.coaches.len() {
             slots.extend([Slot::CoachU(j), Slot::CoachA(j), Slot::CoachPitch(j)]);
         }
+        slots.extend([Slot::Energy, Slot::Start]);
         slots
     }
 }

@@ -155,6 +155,16 @@ impl LinearUnit {
         load
     }
 
+    /// Kinetic and strain energy from static equilibrium, J: ½ ẋᵀ M ẋ + ½ Σ k e² over the links,
+    /// and the unsprung masses' ½ m ṙ² (they follow the rail, r and ṙ per contact).
+    pub fn energy(&self, x: &[f64], xd: &[f64], rail: &[(f64, f64)]) -> f64 {
+        let kinetic: f64 = self.masses.iter().zip(xd).map(|(m, v)| 0.5 * m * v * v).sum();
+        let strain: f64 =
+            self.links.iter().map(|link| 0.5 * link.stiffness * self.elongation(link, x, xd, rail).0.powi(2)).sum();
+        let wheelsets: f64 = self.contacts.iter().zip(rail).map(|(c, (_, v))| 0.5 * c.unsprung_mass * v * v).sum();
+        kinetic + strain + wheelsets
+    }
+
     /// Value of a point from a vector of dof values.
     pub fn point(p: &Point, v: &[f64]) -> f64 {
         p.iter().map(|(i, w)| w * v[*i]).sum()
