@@ -6,6 +6,7 @@ pub mod comfort_report;
 pub mod coupled;
 pub mod package;
 pub mod reference_table;
+pub mod standing;
 pub mod summary;
 pub mod sweep;
 pub mod table;

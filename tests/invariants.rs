@@ -15,6 +15,7 @@
 
 use proptest::prelude::*;
 use vbi::coupled::{ScenarioFmus, scheme_of};
+use vbi::standing::StandingEnergy;
 use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
@@ -148,10 +149,9 @@ fn standing_case() -> impl Strategy<Value = (Beam, Train, f64, &'static str)> {
     (train, 0.3..1.0f64, prop_oneof![Just("bridge"), Just("vehicle")]).prop_map(|((b, t), at, u)| (b, t, at, u))
 }
 
-/// The energy history (vehicle + bridge, J), the bridge's alone, and the interface residual (J) of
-/// `train` standing undamped with its front at `start` on the undamped `beam`, its weight put on at
-/// t = 0, under the implicit scheme (IQN-ILS) at macro step `step` for 1 s; `unsprung` names the FMU
-/// that carries the wheelsets.
+/// The energy of `train` standing undamped with its front at `start` on `bridge` (the scenario's
+/// `[bridge]` table), its weight put on at t = 0, for 1 s at macro step `step` with `coupling`
+/// (`[run]` lines); `unsprung` names the FMU that carries the wheelsets.
 fn standing_energy(
     bridge: &str,
     train: &Train,
@@ -159,47 +159,19 @@ fn standing_energy(
     unsprung: &str,
     step: f64,
     coupling: &str,
-) -> (Vec<f64>, Vec<f64>, f64) {
+) -> StandingEnergy {
     let train_text = match train {
-        Train::Masses(m) => vehicles(&m.iter().map(|m| Mass { damping: 0.0, ..*m }).collect::<Vec<_>>()),
+        Train::Masses(m) => vehicles(m),
         Train::Virm6(model) => format!("model = \"{model}\"\npreset = \"virm6\"\n"),
     };
     let text = format!(
-        "{bridge}\n\
-         [train]\nspeed = 1e-6\n{train_text}\n[run]\nstep = {step}\nend = 1.0\n{coupling}\n\
+        "{bridge}\n[train]\nspeed = 1e-6\n{train_text}\n[run]\nstep = {step}\nend = 1.0\n{coupling}\n\
          tolerance = 1e-10\nmax_iterations = 100\nunsprung = \"{unsprung}\"\n"
     );
     let s = Scenario::parse(&text, "case.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
     let fmus = ScenarioFmus::new(&s).unwrap();
     let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
-    let mut sim = fmus.system(false).unwrap();
-    // Standing: no speed, the front at `start`, every damper of the train at 0.
-    for k in 0..sim.len() {
-        let simulator = sim.simulator_mut(k);
-        let mut set: Vec<(u32, f64)> = Vec::new();
-        for v in simulator.description().variables.iter() {
-            let value = match v.name.as_str() {
-                "speed" => Some(0.0),
-                "start" => Some(start),
-                name if name.ends_with("damping") && !name.ends_with("damping_ratio") => Some(0.0),
-                _ => None,
-            };
-            set.extend(value.map(|value| (v.value_reference, value)));
-        }
-        let (vrs, values): (Vec<u32>, Vec<f64>) = set.into_iter().unzip();
-        simulator.set_real(&vrs, &values).unwrap();
-    }
-    let names = ["vehicle.energy", "bridge.energy"];
-    let columns = names.iter().map(|n| Column::of(&sim, n).unwrap()).collect();
-    let mut recorder = Recorder::in_memory(columns, 1);
-    let mut energy = fmus.energy_monitor(&sim).unwrap();
-    let mut scheme = scheme_of(&s.run, sim.names()).unwrap();
-    simulate(&mut sim, scheme.as_mut(), step, 1.0, &mut [&mut recorder, &mut energy], |_, _| {}).unwrap();
-    recorder.finish().unwrap();
-    let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
-    let total = rows.iter().map(|r| r[1] + r[2]).collect();
-    let bridge = rows.iter().map(|r| r[2]).collect();
-    (total, bridge, energy.residual().0)
+    vbi::standing::standing_energy(&fmus, &s.run, start, step, 1.0).unwrap()
 }
 
 fn peak(v: &[f64]) -> f64 {
@@ -320,20 +292,27 @@ proptest! {
 
     /// An undamped train standing on an undamped beam, its weight put on at t = 0: the two FMUs'
     /// energies (the train's with its weight's potential, so zero at the start) sum to zero at
-    /// every communication point, up to what the implicit scheme's interface polynomials leave
-    /// (the residual between the sides is below 1e-7 J). That error falls with the step as a
-    /// power (measured on the VIRM-6 over the 25 m beam, 2 → 1 → 0.5 ms: 1.1, 0.047, 0.0032 J of
-    /// 3.5 kJ with the wheelsets on the bridge; 134, 23, 4.8 J with them on the vehicle, where
-    /// the wheel load carries m ẅ of the rail's acceleration). At 1 ms: 1e-4 of the bridge's
-    /// largest energy with the wheelsets on the bridge, 5e-3 with them on the vehicle (64 cases
-    /// measured up to 3.4e-5 and 1.1e-3).
+    /// every communication point, up to what the implicit scheme's interface polynomials leave;
+    /// the residual between the sides stays below 1e-6 of the exchange. That error falls with the
+    /// step as a power (the VIRM-6 over the 25 m beam, 2 → 1 → 0.5 ms: 1.1, 0.047, 0.0032 J of
+    /// 3.5 kJ with the wheelsets on the bridge; 134, 23, 4.8 J with them on the vehicle, whose
+    /// wheel load carries m ẅ of the rail's acceleration). The macro step is 1 ms or less, so that
+    /// ω_N H ≤ 2 for the highest mode: with the wheelsets on the vehicle (the VIRM-6's 1-DOF model
+    /// puts 10 t under each contact) the implicit scheme diverges beyond, in 25 of 400 random
+    /// stiff beams at 1 ms (f₁ ≥ 5 Hz, ω₁₀H up to 5), under IQN-ILS and Aitken alike, while the
+    /// default coupling and the wheelsets on the bridge keep the energy there. Allowed: 1e-4 of the
+    /// bridge's largest energy with the wheelsets on the bridge, 1e-3 with them on the vehicle (256
+    /// cases measured up to 1.5e-5 and 1.9e-4).
     #[test]
     fn a_standing_undamped_train_keeps_the_energy(case in standing_case()) {
         let (beam, train, at, unsprung) = case;
         let text = format!("[bridge]\nlength = {}\nEI = {:e}\nmass_per_length = {}\nmodes = 10\n", beam.length, beam.ei, beam.mass);
-        let (total, bridge, residual) = standing_energy(&text, &train, at * beam.length, unsprung, 1e-3, "coupling = \"implicit\"");
-        let (scale, worst) = (peak(&bridge), peak(&total));
-        let allowed = if unsprung == "bridge" { 1e-4 } else { 5e-3 };
+        // The macro step resolves the highest mode, ω_N H ≤ 2 (see above).
+        let highest = 2.0 * std::f64::consts::PI * 100.0 * beam.first_frequency();
+        let step = (2.0 / highest).min(1e-3);
+        let e = standing_energy(&text, &train, at * beam.length, unsprung, step, "coupling = \"implicit\"");
+        let (scale, worst, residual) = (e.scale(), e.worst(), e.residual);
+        let allowed = if unsprung == "bridge" { 1e-4 } else { 1e-3 };
         prop_assert!(scale > 0.0, "the bridge never moves");
         prop_assert!(residual <= 1e-6 * scale, "interface residual {residual:e} J of {scale:e} J");
         prop_assert!(worst <= allowed * scale, "|E| up to {worst:e} J, {:e} of the bridge's {scale:e} J (allowed {allowed:e})", worst / scale);
@@ -350,25 +329,21 @@ fn the_arch_keeps_its_energy_by_modes_and_by_trapezoidal_hht_and_loses_it_by_hht
     let implicit = "coupling = \"implicit\"";
     let coaches = Train::Virm6("coach");
     let run = |bridge: &str, unsprung: &str, step: f64| {
-        let (total, bridge, residual) = standing_energy(bridge, &coaches, 60.0, unsprung, step, implicit);
-        let scale = peak(&bridge);
+        let e = standing_energy(bridge, &coaches, 60.0, unsprung, step, implicit);
+        let (scale, residual) = (e.scale(), e.residual);
         assert!(scale > 0.0 && residual <= 1e-6 * scale, "residual {residual:e} J of {scale:e} J");
-        (total, scale)
+        (e, scale)
     };
     let (modal, scale) = run("[bridge]\nmodel = \"arch2d\"\n", "bridge", 1e-3);
-    assert!(peak(&modal) <= 1e-5 * scale, "modal: |E| up to {:e} J of {scale:e} J", peak(&modal));
+    assert!(modal.worst() <= 1e-5 * scale, "modal: |E| up to {:e} J of {scale:e} J", modal.worst());
     let trapezoidal = "[bridge]\nmodel = \"arch2d\"\nintegrator = \"hht\"\nhht_alpha = 0.0\n";
     let (coarse, scale) = run(trapezoidal, "vehicle", 1e-3);
     let (fine, _) = run(trapezoidal, "vehicle", 5e-4);
-    assert!(peak(&coarse) <= 1e-3 * scale, "HHT α = 0: |E| up to {:e} J of {scale:e} J", peak(&coarse));
-    assert!(
-        peak(&fine) <= 0.5 * peak(&coarse),
-        "HHT α = 0: {:e} J at 0.5 ms, {:e} J at 1 ms",
-        peak(&fine),
-        peak(&coarse)
-    );
+    let (coarse, fine) = (coarse.worst(), fine.worst());
+    assert!(coarse <= 1e-3 * scale, "HHT α = 0: |E| up to {coarse:e} J of {scale:e} J");
+    assert!(fine <= 0.5 * coarse, "HHT α = 0: {fine:e} J at 0.5 ms, {coarse:e} J at 1 ms");
     let (damped, scale) = run("[bridge]\nmodel = \"arch2d\"\nintegrator = \"hht\"\n", "vehicle", 1e-3);
-    let (gain, last) = (damped.iter().fold(0.0f64, |m, e| m.max(*e)), damped.last().copied().unwrap_or(f64::NAN));
+    let (gain, last) = (damped.gain(), damped.total.last().copied().unwrap_or(f64::NAN));
     assert!(
         gain <= 1e-3 * scale && last <= -1e-4 * scale,
         "HHT α = −0.1: gains up to {gain:e} J, ends at {last:e} J of {scale:e} J"

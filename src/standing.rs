@@ -1,0 +1,78 @@
+//! A train standing on the bridge, undamped, its weight put on at t = 0: the energy test of a
+//! coupling (issue 12, item 3). Standing, because a moving train's total changes by the work of
+//! what keeps its speed (F v ∂w/∂x per wheel), which neither FMU sees.
+
+use anyhow::{Context, Result};
+use vbi_cosim::observer::{Column, Recorder};
+use vbi_cosim::simulate;
+use vbi_scenario::Run;
+
+use crate::coupled::{ScenarioFmus, scheme_of};
+
+/// The energies of a standing run, one per communication point.
+#[derive(Clone, Debug)]
+pub struct StandingEnergy {
+    /// Vehicle + bridge (the `energy` outputs; the vehicle's includes its static loads' potential,
+    /// so the total starts at zero), J.
+    pub total: Vec<f64>,
+    /// The bridge's alone, J.
+    pub bridge: Vec<f64>,
+    /// The energy monitor's interface residual: vehicle-side − bridge-side work, J.
+    pub residual: f64,
+}
+
+impl StandingEnergy {
+    /// The largest |total|, J.
+    pub fn worst(&self) -> f64 {
+        self.total.iter().fold(0.0, |m, e| if e.is_nan() { f64::NAN } else { m.max(e.abs()) })
+    }
+
+    /// The bridge's largest energy, J (the scale of the exchange).
+    pub fn scale(&self) -> f64 {
+        self.bridge.iter().fold(0.0, |m, e| m.max(e.abs()))
+    }
+
+    /// The largest total, J (a dissipating scheme never gains).
+    pub fn gain(&self) -> f64 {
+        self.total.iter().fold(0.0, |m, e| m.max(*e))
+    }
+}
+
+/// Runs `fmus` with the train standing (speed 0 in both FMUs) with its front at `start` (m), every
+/// damper of the train at 0 (the bridge's damping is the scenario's: give it none), with the
+/// coupling of `run` at macro step `step` until `end`.
+pub fn standing_energy(fmus: &ScenarioFmus, run: &Run, start: f64, step: f64, end: f64) -> Result<StandingEnergy> {
+    let mut sim = fmus.system(false)?;
+    for k in 0..sim.len() {
+        let simulator = sim.simulator_mut(k);
+        let set: Vec<(u32, f64)> = simulator
+            .description()
+            .variables
+            .iter()
+            .filter_map(|v| {
+                let value = match v.name.as_str() {
+                    "speed" => 0.0,
+                    "start" => start,
+                    name if name.ends_with("damping") => 0.0,
+                    _ => return None,
+                };
+                Some((v.value_reference, value))
+            })
+            .collect();
+        let (vrs, values): (Vec<u32>, Vec<f64>) = set.into_iter().unzip();
+        simulator.set_real(&vrs, &values)?;
+    }
+    let columns = ["vehicle.energy", "bridge.energy"].iter().map(|n| Column::of(&sim, n)).collect::<Result<_, _>>()?;
+    let mut recorder = Recorder::in_memory(columns, 1);
+    let mut energy = fmus.energy_monitor(&sim)?;
+    let mut scheme = scheme_of(run, sim.names())?;
+    simulate(&mut sim, scheme.as_mut(), step, end, &mut [&mut recorder, &mut energy], |_, _| {})
+        .context("the standing train's run")?;
+    recorder.finish()?;
+    let rows: Vec<&[f64]> = recorder.rows().collect();
+    Ok(StandingEnergy {
+        total: rows.iter().map(|r| r[1] + r[2]).collect(),
+        bridge: rows.iter().map(|r| r[2]).collect(),
+        residual: energy.residual().0,
+    })
+}
