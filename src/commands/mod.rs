@@ -8,5 +8,6 @@ pub mod reference;
 pub mod run;
 pub mod sweep;
 pub mod verify;
+pub mod verify_energy;
 pub mod verify_passages;
 pub mod verify_report;

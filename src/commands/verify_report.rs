@@ -127,7 +127,8 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("--out {}: cannot create it", out.display()))?;
     let cases = cases(quick)?;
     let passages = if quick { 3 } else { 6 };
-    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 3 + passages;
+    let standing = if quick { 12 } else { 24 };
+    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 3 + passages + standing;
     let bar = indicatif::ProgressBar::new(runs as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg:28} {wide_bar} {pos}/{len} {elapsed}")
@@ -151,6 +152,8 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     bar.set_message("the tied arches");
     sections.push(thesis::arch_section(!quick)?);
     tick();
+    bar.set_message("energy of a standing train");
+    sections.push(super::verify_energy::section(quick, &tick)?);
     bar.set_message("the passages over the arches");
     sections.push(super::verify_passages::section(!quick, &tick)?);
     bar.finish_and_clear();
