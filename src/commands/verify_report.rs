@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use vbi::coupled::{NAMES, scheme_of};
 use vbi_scenario::Scenario;
 use vbi_verification::report::{Report, Section};
-use vbi_verification::sections::{convergence, modes, thesis};
+use vbi_verification::sections::{convergence, mesh, modes, thesis};
 
 /// The macro steps of the convergence studies, s: 8 ms down to 0.125 ms.
 const STEPS: [f64; 7] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4];
@@ -128,7 +128,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let cases = cases(quick)?;
     let passages = if quick { 3 } else { 6 };
     let standing = if quick { 12 } else { 24 };
-    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 3 + passages + standing;
+    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 4 + passages + standing;
     let bar = indicatif::ProgressBar::new(runs as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg:28} {wide_bar} {pos}/{len} {elapsed}")
@@ -145,6 +145,9 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     }
     bar.set_message("modes");
     sections.push(modes::section("e13", "App. E.1.3", &cases[0].scenario)?);
+    tick();
+    bar.set_message("the finite-element beam's mesh");
+    sections.push(mesh::section()?);
     tick();
     bar.set_message("the thesis's Matlab runs");
     sections.push(thesis::matlab_section()?);

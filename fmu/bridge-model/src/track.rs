@@ -85,7 +85,9 @@ impl TrackModes {
             return Err("the track's modes need positive finite frequencies and finite shapes".into());
         }
         // Each mode's largest θ/v: the wavenumber of a sine (θ = βv); the step's parts keep
-        // β v h at most one radian for the fastest.
+        // β v h at most one radian for the fastest. No mode's wave is shorter than an element (a
+        // mode whose nodes all sit at the mesh's nodes has v ≈ 0 there and θ ≠ 0): at most 2π/l.
+        let shortest = nodes.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
         let wavenumber = (0..modes)
             .map(|n| {
                 let (mut v, mut t) = (0.0f64, 0.0f64);
@@ -93,6 +95,7 @@ impl TrackModes {
                     v = v.max(values[2 * (k * modes + n)].abs());
                     t = t.max(values[2 * (k * modes + n) + 1].abs());
                 }
+                let v = v.max(t * shortest / (2.0 * std::f64::consts::PI));
                 if v > 0.0 { t / v } else { 0.0 }
             })
             .fold(0.0, f64::max);

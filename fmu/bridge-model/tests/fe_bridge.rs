@@ -147,3 +147,19 @@ fn steps_across_nodes_keep_the_passage() {
     println!("quarter-span deflection: worst difference {worst:.3e} m of peak {peak:.3e} m");
     assert!(worst < 1e-11 * peak, "{worst} of {peak}");
 }
+
+/// A mode whose nodes all sit at the mesh's (a beam of five elements, its fifth mode: v = 0 at every
+/// node, θ ≠ 0) has the wavenumber of one wave an element at most, not θ/v of rounding: the step
+/// is taken, not refused as needing 10¹² parts.
+#[test]
+fn a_mode_with_its_nodes_at_the_mesh_nodes_has_a_bounded_wavenumber() {
+    use vbi_bridge_model::frame::element::Section;
+    let section = Section { youngs_modulus: 2.87e9, area: 4.52, second_moment: 2.887, mass_per_length: 2303.0 };
+    let frame = vbi_bridge_model::frame::simply_supported_beam(25.0, section, 5);
+    let modes = frame.modes(usize::MAX).unwrap();
+    let track = frame.track_modes(&modes, &(0..=5).collect::<Vec<_>>()).unwrap();
+    assert!(track.wavenumber() <= 2.0 * std::f64::consts::PI / 5.0 * (1.0 + 1e-12), "{}", track.wavenumber());
+    let mut beam = ModalBeam::on_track(Arc::new(track), 0.0);
+    let contact = ContactLoad { x: 3.0, speed: 27.78, force: [5.6e4, 0.0, 0.0], unsprung_mass: 0.0 };
+    beam.advance(0.0, 5e-4, &[contact], &mut StepCache::default()).unwrap();
+}

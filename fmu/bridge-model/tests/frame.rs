@@ -28,6 +28,18 @@ fn frequencies(elements: usize) -> (Vec<f64>, Vec<f64>) {
     (bending, axial)
 }
 
+/// A fine mesh keeps its lowest frequencies: 500 elements (the K.1 study's finest) give f₁, f₂, f₃
+/// within 1e-6 (the reduction on the mass matrix gave f₁ 56 % off there: its rounding grows as
+/// ω_max² / ω₁², ten orders of magnitude at this mesh).
+#[test]
+fn a_fine_mesh_keeps_its_lowest_frequencies() {
+    let (bending, _) = frequencies(500);
+    for k in 1..=3 {
+        let off = bending[k - 1] / bending_exact(k) - 1.0;
+        assert!(off.abs() < 1e-6, "f{k} {} against {}: {off:e}", bending[k - 1], bending_exact(k));
+    }
+}
+
 #[test]
 fn bending_frequencies_converge_at_the_fourth_order() {
     let meshes = [4, 8, 16, 32];

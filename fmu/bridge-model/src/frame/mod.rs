@@ -162,9 +162,12 @@ impl Frame {
         Ok(all)
     }
 
-    /// The `count` lowest natural modes (all if fewer), by the Cholesky reduction M = L Lᵀ,
-    /// C = L⁻¹ K L⁻ᵀ, C y = ω² y, φ = L⁻ᵀ y (Bathe, *Finite Element Procedures*, §10.2.5), with faer's
-    /// dense Cholesky, triangular solves and symmetric eigensolver.
+    /// The `count` lowest natural modes (all if fewer), by the Cholesky reduction of the inverse
+    /// problem, K = L Lᵀ, C = L⁻¹ M L⁻ᵀ, C y = y / ω², φ = L⁻ᵀ y ω (Bathe, *Finite Element Procedures*,
+    /// §10.2.5, with K and M in each other's place), with faer's dense Cholesky, triangular solves and
+    /// symmetric eigensolver. The lowest modes are C's largest eigenvalues, so they keep their relative
+    /// accuracy however fine the mesh (the reduction on M loses them as ε ω_max² / ω₁²: f₁ 56 % off
+    /// for a beam of 500 elements).
     pub fn modes(&self, count: usize) -> Result<Modes, String> {
         self.modes_where(|_, index| index < count)
     }
@@ -188,20 +191,25 @@ impl Frame {
         let n = free.len();
         let kf = Mat::<f64>::from_fn(n, n, |i, j| k[(free[i], free[j])]);
         let mf = Mat::<f64>::from_fn(n, n, |i, j| m[(free[i], free[j])]);
-        let llt = mf
-            .llt(Side::Lower)
-            .map_err(|_| "the mass matrix is not positive definite: every free degree of freedom needs mass")?;
+        let llt = kf.llt(Side::Lower).map_err(
+            |_| "the stiffness matrix is not positive definite: the frame is a mechanism (check the supports)",
+        )?;
         let l = llt.L();
-        // X = L⁻¹ K, then C = L⁻¹ Xᵀ = L⁻¹ K L⁻ᵀ.
-        let mut x = kf;
+        // X = L⁻¹ M, then C = L⁻¹ Xᵀ = L⁻¹ M L⁻ᵀ.
+        let mut x = mf;
         l.solve_lower_triangular_in_place(x.as_mut());
         let mut c = x.transpose().to_owned();
         l.solve_lower_triangular_in_place(c.as_mut());
         let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
         let eigen = c.self_adjoint_eigen(Side::Lower).map_err(|e| format!("the eigensolver failed: {e:?}"))?;
+        // Ascending 1/ω²: the lowest modes last.
         let values = eigen.S().column_vector();
-        let kept = (0..n).take_while(|&i| keep(values[i].max(0.0).sqrt(), i)).count();
-        let mut y = eigen.U().subcols(0, kept).to_owned();
+        let omega = |i: usize| -> f64 {
+            let mu = values[n - 1 - i];
+            if mu > 0.0 { mu.sqrt().recip() } else { f64::INFINITY }
+        };
+        let kept = (0..n).take_while(|&i| omega(i).is_finite() && keep(omega(i), i)).count();
+        let mut y = Mat::<f64>::from_fn(n, kept, |r, col| eigen.U()[(r, n - 1 - col)] * omega(col));
         l.transpose().solve_upper_triangular_in_place(y.as_mut());
         let mut shapes = DMatrix::zeros(self.dofs(), kept);
         for col in 0..kept {
@@ -209,7 +217,7 @@ impl Frame {
                 shapes[(d, col)] = y[(i, col)];
             }
         }
-        Ok(Modes { omega: (0..kept).map(|i| values[i].max(0.0).sqrt()).collect(), shapes })
+        Ok(Modes { omega: (0..kept).map(omega).collect(), shapes })
     }
 }
 
