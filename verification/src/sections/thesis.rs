@@ -7,7 +7,8 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use vbi_bridge_model::arch::{Kind, frame_of};
+use vbi_bridge_model::arch::{Kind, Model, frame_of};
+use vbi_bridge_model::frame::Frame;
 use vbi_scenario::BridgeModel;
 
 use crate::matlab_comparison::{compare_run, thesis_runs};
@@ -69,7 +70,7 @@ pub fn matlab_section() -> Result<Section> {
 pub fn arch_section(space: bool) -> Result<Section> {
     let started = Instant::now();
     let mut figures = Vec::new();
-    let (plane, _) = frame_of(BridgeModel::Arch2d).map_err(anyhow::Error::msg)?;
+    let (plane, track) = frame_of(BridgeModel::Arch2d).map_err(anyhow::Error::msg)?;
     figures.push(Figure::new(
         "thesis.arch2d.mass",
         "2D model: total mass",
@@ -96,6 +97,9 @@ pub fn arch_section(space: bool) -> Result<Section> {
             )
             .known(antisymmetric),
         );
+    }
+    if let Model::Plane(frame) = &plane {
+        figures.extend(static_checks(frame, &track)?);
     }
     if space {
         let (frame, _) = frame_of(BridgeModel::Arch3d).map_err(anyhow::Error::msg)?;
@@ -140,4 +144,58 @@ pub fn arch_section(space: bool) -> Result<Section> {
         seconds: started.elapsed().as_secs_f64(),
         ..Default::default()
     })
+}
+
+/// App. M.3.1–M.3.2's static checks of the 2D model, 90 kN/m on the girder (`track`: its nodes from
+/// x = 0): everywhere (midspan deflection), and down on the first half, up on the second (quarter
+/// span), beside the thesis's hand calculations and its Ansys model.
+fn static_checks(frame: &Frame, track: &[usize]) -> Result<Vec<Figure>> {
+    const Q: f64 = 90_000.0;
+    let panels = track.len() - 1;
+    let span = frame.nodes[track[panels]][0];
+    let on_girder = |member: usize| member < panels;
+    let deflection = |u: &[f64], x: f64| {
+        let node = track[((x / span) * panels as f64).round() as usize];
+        -u[3 * node + 1]
+    };
+    let full = frame.static_solution(&frame.distributed_load(on_girder, |_| [0.0, -Q])).map_err(anyhow::Error::msg)?;
+    let anti = frame
+        .static_solution(&frame.distributed_load(on_girder, |x| [0.0, if x < span / 2.0 { -Q } else { Q }]))
+        .map_err(anyhow::Error::msg)?;
+    let (midspan, quarter) = (deflection(full.as_slice(), span / 2.0), deflection(anti.as_slice(), span / 4.0));
+    let stiffer = "the thesis's Ansys 2D model is stiffer in the antisymmetric mode than its hand calculation, \
+                   its 3D model and ours (f₁ 1.38 Hz against 1.10 and 1.14), from the same data (README)";
+    Ok(vec![
+        Figure::new(
+            "thesis.arch2d.antisymmetric-hand",
+            "2D model, +90 kN/m on one half and −90 on the other: quarter-span deflection",
+            quarter,
+            0.116246,
+            Tolerance::Relative(THESIS_TOLERANCE),
+            "m",
+            "App. M.3.2 (hand calculation, eq. M.20)",
+        ),
+        Figure::new(
+            "thesis.arch2d.antisymmetric-ansys",
+            "2D model, the same antisymmetric load: quarter-span deflection",
+            quarter,
+            0.085962,
+            Tolerance::Relative(THESIS_TOLERANCE),
+            "m",
+            "App. M.3.2 (Ansys 2D; 26 % below its hand calculation)",
+        )
+        .known(stiffer),
+        // The thesis's own two values of this deflection (hand 0.050973 m, Ansys 0.044133 m) part by
+        // 13.4 % (its words): the reference is no closer than that.
+        Figure::new(
+            "thesis.arch2d.full-load-ansys",
+            "2D model, 90 kN/m on the whole girder: midspan deflection",
+            midspan,
+            0.044133,
+            Tolerance::Relative(0.134),
+            "m",
+            "App. M.3.1 (Ansys 2D)",
+        )
+        .noting("within the thesis's own spread: its hand calculation gives 0.050973 m, 13.4 % above its Ansys run, and its text 0.0611 m \"at one quarter\"; ours is 6 % below the Ansys run, a cause not yet found"),
+    ])
 }
