@@ -11,3 +11,4 @@ pub mod verify;
 pub mod verify_energy;
 pub mod verify_passages;
 pub mod verify_report;
+pub mod verify_rings;

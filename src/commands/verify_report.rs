@@ -128,7 +128,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let cases = cases(quick)?;
     let passages = if quick { 3 } else { 6 };
     let standing = if quick { 12 } else { 24 };
-    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 4 + passages + standing;
+    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 8 + passages + standing;
     let bar = indicatif::ProgressBar::new(runs as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg:28} {wide_bar} {pos}/{len} {elapsed}")
@@ -152,6 +152,8 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     bar.set_message("the thesis's Matlab runs");
     sections.push(thesis::matlab_section()?);
     tick();
+    bar.set_message("natural frequencies");
+    sections.push(super::verify_rings::section(&tick)?);
     bar.set_message("the tied arches");
     sections.push(thesis::arch_section(!quick)?);
     tick();
