@@ -12,3 +12,4 @@ pub mod verify_energy;
 pub mod verify_passages;
 pub mod verify_report;
 pub mod verify_rings;
+pub mod verify_studies;

@@ -128,7 +128,13 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let cases = cases(quick)?;
     let passages = if quick { 3 } else { 6 };
     let standing = if quick { 12 } else { 24 };
-    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>() + 8 + passages + standing;
+    // The cut-offs (3 a model) and, in full, the eight speeds and two dampers.
+    let studies = if quick { 3 } else { 16 };
+    let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>()
+        + 8
+        + passages
+        + standing
+        + studies;
     let bar = indicatif::ProgressBar::new(runs as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg:28} {wide_bar} {pos}/{len} {elapsed}")
@@ -161,6 +167,12 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     sections.push(super::verify_energy::section(quick, &tick)?);
     bar.set_message("the passages over the arches");
     sections.push(super::verify_passages::section(!quick, &tick)?);
+    bar.set_message("the arches' mode cut-off");
+    sections.push(super::verify_studies::cut_off_section(!quick, &tick)?);
+    if !quick {
+        bar.set_message("Figs. 3.18 and 3.20");
+        sections.push(super::verify_studies::parameter_section(&tick)?);
+    }
     bar.finish_and_clear();
     let report = Report { quick, sections };
     report.write(out)?;
