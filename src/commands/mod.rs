@@ -9,6 +9,7 @@ pub mod run;
 pub mod sweep;
 pub mod verify;
 pub mod verify_energy;
+pub mod verify_interop;
 pub mod verify_passages;
 pub mod verify_report;
 pub mod verify_rings;

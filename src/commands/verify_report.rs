@@ -173,6 +173,8 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
         bar.set_message("Figs. 3.18 and 3.20");
         sections.push(super::verify_studies::parameter_section(&tick)?);
     }
+    bar.set_message("interoperability");
+    sections.push(super::verify_interop::section(&tick)?);
     bar.finish_and_clear();
     let report = Report { quick, sections };
     report.write(out)?;

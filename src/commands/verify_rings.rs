@@ -21,34 +21,38 @@ const STEP: f64 = 5e-3;
 /// The thesis's frequencies are given to 0.01 Hz: half of that, and the spectrum's resolution.
 const TOLERANCE: f64 = 0.005 + 1.0 / LENGTH;
 
-/// `fmu` alone, every damper at 0 and `parameters` set, with `inputs` held from t = 0: the
-/// histories of `outputs`.
-fn ring(fmu: &Fmu, parameters: &[(&str, f64)], inputs: &[(&str, f64)], outputs: &[String]) -> Result<Vec<Vec<f64>>> {
+/// The parameters of a ring: every damper of `fmu` at 0, then `parameters`.
+pub fn undamped(fmu: &Fmu, parameters: &[(&str, f64)]) -> Vec<(String, f64)> {
+    let dampers = fmu.description.variables.iter().filter(|v| v.name.ends_with("damping") || v.name == "damping_ratio");
+    dampers.map(|v| (v.name.clone(), 0.0)).chain(parameters.iter().map(|(n, v)| (n.to_string(), *v))).collect()
+}
+
+/// `fmu` alone with the parameters of [`undamped`], `inputs` held from t = 0, for `length` s in
+/// steps of `step`: the histories of `outputs` after each step.
+pub fn ring(
+    fmu: &Fmu,
+    parameters: &[(&str, f64)],
+    inputs: &[(&str, f64)],
+    outputs: &[String],
+    (length, step): (f64, f64),
+) -> Result<Vec<Vec<f64>>> {
     let d = &fmu.description;
     let vr = |name: &str| d.variable(name).map(|v| v.value_reference);
     let mut instance = Instance::new(fmu, "ring", false)?;
-    let mut set: Vec<(u32, f64)> = d
-        .variables
-        .iter()
-        .filter(|v| v.name.ends_with("damping") || v.name == "damping_ratio")
-        .map(|v| (v.value_reference, 0.0))
-        .collect();
-    for (name, v) in parameters {
-        set.push((vr(name)?, *v));
+    for (name, value) in undamped(fmu, parameters) {
+        instance.set_real(&[vr(&name)?], &[value])?;
     }
-    let (vrs, values): (Vec<u32>, Vec<f64>) = set.into_iter().unzip();
-    instance.set_real(&vrs, &values)?;
-    instance.enter_initialization(0.0, Some(LENGTH))?;
+    instance.enter_initialization(0.0, Some(length))?;
     instance.exit_initialization()?;
     for (input, value) in inputs {
         instance.set_real(&[vr(input)?], &[*value])?;
     }
     let watched: Vec<u32> = outputs.iter().map(|o| vr(o)).collect::<Result<_, _>>()?;
-    let steps = (LENGTH / STEP).round() as usize;
+    let steps = (length / step).round() as usize;
     let mut histories = vec![Vec::with_capacity(steps); outputs.len()];
     let mut now = vec![0.0; outputs.len()];
     for k in 0..steps {
-        instance.do_step(k as f64 * STEP, STEP)?;
+        instance.do_step(k as f64 * step, step)?;
         instance.get_real(&watched, &mut now)?;
         for (h, v) in histories.iter_mut().zip(&now) {
             h.push(*v);
@@ -94,8 +98,8 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     let down = -1e-3;
     // 1-DOF: contacts 1 (motor coach) and 3 (trailer coach), eqs. C.39–C.40.
     let one = virm6(TrainModel::OneDof)?;
-    let h = ring(&one.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()])?;
-    let h3 = ring(&one.vehicle, &[], &[("contact[3].u", down)], &["body[3].u".into()])?;
+    let h = ring(&one.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
+    let h3 = ring(&one.vehicle, &[], &[("contact[3].u", down)], &["body[3].u".into()], (LENGTH, STEP))?;
     for (id, what, history, thesis, eq) in
         [("motor", "motor coach", &h[0], 0.95, "C.39"), ("trailer", "trailer coach", &h3[0], 1.04, "C.40")]
     {
@@ -117,7 +121,13 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         (1, "motor-trailer", "motor coach on a trailer bogie", [0.84, 4.72], "C.32–C.33"),
         (3, "trailer-trailer", "trailer coach on a trailer bogie", [0.91, 4.72], "C.37–C.38"),
     ] {
-        let h = ring(&two.vehicle, &[], &[(&format!("contact[{contact}].u"), down)], &[format!("body[{contact}].u")])?;
+        let h = ring(
+            &two.vehicle,
+            &[],
+            &[(&format!("contact[{contact}].u"), down)],
+            &[format!("body[{contact}].u")],
+            (LENGTH, STEP),
+        )?;
         let (f1, f2) = (peak_between(&h[0], 0.2, 2.5), peak_between(&h[0], 2.5, 10.0));
         let _ = writeln!(table, "| Vehicle, 2-DOF | {what} | {f1:.3}, {f2:.3} | {low}, {high} |");
         let source = format!("App. C.3.1, eqs. {eqs}");
@@ -139,7 +149,13 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     tick();
     // The coach: coach 2 (a trailer coach on trailer bogies), its front wheel stepped down.
     let coach = virm6(TrainModel::Coach)?;
-    let h = ring(&coach.vehicle, &[], &[("contact[3].u", down)], &["coach[2].u".into(), "coach[2].pitch".into()])?;
+    let h = ring(
+        &coach.vehicle,
+        &[],
+        &[("contact[3].u", down)],
+        &["coach[2].u".into(), "coach[2].pitch".into()],
+        (LENGTH, STEP),
+    )?;
     let (bounce, pitch) = (peak_between(&h[0], 0.2, 2.5), peak_between(&h[1], 0.2, 2.5));
     let _ = writeln!(
         table,
@@ -164,6 +180,7 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         &[("speed", 0.0), ("EI", 8.29e9)],
         &[("contact[1].x", 12.5), ("contact[1].force", 1e5)],
         &["midspan.u".into()],
+        (LENGTH, STEP),
     )
     .context("the beam's ring")?;
     let beam = peak_between(&h[0], 1.0, 10.0);
@@ -175,7 +192,7 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         4.77,
         "App. G.2.3, eq. G.2",
     ));
-    let mass = ring(&e13.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()])?;
+    let mass = ring(&e13.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
     let sprung = peak_between(&mass[0], 0.5, 10.0);
     let _ = writeln!(table, "| Vehicle, sprung mass | 5750 kg on 1.595e6 N/m | {sprung:.3} | 2.65 |");
     figures.push(frequency(
