@@ -13,6 +13,8 @@
 //!   of the two FMUs (the Vehicle FMU's includes its weight's potential) at zero under the implicit
 //!   scheme, up to the interface residual and the interface polynomials' error.
 
+mod common;
+
 use proptest::prelude::*;
 use vbi::coupled::{ScenarioFmus, scheme_of};
 use vbi::standing::StandingEnergy;
@@ -21,8 +23,7 @@ use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
 
 fn cases() -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(64);
-    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+    common::proptest_config(64)
 }
 
 /// A simply supported beam: span, EI, mass per length, damping ratio.

@@ -19,8 +19,7 @@ use vehicle::VehicleFmu;
 const STEP: f64 = 1e-3;
 
 fn cases() -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(64);
-    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+    common::proptest_config(64)
 }
 
 /// The scenario texts the cases draw from.

@@ -117,3 +117,19 @@ pub fn serialized_state<M: vbi_fmi2::Model>(c: vbi_fmi2::ffi::Fmi2Component) -> 
         bytes.into_iter().map(|b| b as u8).collect()
     }
 }
+
+/// The property tests' configuration: `PROPTEST_CASES` cases (default `default_cases`), nothing
+/// persisted, and a seed drawn here unless `PROPTEST_RNG_SEED` gives one. The seed is printed, so
+/// that a failing test (whose output cargo shows) names the seed that reruns it, beside proptest's
+/// shrunk input.
+pub fn proptest_config(default_cases: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::{Config, RngSeed};
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(default_cases);
+    let mut config = Config { cases, failure_persistence: None, ..Config::default() };
+    if config.rng_seed == RngSeed::Random {
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+        config.rng_seed = RngSeed::Fixed(nanos as u64 ^ u64::from(std::process::id()).rotate_left(32));
+    }
+    eprintln!("proptest: {cases} cases, seed {} (rerun with PROPTEST_RNG_SEED={})", config.rng_seed, config.rng_seed);
+    config
+}
