@@ -139,6 +139,12 @@ impl ScenarioFmus {
         self.system_with(echo, &self.events, None)
     }
 
+    /// Fresh instances joined by the connections, with no wheel entries or exits marked (for runs in
+    /// which the train does not move the way the scenario says, such as a train standing).
+    pub fn system_without_events(&self, echo: bool) -> Result<System> {
+        self.system_with(echo, &[], None)
+    }
+
     /// Fresh instances for `scenario`, which differs from the FMUs' own at most in the train's speed
     /// (a study over speeds): the speed reaches both FMUs as their `speed` parameter, and the wheels'
     /// entries and exits are those of that speed.

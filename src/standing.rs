@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Run;
+use vbi_verification::report::peak;
 
 use crate::coupled::{ScenarioFmus, scheme_of};
 
@@ -17,24 +18,25 @@ pub struct StandingEnergy {
     pub total: Vec<f64>,
     /// The bridge's alone, J.
     pub bridge: Vec<f64>,
-    /// The energy monitor's interface residual: vehicle-side − bridge-side work, J.
+    /// The energy monitor's interface residual: |Σ over the contacts of the vehicle-side − the
+    /// bridge-side work|, J.
     pub residual: f64,
 }
 
 impl StandingEnergy {
-    /// The largest |total|, J.
+    /// The largest |total|, J (NaN if any sample is).
     pub fn worst(&self) -> f64 {
-        self.total.iter().fold(0.0, |m, e| if e.is_nan() { f64::NAN } else { m.max(e.abs()) })
+        peak(&self.total)
     }
 
-    /// The bridge's largest energy, J (the scale of the exchange).
+    /// The bridge's largest energy, J (the scale of the exchange; NaN if any sample is).
     pub fn scale(&self) -> f64 {
-        self.bridge.iter().fold(0.0, |m, e| m.max(e.abs()))
+        peak(&self.bridge)
     }
 
-    /// The largest total, J (a dissipating scheme never gains).
+    /// The largest total, J (a dissipating scheme never gains; NaN if any sample is).
     pub fn gain(&self) -> f64 {
-        self.total.iter().fold(0.0, |m, e| m.max(*e))
+        self.total.iter().fold(0.0, |m: f64, e| if m.is_nan() || e.is_nan() { f64::NAN } else { m.max(*e) })
     }
 }
 
@@ -42,7 +44,8 @@ impl StandingEnergy {
 /// damper of the train at 0 (the bridge's damping is the scenario's: give it none), with the
 /// coupling of `run` at macro step `step` until `end`.
 pub fn standing_energy(fmus: &ScenarioFmus, run: &Run, start: f64, step: f64, end: f64) -> Result<StandingEnergy> {
-    let mut sim = fmus.system(false)?;
+    // Standing, no wheel enters or leaves: none of the scenario's events.
+    let mut sim = fmus.system_without_events(false)?;
     for k in 0..sim.len() {
         let simulator = sim.simulator_mut(k);
         let set: Vec<(u32, f64)> = simulator

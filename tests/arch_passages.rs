@@ -180,11 +180,8 @@ fn the_speed_study_has_the_shape_of_fig_3_18() {
         x.push(mine);
         y.push(theirs);
     }
-    let mean = |a: &[f64]| a.iter().sum::<f64>() / a.len() as f64;
-    let (mx, my) = (mean(&x), mean(&y));
-    let cov: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let r = cov
-        / (x.iter().map(|a| (a - mx).powi(2)).sum::<f64>() * y.iter().map(|b| (b - my).powi(2)).sum::<f64>()).sqrt();
+    use vbi_verification::report::{correlation, mean};
+    let r = correlation(&x, &y);
     println!("Pearson correlation over the eight speeds: {r:.3}");
     assert!(r > 0.7, "correlation {r}");
     // Both grow with speed: the fast half's mean is more than twice the slow half's.

@@ -1,16 +1,17 @@
 //! The verification report's energy study (issue 12, item 3): the VIRM-6 standing undamped on the
-//! 25 m beam (and, in the full report, on the 2D arch), its weight put on at t = 0, under the
-//! implicit scheme: the sum of the FMUs' `energy` outputs stays at zero up to the interface
-//! polynomials' error, which falls with the step.
+//! 25 m beam, its weight put on at t = 0, under the implicit scheme: the sum of the FMUs' `energy`
+//! outputs stays at zero up to the interface polynomials' error, which falls with the step (the
+//! 2D arch's case is in `tests/invariants.rs`).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
 use vbi::coupled::ScenarioFmus;
 use vbi::standing::{StandingEnergy, standing_energy};
-use vbi_scenario::{Coupling, Scenario, TrainModel, UnsprungSide};
+use vbi_scenario::{Coupling, TrainModel, UnsprungSide};
+
+use super::verify_report::scenario;
 use vbi_verification::plot::{Plot, Series};
 use vbi_verification::report::{Figure, Section, Tolerance};
 
@@ -29,8 +30,7 @@ const LEAST_ORDER: f64 = 1.85;
 
 /// One standing run of `file` with `model` and `unsprung`, at `step`.
 fn standing(file: &str, model: TrainModel, unsprung: UnsprungSide, step: f64) -> Result<StandingEnergy> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(file);
-    let mut s = Scenario::load(&path)?;
+    let mut s = scenario(file)?;
     s.train.model = model;
     s.bridge.damping_ratio = 0.0;
     s.run.coupling = Coupling::Implicit;
@@ -68,9 +68,15 @@ pub fn section(quick: bool, tick: &dyn Fn()) -> Result<Section> {
                 errors.push((h, relative));
                 if h == RESOLVED {
                     // With the wheelsets on the vehicle the error grows with their share of the mass
-                    // (the wheel load's m ẅ): the 1-DOF model's 9.8 t per wheel against this light
-                    // beam's 58 t is 7 times the share on the random heavy beams of the tests (1e-3).
-                    let allowed = if side == "bridge" { 1e-4 } else { 1e-2 };
+                    // (the wheel load's m ẅ): the 1-DOF model's 9.8 t per wheel (frame and wheelset)
+                    // against this light beam's 58 t is 7 times the share on the random heavy beams
+                    // of the tests (1e-3); the 2-DOF and coach models' 1.2–1.7 t keep the tests' bound.
+                    let heavy = side == "vehicle" && model == TrainModel::OneDof;
+                    let allowed = match (side, heavy) {
+                        ("bridge", _) => 1e-4,
+                        (_, false) => 1e-3,
+                        _ => 1e-2,
+                    };
                     figures.push(Figure::new(
                         format!("energy.virm6-{name}.{side}.at-0.5ms"),
                         format!("VIRM-6 {name}, wheelsets on the {side}: max |E| over the bridge's largest, H = 0.5 ms"),
@@ -80,10 +86,10 @@ pub fn section(quick: bool, tick: &dyn Fn()) -> Result<Section> {
                         "",
                         "conservation: the undamped coupled system's energy",
                     )
-                    .noting(if side == "bridge" {
-                        "tests/invariants.rs's bound"
-                    } else {
+                    .noting(if heavy {
                         "ten times tests/invariants.rs's bound: the error grows with the wheelsets' share of the mass, here 9.8 t a wheel on a 58 t beam"
+                    } else {
+                        "tests/invariants.rs's bound"
                     }));
                 }
             }

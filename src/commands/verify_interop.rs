@@ -9,52 +9,67 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use serde_json::{Value, json};
 use vbi::coupled::ScenarioFmus;
 use vbi_cosim::Fmu;
-use vbi_scenario::Scenario;
 use vbi_verification::report::{Figure, Section, Tolerance, peak};
 use vbi_verification::scenario_reference::reference_problem;
 
+use super::verify_report::scenario;
 use super::verify_rings::{ring, undamped};
 
 /// The single-FMU runs: 2 s in steps of 1 ms.
 const RUN: (f64, f64) = (2.0, 1e-3);
 
-/// A peer's answer to `request`, or why there is none.
-fn ask(request: &Value) -> Result<Value, String> {
+/// What a peer said.
+enum Answer {
+    /// Its result.
+    Given(Value),
+    /// Not run, and why: no Python environment, or the tool is not installed.
+    Skipped(String),
+    /// It ran and failed (an FMI error in our FMUs among the causes): its figures fail.
+    Failed(String),
+}
+
+/// A peer's answer to `request`.
+fn ask(request: &Value) -> Answer {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let python = std::env::var("VBI_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv/bin/python"));
     if !python.exists() {
-        return Err(format!("no Python environment at {} (scripts/test makes it)", python.display()));
+        return Answer::Skipped(format!("no Python environment at {} (scripts/test makes it)", python.display()));
     }
-    let out = Command::new(&python)
+    let run = Command::new(&python)
         .arg(root.join("scripts/interop_peers.py"))
         .arg(request.to_string())
         .env("LD_LIBRARY_PATH", root.join(".venv/lib"))
-        .output()
-        .map_err(|e| format!("{}: {e}", python.display()))?;
+        .output();
+    let out = match run {
+        Ok(out) => out,
+        Err(e) => return Answer::Skipped(format!("{} does not start: {e}", python.display())),
+    };
     if !out.status.success() {
         let err = String::from_utf8_lossy(&out.stderr);
-        return Err(err.lines().last().unwrap_or("the peer failed").to_string());
+        return Answer::Failed(err.lines().last().unwrap_or("the peer failed").to_string());
     }
-    let answer: Value = serde_json::from_slice(&out.stdout).map_err(|e| format!("the peer's answer: {e}"))?;
-    match answer.get("skipped").and_then(Value::as_str) {
-        Some(why) => Err(why.to_string()),
-        None => Ok(answer),
+    match serde_json::from_slice::<Value>(&out.stdout) {
+        Ok(answer) => match answer.get("skipped").and_then(Value::as_str) {
+            Some(why) => Answer::Skipped(why.to_string()),
+            None => Answer::Given(answer),
+        },
+        Err(e) => Answer::Failed(format!("its answer is not JSON: {e}")),
     }
 }
 
 /// One FMU alone, held inputs, in fmpy and in our FMI layer: the largest difference of each
-/// output's history over its peak.
+/// output's history over its peak (NaN when fmpy failed, with why), or why fmpy was not run.
 fn alone(
     fmu: &Fmu,
     file: &Path,
     parameters: &[(&str, f64)],
     inputs: &[(&str, f64)],
     outputs: &[&str],
-) -> Result<Result<Vec<f64>, String>> {
+) -> Result<Result<(Vec<f64>, String), String>> {
     let names: Vec<String> = outputs.iter().map(|s| s.to_string()).collect();
     let ours = ring(fmu, parameters, inputs, &names, RUN)?;
     let start: serde_json::Map<String, Value> =
@@ -65,8 +80,9 @@ fn alone(
         "outputs": outputs,
     });
     let answer = match ask(&request) {
-        Ok(a) => a,
-        Err(why) => return Ok(Err(why)),
+        Answer::Given(a) => a,
+        Answer::Skipped(why) => return Ok(Err(why)),
+        Answer::Failed(why) => return Ok(Ok((vec![f64::NAN; outputs.len()], format!("fmpy failed: {why}")))),
     };
     let mut differences = Vec::new();
     for (name, mine) in outputs.iter().zip(&ours) {
@@ -75,19 +91,21 @@ fn alone(
             .map(|a| a.iter().filter_map(Value::as_f64).collect())
             .unwrap_or_default();
         if theirs.len() != mine.len() {
-            bail!("fmpy gave {} samples of {name}, ours {}", theirs.len(), mine.len());
+            return Ok(Ok((
+                vec![f64::NAN; outputs.len()],
+                format!("fmpy gave {} samples of {name}, ours {}", theirs.len(), mine.len()),
+            )));
         }
         let worst = mine.iter().zip(&theirs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         differences.push(worst / peak(mine));
     }
-    Ok(Ok(differences))
+    Ok(Ok((differences, String::new())))
 }
 
 /// The study, on App. E.1.3's scenario (the 25 m beam, one sprung mass).
 pub fn section(tick: &dyn Fn()) -> Result<Section> {
     let started = Instant::now();
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml"));
-    let s = Scenario::load(&path)?;
+    let s = scenario("thesis-e1-single-25m.toml")?;
     let fmus = ScenarioFmus::new(&s)?;
     let mut figures = Vec::new();
     let mut skipped = Vec::new();
@@ -112,21 +130,24 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         ),
     ] {
         match alone(fmu, file, &parameters, &inputs, &outputs).with_context(|| format!("{who} in fmpy"))? {
-            Ok(differences) => {
+            Ok((differences, failure)) => {
                 for (name, d) in outputs.iter().zip(differences) {
                     let _ = writeln!(
                         table,
                         "| fmpy simulate_fmu | {who} alone: {name}, largest difference over the peak | | {d:.2e} |"
                     );
-                    figures.push(Figure::new(
-                        format!("interop.fmpy.{}.{name}", who.trim_end_matches(".fmu").to_lowercase()),
-                        format!("{who} alone in fmpy's simulate_fmu: {name}, largest difference over its peak"),
-                        d,
-                        0.0,
-                        Tolerance::Absolute(1e-9),
-                        "",
-                        same,
-                    ));
+                    figures.push(
+                        Figure::new(
+                            format!("interop.fmpy.{}.{name}", who.trim_end_matches(".fmu").to_lowercase()),
+                            format!("{who} alone in fmpy's simulate_fmu: {name}, largest difference over its peak"),
+                            d,
+                            0.0,
+                            Tolerance::Absolute(1e-9),
+                            "",
+                            same,
+                        )
+                        .noting(&failure),
+                    );
                 }
             }
             Err(why) => skipped.push(format!("fmpy simulate_fmu ({who}): {why}")),
@@ -145,26 +166,32 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         ("ecos", "ecos", "bridge::midspan.u", "ecos (ecospy; its fixed-step algorithm)"),
     ] {
         let request = json!({"tool": tool, "ssp": ssp, "stop": s.end_time(), "step": h, "watch": watch});
-        match ask(&request) {
-            Ok(answer) => {
-                let theirs = answer["peak"].as_f64().unwrap_or(f64::NAN);
-                let _ = writeln!(
-                    table,
-                    "| {scheme} | the .ssp at {} ms: peak midspan m | {reference:.6e} (reference) | {theirs:.6e} |",
-                    h * 1e3
-                );
-                figures.push(Figure::new(
-                    format!("interop.{id}.midspan-peak"),
-                    format!("the scenario's .ssp in {scheme} at {} ms: peak midspan deflection", h * 1e3),
-                    theirs,
-                    reference,
-                    Tolerance::Relative(0.01),
-                    "m",
-                    "the reference solution (App. E.1.3, 10 modes)",
-                ));
+        let (theirs, failure) = match ask(&request) {
+            Answer::Given(answer) => (answer["peak"].as_f64().unwrap_or(f64::NAN), String::new()),
+            Answer::Failed(why) => (f64::NAN, format!("{tool} failed: {why}")),
+            Answer::Skipped(why) => {
+                skipped.push(format!("{tool}: {why}"));
+                tick();
+                continue;
             }
-            Err(why) => skipped.push(format!("{tool}: {why}")),
-        }
+        };
+        let _ = writeln!(
+            table,
+            "| {scheme} | the .ssp at {} ms: peak midspan m | {reference:.6e} (reference) | {theirs:.6e} |",
+            h * 1e3
+        );
+        figures.push(
+            Figure::new(
+                format!("interop.{id}.midspan-peak"),
+                format!("the scenario's .ssp in {scheme} at {} ms: peak midspan deflection", h * 1e3),
+                theirs,
+                reference,
+                Tolerance::Relative(0.01),
+                "m",
+                "the reference solution (App. E.1.3, 10 modes)",
+            )
+            .noting(&failure),
+        );
         tick();
     }
     let skipped_text = if skipped.is_empty() { String::new() } else { format!(" Skipped: {}.", skipped.join("; ")) };

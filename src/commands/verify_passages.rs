@@ -4,7 +4,6 @@
 //! full coach against the 2-DOF bogies, the 3D model against the 2D one.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -18,16 +17,22 @@ use vbi_verification::sections::thesis::THESIS_TOLERANCE;
 
 /// Peaks of one passage: midspan and quarter-span deflection (m), the largest body acceleration.
 #[derive(Clone, Copy, Debug)]
-struct Peaks {
-    midspan: f64,
-    quarter: f64,
-    body: f64,
+pub(super) struct Peaks {
+    /// Peak |midspan deflection|, m.
+    pub midspan: f64,
+    /// Peak |quarter-span deflection|, m.
+    pub quarter: f64,
+    /// The largest peak |body acceleration|, m/s².
+    pub body: f64,
 }
 
 /// A shipped scenario run through both FMUs with its own coupling.
 fn passage(file: &str) -> Result<Peaks> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(file);
-    let s = Scenario::load(&path)?;
+    passage_of(&super::verify_report::scenario(file)?).with_context(|| format!("the passage of {file}"))
+}
+
+/// A scenario run through both FMUs with its own coupling: its peaks.
+pub(super) fn passage_of(s: &Scenario) -> Result<Peaks> {
     let fmus = ScenarioFmus::new(&s)?;
     let mut sim = fmus.system(false)?;
     let mut names = vec!["bridge.midspan.u".to_string(), "bridge.quarter.u".to_string()];
@@ -35,8 +40,7 @@ fn passage(file: &str) -> Result<Peaks> {
     let columns = names.iter().map(|n| Column::of(&sim, n)).collect::<Result<Vec<_>, _>>()?;
     let mut recorder = Recorder::in_memory(columns, 1);
     let mut scheme = scheme_of(&s.run, sim.names())?;
-    simulate(&mut sim, scheme.as_mut(), s.run.step, s.end_time(), &mut [&mut recorder], |_, _| {})
-        .with_context(|| format!("the passage of {file}"))?;
+    simulate(&mut sim, scheme.as_mut(), s.run.step, s.end_time(), &mut [&mut recorder], |_, _| {})?;
     recorder.finish()?;
     let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
     let column = |c: usize| rows.iter().map(|r| r[c + 1]).collect::<Vec<f64>>();

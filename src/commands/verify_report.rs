@@ -16,7 +16,8 @@ const STEPS: [f64; 7] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4];
 /// degree 2 is asymptotic (`tests/heavy_trains.rs`).
 const VIRM_STEPS: [f64; 9] = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5];
 
-fn scenario(name: &str) -> Result<Scenario> {
+/// A shipped scenario (`scenarios/NAME`), for the report's studies.
+pub(super) fn scenario(name: &str) -> Result<Scenario> {
     let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(name);
     Ok(Scenario::load(&path)?)
 }
@@ -131,7 +132,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     // The cut-offs (3 a model) and, in full, the eight speeds and two dampers.
     let studies = if quick { 3 } else { 16 };
     let runs = cases.iter().map(|c| 3 * (c.schemes)(0).len() * c.steps.len()).sum::<usize>()
-        + 8
+        + 12
         + passages
         + standing
         + studies;

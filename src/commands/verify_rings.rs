@@ -4,14 +4,14 @@
 //! G.2.3 (the 25 m beam, the 5750 kg sprung mass).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::Instant;
 
+use super::verify_report::scenario;
 use anyhow::{Context, Result};
 use vbi::coupled::ScenarioFmus;
 use vbi_comfort::spectrum::amplitude;
 use vbi_cosim::{Fmu, Instance, Simulator};
-use vbi_scenario::{Scenario, TrainModel};
+use vbi_scenario::TrainModel;
 use vbi_verification::report::{Figure, Section, Tolerance};
 
 /// The ring's length, s, and its sampling interval: a resolution of 1/200 Hz.
@@ -71,11 +71,6 @@ fn peak_between(history: &[f64], from: f64, to: f64) -> f64 {
         .filter(|(f, _)| **f > from && **f < to)
         .max_by(|a, b| a.1.total_cmp(b.1))
         .map_or(f64::NAN, |(f, _)| *f)
-}
-
-fn scenario(file: &str) -> Result<Scenario> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(file);
-    Ok(Scenario::load(&path)?)
 }
 
 /// The VIRM-6 in `model`, its Vehicle FMU.
@@ -138,13 +133,13 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
             low,
             &source,
         ));
-        figures.push(frequency(
-            &format!("rings.2dof.{id}.frame"),
-            format!("2-DOF bogie, {what}: frame mode"),
-            f2,
-            high,
-            &source,
-        ));
+        let frame =
+            frequency(&format!("rings.2dof.{id}.frame"), format!("2-DOF bogie, {what}: frame mode"), f2, high, &source);
+        figures.push(if id == "motor-trailer" {
+            frame.noting("eq. C.33 evaluates to 4.713 Hz with the thesis's own numbers; it prints 4.72")
+        } else {
+            frame
+        });
     }
     tick();
     // The coach: coach 2 (a trailer coach on trailer bogies), its front wheel stepped down.

@@ -3,38 +3,21 @@
 //! author's Ansys runs) and Fig. 3.20 (suspension damping).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::Instant;
 
+use super::verify_report::scenario;
 use anyhow::{Context, Result};
-use vbi::coupled::{ScenarioFmus, scheme_of};
+use vbi::coupled::ScenarioFmus;
 use vbi::sweep::{Parameter, Study};
-use vbi_cosim::observer::{Column, Recorder};
-use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
 use vbi_verification::komen2016::{PublishedSeries, data_folder};
 use vbi_verification::plot::{Plot, Series};
-use vbi_verification::report::{Figure, Section, Tolerance, peak};
-
-fn scenario(file: &str) -> Result<Scenario> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).join(file);
-    Ok(Scenario::load(&path)?)
-}
+use vbi_verification::report::{Figure, Section, Tolerance, correlation, mean, peak};
 
 /// The passage's peaks: midspan, quarter span (m), the largest body acceleration (m/s²).
 fn peaks(s: &Scenario) -> Result<[f64; 3]> {
-    let fmus = ScenarioFmus::new(s)?;
-    let mut sim = fmus.system(false)?;
-    let mut names = vec!["bridge.midspan.u".to_string(), "bridge.quarter.u".to_string()];
-    names.extend((1..=s.contact_count()).map(|i| format!("vehicle.body[{i}].a")));
-    let columns = names.iter().map(|n| Column::of(&sim, n)).collect::<Result<Vec<_>, _>>()?;
-    let mut recorder = Recorder::in_memory(columns, 1);
-    let mut scheme = scheme_of(&s.run, sim.names())?;
-    simulate(&mut sim, scheme.as_mut(), s.run.step, s.end_time(), &mut [&mut recorder], |_, _| {})?;
-    recorder.finish()?;
-    let rows: Vec<&[f64]> = recorder.rows().collect();
-    let column = |c: usize| -> f64 { peak(&rows.iter().map(|r| r[c + 1]).collect::<Vec<_>>()) };
-    Ok([column(0), column(1), (2..names.len()).map(column).fold(0.0, f64::max)])
+    let p = super::verify_passages::passage_of(s)?;
+    Ok([p.midspan, p.quarter, p.body])
 }
 
 /// The mode cut-off: 15, 30 (the shipped scenarios') and 60 Hz, on the 2D arch with the coaches,
@@ -120,11 +103,7 @@ pub fn parameter_section(tick: &dyn Fn()) -> Result<Section> {
         ours.push(mine);
         theirs.push(published);
     }
-    let mean = |a: &[f64]| a.iter().sum::<f64>() / a.len() as f64;
-    let (mx, my) = (mean(&ours), mean(&theirs));
-    let cov: f64 = ours.iter().zip(&theirs).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let spread = |a: &[f64], m: f64| a.iter().map(|x| (x - m).powi(2)).sum::<f64>();
-    let r = cov / (spread(&ours, mx) * spread(&theirs, my)).sqrt();
+    let r = correlation(&ours, &theirs);
     let source = "komen2016/ansys/par_study_velocity (Fig. 3.18)";
     let mut figures = vec![Figure::new(
         "fig3-18.correlation",

@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::beam::ContactLoad;
 use crate::hht::FullSystem;
+use crate::track::dot;
 
 /// Effective matrices kept for this many step lengths (a master's last step is often shorter).
 const KEPT_FACTORS: usize = 4;
@@ -374,8 +375,4 @@ impl DirectBridge {
         }
         Ok(())
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -13,6 +13,7 @@
 
 use crate::beam::{ContactLoad, ModalBeam, StepCache, same_step};
 use crate::modal_step::{FORCE_TERMS, ModeStep};
+use crate::track::dot;
 
 /// A contact at one instant.
 #[derive(Clone, Copy, Debug, Default)]
@@ -81,10 +82,6 @@ fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) {
         }
         b[k] = v / a[k * n + k];
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 impl ModalBeam {

@@ -286,35 +286,46 @@ impl<M: Model> Instance<M> {
         }
         let held: Vec<f64> = inputs.iter().map(|&i| self.model.get_real(i)).collect();
         out.iter_mut().for_each(|o| *o = 0.0);
-        let mut high = vec![0.0; outputs.len()];
-        let mut low = vec![0.0; outputs.len()];
-        // The affine knowns and the others apart: J s = J_affine s_affine + J_other s_other.
-        for affine in [true, false] {
-            let model = &self.model;
-            let affine_in = |k: usize| outputs.iter().all(|&o| model.affine_in(o, inputs[k]));
-            let part: Vec<usize> = (0..inputs.len()).filter(|&k| affine_in(k) == affine && seed[k] != 0.0).collect();
-            if part.is_empty() {
-                continue;
+        // The unknowns in groups of the same affinity to the knowns (an output quadratic in an
+        // input, such as an energy, does not cost the others their exact difference).
+        let signature = |model: &M, o: usize| -> Vec<bool> { inputs.iter().map(|&i| model.affine_in(o, i)).collect() };
+        let mut groups: Vec<(Vec<bool>, Vec<usize>)> = Vec::new();
+        for (j, &o) in outputs.iter().enumerate() {
+            let sig = signature(&self.model, o);
+            match groups.iter_mut().find(|(s, _)| *s == sig) {
+                Some((_, members)) => members.push(j),
+                None => groups.push((sig, vec![j])),
             }
-            let size = part.iter().fold(1.0f64, |m, &k| m.max(held[k].abs()));
-            let largest = part.iter().fold(0.0f64, |m, &k| m.max(seed[k].abs()));
-            let delta = if affine { 1.0 } else { 1e-6 * size / largest };
-            let evaluate = |model: &mut M, factor: f64, values: &mut [f64]| {
+        }
+        for (sig, members) in &groups {
+            let mut high = vec![0.0; members.len()];
+            let mut low = vec![0.0; members.len()];
+            // The affine knowns and the others apart: J s = J_affine s_affine + J_other s_other.
+            for affine in [true, false] {
+                let part: Vec<usize> = (0..inputs.len()).filter(|&k| sig[k] == affine && seed[k] != 0.0).collect();
+                if part.is_empty() {
+                    continue;
+                }
+                let size = part.iter().fold(1.0f64, |m, &k| m.max(held[k].abs()));
+                let largest = part.iter().fold(0.0f64, |m, &k| m.max(seed[k].abs()));
+                let delta = if affine { 1.0 } else { 1e-6 * size / largest };
+                let evaluate = |model: &mut M, factor: f64, values: &mut [f64]| {
+                    for &k in &part {
+                        model.set_real(inputs[k], held[k] + factor * delta * seed[k]);
+                    }
+                    for (v, &j) in values.iter_mut().zip(members) {
+                        *v = model.get_real(outputs[j]);
+                    }
+                };
+                evaluate(&mut self.model, if affine { 0.0 } else { -1.0 }, &mut low);
+                evaluate(&mut self.model, 1.0, &mut high);
                 for &k in &part {
-                    model.set_real(inputs[k], held[k] + factor * delta * seed[k]);
+                    self.model.set_real(inputs[k], held[k]);
                 }
-                for (v, &i) in values.iter_mut().zip(&outputs) {
-                    *v = model.get_real(i);
+                let span = if affine { delta } else { 2.0 * delta };
+                for ((&j, h), l) in members.iter().zip(&high).zip(&low) {
+                    out[j] += (h - l) / span;
                 }
-            };
-            evaluate(&mut self.model, if affine { 0.0 } else { -1.0 }, &mut low);
-            evaluate(&mut self.model, 1.0, &mut high);
-            for &k in &part {
-                self.model.set_real(inputs[k], held[k]);
-            }
-            let span = if affine { delta } else { 2.0 * delta };
-            for ((o, h), l) in out.iter_mut().zip(&high).zip(&low) {
-                *o += (h - l) / span;
             }
         }
         if out.iter().any(|o| !o.is_finite()) {

@@ -72,7 +72,6 @@ enum Slot {
 pub struct VehicleFmu {
     speed: f64,
     /// Position of the front (offset 0) at t = 0, m.
-    #[serde(default)]
     start: f64,
     gravity: f64,
     offsets: Vec<f64>,

@@ -81,7 +81,7 @@ pub fn section() -> Result<Section> {
             "",
             "the analytic beam (App. D.3), ten modes",
         )
-        .noting("the thesis's Ansys beam converged here to within 2.5 % of Matlab (Fig. K.1); that remainder was its time integration and load application, not the mesh"),
+        .noting("the thesis's Ansys beam converged here to within 2.5 % of Matlab (Fig. K.1); ours converges to rounding, so that 2.5 % is not the mesh's (the thesis does not say what it is)"),
     ];
     let plot = Plot {
         file: "mesh-k1.svg".into(),

@@ -98,8 +98,11 @@ pub fn arch_section(space: bool) -> Result<Section> {
             .known(antisymmetric),
         );
     }
+    let mut tables = Vec::new();
     if let Model::Plane(frame) = &plane {
-        figures.extend(static_checks(frame, &track)?);
+        let (checks, table) = static_checks(frame, &track)?;
+        figures.extend(checks);
+        tables.push(table);
     }
     if space {
         let (frame, _) = frame_of(BridgeModel::Arch3d).map_err(anyhow::Error::msg)?;
@@ -138,9 +141,10 @@ pub fn arch_section(space: bool) -> Result<Section> {
         title: "Reproduction: the tied-arch models".into(),
         text: "The 2D (App. M) and 3D (App. N) finite-element models of the Kuilenburgse spoorbrug, built from \
                the thesis's stated data and never tuned: their masses and lowest vertical frequencies beside \
-               the thesis's Ansys models."
+               the thesis's Ansys models, and the 2D model's static checks of App. M.3.1–M.3.2."
             .into(),
         figures,
+        tables,
         seconds: started.elapsed().as_secs_f64(),
         ..Default::default()
     })
@@ -149,7 +153,7 @@ pub fn arch_section(space: bool) -> Result<Section> {
 /// App. M.3.1–M.3.2's static checks of the 2D model, 90 kN/m on the girder (`track`: its nodes from
 /// x = 0): everywhere (midspan deflection), and down on the first half, up on the second (quarter
 /// span), beside the thesis's hand calculations and its Ansys model.
-fn static_checks(frame: &Frame, track: &[usize]) -> Result<Vec<Figure>> {
+fn static_checks(frame: &Frame, track: &[usize]) -> Result<(Vec<Figure>, String)> {
     const Q: f64 = 90_000.0;
     let panels = track.len() - 1;
     let span = frame.nodes[track[panels]][0];
@@ -165,7 +169,7 @@ fn static_checks(frame: &Frame, track: &[usize]) -> Result<Vec<Figure>> {
     let (midspan, quarter) = (deflection(full.as_slice(), span / 2.0), deflection(anti.as_slice(), span / 4.0));
     let stiffer = "the thesis's Ansys 2D model is stiffer in the antisymmetric mode than its hand calculation, \
                    its 3D model and ours (f₁ 1.38 Hz against 1.10 and 1.14), from the same data (README)";
-    Ok(vec![
+    let figures = vec![
         Figure::new(
             "thesis.arch2d.antisymmetric-hand",
             "2D model, +90 kN/m on one half and −90 on the other: quarter-span deflection",
@@ -173,7 +177,7 @@ fn static_checks(frame: &Frame, track: &[usize]) -> Result<Vec<Figure>> {
             0.116246,
             Tolerance::Relative(THESIS_TOLERANCE),
             "m",
-            "App. M.3.2 (hand calculation, eq. M.20)",
+            "App. M.3.2 (hand calculation)",
         ),
         Figure::new(
             "thesis.arch2d.antisymmetric-ansys",
@@ -185,17 +189,14 @@ fn static_checks(frame: &Frame, track: &[usize]) -> Result<Vec<Figure>> {
             "App. M.3.2 (Ansys 2D; 26 % below its hand calculation)",
         )
         .known(stiffer),
-        // The thesis's own two values of this deflection (hand 0.050973 m, Ansys 0.044133 m) part by
-        // 13.4 % (its words): the reference is no closer than that.
-        Figure::new(
-            "thesis.arch2d.full-load-ansys",
-            "2D model, 90 kN/m on the whole girder: midspan deflection",
-            midspan,
-            0.044133,
-            Tolerance::Relative(0.134),
-            "m",
-            "App. M.3.1 (Ansys 2D)",
-        )
-        .noting("within the thesis's own spread: its hand calculation gives 0.050973 m, 13.4 % above its Ansys run, and its text 0.0611 m \"at one quarter\"; ours is 6 % below the Ansys run, a cause not yet found"),
-    ])
+    ];
+    // Not a figure: ours parts from both of the thesis's values by more than 5 %, no cause found.
+    // (Its third value, 0.0611 m "at one quarter", fits a load on half the span, as its code's
+    // comment says: ours gives 0.0748 m there, its antisymmetric part being softer.)
+    let table = format!(
+        "| static check, 2D model | ours m | the thesis's hand calculation m | its Ansys m | checked |\n|---|---|---|---|---|\n\
+         | ±90 kN/m on the halves, quarter span | {quarter:.4} | 0.1162 | 0.0860 | yes (above) |\n\
+         | 90 kN/m everywhere, midspan | {midspan:.4} | 0.0510 | 0.0441 | no: 19 % and 6 % below, a cause not found |\n"
+    );
+    Ok((figures, table))
 }

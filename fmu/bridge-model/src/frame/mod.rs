@@ -167,7 +167,8 @@ impl Frame {
     /// §10.2.5, with K and M in each other's place), with faer's dense Cholesky, triangular solves and
     /// symmetric eigensolver. The lowest modes are C's largest eigenvalues, so they keep their relative
     /// accuracy however fine the mesh (the reduction on M loses them as ε ω_max² / ω₁²: f₁ 56 % off
-    /// for a beam of 500 elements).
+    /// for a beam of 500 elements); it is the highest that now err, as ε ω_n² / ω₁², which the
+    /// models never keep (their cut-offs lie far below the mesh's highest modes).
     pub fn modes(&self, count: usize) -> Result<Modes, String> {
         self.modes_where(|_, index| index < count)
     }
