@@ -33,7 +33,7 @@ fn passage(file: &str) -> Result<Peaks> {
 
 /// A scenario run through both FMUs with its own coupling: its peaks.
 pub(super) fn passage_of(s: &Scenario) -> Result<Peaks> {
-    let fmus = ScenarioFmus::new(&s)?;
+    let fmus = ScenarioFmus::new(s)?;
     let mut sim = fmus.system(false)?;
     let mut names = vec!["bridge.midspan.u".to_string(), "bridge.quarter.u".to_string()];
     names.extend((1..=s.contact_count()).map(|i| format!("vehicle.body[{i}].a")));
