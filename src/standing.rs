@@ -4,7 +4,7 @@
 
 use anyhow::{Context, Result};
 use vbi_cosim::observer::{Column, Recorder};
-use vbi_cosim::simulate;
+use vbi_cosim::{ModelDescription, simulate};
 use vbi_scenario::Run;
 use vbi_verification::report::peak;
 
@@ -40,29 +40,31 @@ impl StandingEnergy {
     }
 }
 
+/// The parameters that damp a model (the suspensions' `…damping`, the bridge's modal
+/// `damping_ratio`; not Rayleigh damping, which is the configuration's), each with the value 0.
+pub fn dampers_off(description: &ModelDescription) -> Vec<(String, f64)> {
+    let dampers = description.variables.iter().filter(|v| v.name.ends_with("damping") || v.name == "damping_ratio");
+    dampers.map(|v| (v.name.clone(), 0.0)).collect()
+}
+
 /// Runs `fmus` with the train standing (speed 0 in both FMUs) with its front at `start` (m), every
-/// damper of the train at 0 (the bridge's damping is the scenario's: give it none), with the
+/// damper at 0 ([`dampers_off`]; Rayleigh damping stays the scenario's: give it none), with the
 /// coupling of `run` at macro step `step` until `end`.
 pub fn standing_energy(fmus: &ScenarioFmus, run: &Run, start: f64, step: f64, end: f64) -> Result<StandingEnergy> {
     // Standing, no wheel enters or leaves: none of the scenario's events.
     let mut sim = fmus.system_without_events(false)?;
     for k in 0..sim.len() {
         let simulator = sim.simulator_mut(k);
-        let set: Vec<(u32, f64)> = simulator
-            .description()
-            .variables
-            .iter()
-            .filter_map(|v| {
-                let value = match v.name.as_str() {
-                    "speed" => 0.0,
-                    "start" => start,
-                    name if name.ends_with("damping") => 0.0,
-                    _ => return None,
-                };
-                Some((v.value_reference, value))
-            })
-            .collect();
-        let (vrs, values): (Vec<u32>, Vec<f64>) = set.into_iter().unzip();
+        let d = simulator.description();
+        let mut set = dampers_off(d);
+        set.extend(
+            [("speed", 0.0), ("start", start)]
+                .into_iter()
+                .filter(|(n, _)| d.variable(n).is_ok())
+                .map(|(n, v)| (n.to_string(), v)),
+        );
+        let vrs = set.iter().map(|(n, _)| d.variable(n).map(|v| v.value_reference)).collect::<Result<Vec<u32>, _>>()?;
+        let values: Vec<f64> = set.iter().map(|(_, v)| *v).collect();
         simulator.set_real(&vrs, &values)?;
     }
     let columns = ["vehicle.energy", "bridge.energy"].iter().map(|n| Column::of(&sim, n)).collect::<Result<_, _>>()?;

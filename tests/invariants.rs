@@ -21,6 +21,7 @@ use vbi::standing::StandingEnergy;
 use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
+use vbi_verification::report::peak;
 
 fn cases() -> ProptestConfig {
     common::proptest_config(64)
@@ -173,10 +174,6 @@ fn standing_energy(
     let fmus = ScenarioFmus::new(&s).unwrap();
     let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
     vbi::standing::standing_energy(&fmus, &s.run, start, step, 1.0).unwrap()
-}
-
-fn peak(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 proptest! {

@@ -23,8 +23,9 @@ const TOLERANCE: f64 = 0.005 + 1.0 / LENGTH;
 
 /// The parameters of a ring: every damper of `fmu` at 0, then `parameters`.
 pub fn undamped(fmu: &Fmu, parameters: &[(&str, f64)]) -> Vec<(String, f64)> {
-    let dampers = fmu.description.variables.iter().filter(|v| v.name.ends_with("damping") || v.name == "damping_ratio");
-    dampers.map(|v| (v.name.clone(), 0.0)).chain(parameters.iter().map(|(n, v)| (n.to_string(), *v))).collect()
+    let mut set = vbi::standing::dampers_off(&fmu.description);
+    set.extend(parameters.iter().map(|(n, v)| (n.to_string(), *v)));
+    set
 }
 
 /// `fmu` alone with the parameters of [`undamped`], `inputs` held from t = 0, for `length` s in

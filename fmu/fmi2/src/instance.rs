@@ -240,7 +240,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetDirectionalDerivative: `out` = (∂ unknowns / ∂ knowns) · `seed`, from the model's own
-    /// outputs, unless the model gives it in closed form: for inputs in which every unknown is affine
+    /// outputs, unless the model gives it in closed form: for the inputs in which an unknown is affine
     /// (Model::affine_in) the difference at u + seed and u, exact up to rounding; for the others a
     /// central difference along their part of the seed, with a step of 1e-6 · max(1, |u|) of theirs
     /// (error of the order of the step squared).
