@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use vbi_cosim::acceleration::{Accelerator, Aitken, Constant, IqnIls};
 use vbi_cosim::observer::{Column, EnergyMonitor, PowerBond, RangeGuard};
 use vbi_cosim::scheme::{CouplingScheme, GaussSeidel, Implicit, InterfaceJacobian, Jacobi};
@@ -12,7 +12,7 @@ use vbi_cosim::ssp::{Component, SspConnection, SystemStructure};
 use vbi_cosim::{Discontinuity, Fmu, Instance, Simulator, System};
 use vbi_scenario::{Acceleration, Coupling, FirstFmu, Run, Scenario, UnsprungSide};
 
-use crate::package::{fmu_libraries, prepared};
+use crate::package::{describe, fmu_libraries, package, prepared};
 
 /// The interface energy residual, relative to the largest work exchanged, past which a run is taken
 /// to diverge: stable runs of the shipped scenarios stay below 1e-3 (the 25 m case: 2e-4).
@@ -34,13 +34,20 @@ pub const RAIL_VELOCITY_LIMIT: f64 = 10.0;
 /// The simulators' names, in the order of the system: the vehicle is 0, the bridge 1.
 pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
 
-/// The configuration handed to both FMUs: the parsed scenario written out again, so that what the
-/// FMUs read is what the master runs (with any `--step`/`--end` already applied).
+/// The configuration of a scenario's FMUs as `vbi fmu` writes them: the parsed scenario written out
+/// again (with any `--step`/`--end` already applied), so that the parameters' start values are the
+/// run's.
 pub fn fmu_config(scenario: &Scenario) -> Result<String> {
     toml::to_string(scenario).context("cannot write the scenario for the FMUs")
 }
 
-/// The two FMUs of a scenario, opened.
+/// A scenario's values of the FMUs' parameters, per FMU (vehicle, bridge): (value reference, value),
+/// read from the start values of the modelDescription that each library writes for the scenario
+/// itself (so the master knows no model: what a parameter means stays the FMU's).
+pub type Parameters = [Vec<(u32, f64)>; 2];
+
+/// The two FMUs of a scenario's structure, opened: every scenario of that structure runs on them,
+/// its values set as parameters before initialization ([`ScenarioFmus::system_for`]).
 pub struct ScenarioFmus {
     /// Vehicle.fmu.
     pub vehicle: Fmu,
@@ -48,8 +55,6 @@ pub struct ScenarioFmus {
     pub bridge: Fmu,
     /// Wheel–rail contacts.
     pub contacts: usize,
-    /// The .fmu files (vehicle, bridge).
-    pub files: [PathBuf; 2],
     /// Whether the rail accelerations are connected to the vehicle (it carries the unsprung masses;
     /// FMUs opened from files are connected so, and a vehicle that does not use them declares so).
     pub connect_accelerations: bool,
@@ -57,6 +62,16 @@ pub struct ScenarioFmus {
     pub events: Vec<(usize, f64)>,
     /// The range guard's rail acceleration limit, m/s².
     pub rail_acceleration_limit: f64,
+    /// The scenario the FMUs were opened for, and its parameters (none for FMUs opened from files).
+    origin: Option<(Scenario, Parameters)>,
+    /// The libraries (vehicle, bridge), for describing other scenarios and packaging archives.
+    libraries: Option<[PathBuf; 2]>,
+    /// The structure text the cached FMUs are configured with.
+    structure: String,
+    /// The .fmu archives of the scenario, packaged when first asked for ([`ScenarioFmus::archives`]).
+    archives: std::sync::OnceLock<Result<(tempfile::TempDir, [PathBuf; 2]), String>>,
+    /// FMU files given ([`ScenarioFmus::from_files`]).
+    given: Option<[PathBuf; 2]>,
 }
 
 /// The times at which a contact enters or leaves the span: the rail velocity and acceleration under
@@ -79,29 +94,39 @@ pub fn wheel_events(scenario: &Scenario) -> Vec<(usize, f64)> {
 }
 
 impl ScenarioFmus {
-    /// The FMUs for the scenario, prepared in the FMU cache (packaged only the first time a
-    /// configuration is seen) and opened from their unpacked folders.
+    /// The FMUs of the scenario's structure, prepared in the FMU cache (written only the first time
+    /// a structure is seen) and opened from there; the scenario's own values are its parameters.
     pub fn new(scenario: &Scenario) -> Result<Self> {
-        let config = fmu_config(scenario)?;
+        let structure = scenario.structure_text();
         let mut opened = Vec::new();
+        let mut libraries = Vec::new();
         for (identifier, library) in fmu_libraries()? {
-            let p = prepared(&identifier, &library, &config)?;
-            opened.push((Fmu::open_unpacked(&p.dir)?, p.archive));
+            let p = prepared(&identifier, &library, &structure)?;
+            opened.push(Fmu::open_unpacked(&p.dir)?);
+            libraries.push(p.library);
         }
-        let (bridge, bridge_file) = opened.pop().context("Bridge.fmu")?;
-        let (vehicle, vehicle_file) = opened.pop().context("Vehicle.fmu")?;
-        Ok(ScenarioFmus {
+        let bridge = opened.pop().context("Bridge.fmu")?;
+        let vehicle = opened.pop().context("Vehicle.fmu")?;
+        let libraries: [PathBuf; 2] = libraries.try_into().map_err(|_| anyhow::anyhow!("two FMU libraries"))?;
+        let mut fmus = ScenarioFmus {
             vehicle,
             bridge,
             contacts: scenario.contact_count(),
-            files: [vehicle_file, bridge_file],
             connect_accelerations: scenario.run.unsprung == UnsprungSide::Vehicle,
             events: wheel_events(scenario),
             rail_acceleration_limit: match scenario.bridge.integrator {
                 vbi_scenario::Integrator::Hht => HHT_RAIL_ACCELERATION_LIMIT,
                 vbi_scenario::Integrator::Modal => RAIL_ACCELERATION_LIMIT,
             },
-        })
+            origin: None,
+            libraries: Some(libraries),
+            structure,
+            archives: std::sync::OnceLock::new(),
+            given: None,
+        };
+        let parameters = fmus.parameters(scenario)?;
+        fmus.origin = Some((scenario.clone(), parameters));
+        Ok(fmus)
     }
 
     /// Opens given FMU files (for tests and for FMUs made elsewhere) for a scenario's contacts.
@@ -110,11 +135,64 @@ impl ScenarioFmus {
             vehicle: Fmu::open(vehicle)?,
             bridge: Fmu::open(bridge)?,
             contacts,
-            files: [vehicle.to_path_buf(), bridge.to_path_buf()],
             connect_accelerations: true,
             events: vec![],
             rail_acceleration_limit: RAIL_ACCELERATION_LIMIT,
+            origin: None,
+            libraries: None,
+            structure: String::new(),
+            archives: std::sync::OnceLock::new(),
+            given: Some([vehicle.to_path_buf(), bridge.to_path_buf()]),
         })
+    }
+
+    /// The parameters of `scenario`, which must be of these FMUs' structure: the start values of
+    /// every parameter in the modelDescription each library writes for it.
+    pub fn parameters(&self, scenario: &Scenario) -> Result<Parameters> {
+        let Some(libraries) = &self.libraries else {
+            bail!("FMUs opened from files take no scenario");
+        };
+        if scenario.structure_text() != self.structure {
+            bail!("the scenario is not of the structure these FMUs were made for (bridge, train, contacts, partition)");
+        }
+        let config = fmu_config(scenario)?;
+        let mut parameters: Parameters = [vec![], vec![]];
+        for (k, (library, fmu)) in libraries.iter().zip([&self.vehicle, &self.bridge]).enumerate() {
+            let (xml, _) = describe(library, &config)?;
+            let own = vbi_cosim::ModelDescription::parse(&xml, &library.display().to_string())?;
+            for v in own.variables.iter().filter(|v| v.causality == "parameter" && v.is_real) {
+                let Some(start) = v.start else { continue };
+                let vr = fmu.description.variable(&v.name)?.value_reference;
+                parameters[k].push((vr, start));
+            }
+        }
+        Ok(parameters)
+    }
+
+    /// The .fmu archives of the scenario the FMUs were opened for (vehicle, bridge), with its values
+    /// as the parameters' start values, as `vbi fmu` writes them: packaged once, into a temporary
+    /// folder kept while these FMUs are; or the files given.
+    pub fn archives(&self) -> Result<[PathBuf; 2]> {
+        if let Some(given) = &self.given {
+            return Ok(given.clone());
+        }
+        let made = self.archives.get_or_init(|| {
+            let make = || -> Result<(tempfile::TempDir, [PathBuf; 2])> {
+                let (Some(libraries), Some((scenario, _))) = (&self.libraries, &self.origin) else {
+                    bail!("no scenario to package");
+                };
+                let config = fmu_config(scenario)?;
+                let dir = tempfile::Builder::new().prefix("vbi-fmus-").tempdir().context("a temporary folder")?;
+                let vehicle = package("Vehicle", &libraries[0], &config, dir.path())?;
+                let bridge = package("Bridge", &libraries[1], &config, dir.path())?;
+                Ok((dir, [vehicle, bridge]))
+            };
+            make().map_err(|e| format!("{e:#}"))
+        });
+        match made {
+            Ok((_, files)) => Ok(files.clone()),
+            Err(e) => bail!("{e}"),
+        }
     }
 
     /// The connections as (from, to): vehicle.contact[i].{x, force} → bridge, bridge.contact[i].{u, v}
@@ -134,33 +212,50 @@ impl ScenarioFmus {
         names
     }
 
-    /// Fresh instances joined by the connections; `echo` prints every FMU log message.
+    /// Fresh instances of the scenario the FMUs were opened for, joined by the connections; `echo`
+    /// prints every FMU log message.
     pub fn system(&self, echo: bool) -> Result<System> {
-        self.system_with(echo, &self.events, None)
+        self.system_with(echo, &self.events, self.origin.as_ref().map(|(_, p)| p))
     }
 
-    /// Fresh instances joined by the connections, with no wheel entries or exits marked (for runs in
-    /// which the train does not move the way the scenario says, such as a train standing).
+    /// The same, with no wheel entries or exits marked (for runs in which the train does not move
+    /// the way the scenario says, such as a train standing).
     pub fn system_without_events(&self, echo: bool) -> Result<System> {
-        self.system_with(echo, &[], None)
+        self.system_with(echo, &[], self.origin.as_ref().map(|(_, p)| p))
     }
 
-    /// Fresh instances for `scenario`, which differs from the FMUs' own at most in the train's speed
-    /// (a study over speeds): the speed reaches both FMUs as their `speed` parameter, and the wheels'
-    /// entries and exits are those of that speed.
+    /// Fresh instances for `scenario`, of the same structure as the FMUs' own (a case of a study: a
+    /// speed, a step, masses, damping): its values reach both FMUs as parameters, and the wheels'
+    /// entries and exits are its own.
     pub fn system_for(&self, scenario: &Scenario, echo: bool) -> Result<System> {
-        self.system_with(echo, &wheel_events(scenario), Some(scenario.train.speed_ms()))
+        let parameters = self.parameters(scenario)?;
+        self.system_with(echo, &wheel_events(scenario), Some(&parameters))
     }
 
-    fn system_with(&self, echo: bool, events: &[(usize, f64)], speed: Option<f64>) -> Result<System> {
+    /// FMU `which` (0 the vehicle, 1 the bridge).
+    pub fn fmu(&self, which: usize) -> &Fmu {
+        if which == 0 { &self.vehicle } else { &self.bridge }
+    }
+
+    /// A fresh instance of FMU `which` (0 the vehicle, 1 the bridge) named `name`, with the
+    /// parameters of the scenario the FMUs were opened for, not yet initialized.
+    pub fn instance(&self, which: usize, name: &str, echo: bool) -> Result<Instance> {
+        self.instance_with(which, name, echo, self.origin.as_ref().map(|(_, p)| p))
+    }
+
+    fn instance_with(&self, which: usize, name: &str, echo: bool, parameters: Option<&Parameters>) -> Result<Instance> {
+        let mut instance = Instance::new(self.fmu(which), name, echo)?;
+        if let Some(p) = parameters {
+            let (vrs, values): (Vec<u32>, Vec<f64>) = p[which].iter().copied().unzip();
+            instance.set_real(&vrs, &values)?;
+        }
+        Ok(instance)
+    }
+
+    fn system_with(&self, echo: bool, events: &[(usize, f64)], parameters: Option<&Parameters>) -> Result<System> {
         let mut builder = System::builder();
-        for (fmu, name) in [(&self.vehicle, NAMES[0]), (&self.bridge, NAMES[1])] {
-            let mut instance = Instance::new(fmu, name, echo)?;
-            if let Some(v) = speed {
-                let vr = fmu.description.variable("speed")?.value_reference;
-                instance.set_real(&[vr], &[v])?;
-            }
-            builder.add(instance);
+        for (k, name) in NAMES.into_iter().enumerate() {
+            builder.add(self.instance_with(k, name, echo, parameters)?);
         }
         for (from, to) in self.connection_names() {
             builder.connect(&from, &to);
@@ -268,7 +363,8 @@ impl ScenarioFmus {
 
     /// Writes the system as a .ssp with both FMUs inside.
     pub fn write_ssp(&self, out: &Path, stop_time: f64) -> Result<()> {
-        let fmus = [(NAMES[0], self.files[0].as_path()), (NAMES[1], self.files[1].as_path())];
+        let files = self.archives()?;
+        let fmus = [(NAMES[0], files[0].as_path()), (NAMES[1], files[1].as_path())];
         Ok(self.system_structure(stop_time).write_ssp(out, &fmus)?)
     }
 }

@@ -137,9 +137,10 @@ pub fn describe(library: &Path, config: &str) -> Result<(String, String)> {
     }
 }
 
-/// Writes `<out_dir>/<identifier>.fmu` for the scenario text, returning its path.
-pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path) -> Result<PathBuf> {
-    let (xml, html) = describe(library, scenario).with_context(|| format!("describing the {identifier} FMU"))?;
+/// The modelDescription.xml and documentation of `library` for `config`, checked to be the
+/// `identifier` model.
+fn contents(identifier: &str, library: &Path, config: &str) -> Result<(String, String)> {
+    let (xml, html) = describe(library, config).with_context(|| format!("describing the {identifier} FMU"))?;
     let declared = vbi_cosim::ModelDescription::parse(&xml, &library.display().to_string())?.model_identifier;
     if declared != identifier {
         bail!(
@@ -147,6 +148,17 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
             library.display()
         );
     }
+    Ok((xml, html))
+}
+
+fn binary_entry(identifier: &str) -> String {
+    format!("binaries/{}/{identifier}{}", platform(), std::env::consts::DLL_SUFFIX)
+}
+
+/// Writes `<out_dir>/<identifier>.fmu` for the configuration text (a scenario: its values are the
+/// parameters' start values), returning its path.
+pub fn package(identifier: &str, library: &Path, config: &str, out_dir: &Path) -> Result<PathBuf> {
+    let (xml, html) = contents(identifier, library, config)?;
     let binary = std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
     std::fs::create_dir_all(out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{identifier}.fmu"));
@@ -156,12 +168,12 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
     // The library is stored, not deflated: packaging and unpacking it is then a copy (a debug build's
-    // 100 MB took a second to deflate for every configuration; a study makes many).
+    // 100 MB took a second to deflate).
     let stored = options.compression_method(zip::CompressionMethod::Stored);
     let entries: [(String, &[u8]); 4] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/{}/{identifier}{}", platform(), std::env::consts::DLL_SUFFIX), &binary),
-        (format!("resources/{}", "config.toml"), scenario.as_bytes()),
+        (binary_entry(identifier), &binary),
+        (format!("resources/{}", "config.toml"), config.as_bytes()),
         ("documentation/index.html".into(), html.as_bytes()),
     ];
     for (name, data) in entries {
@@ -172,14 +184,14 @@ pub fn package(identifier: &str, library: &Path, scenario: &str, out_dir: &Path)
     Ok(path)
 }
 
-/// An FMU prepared for a configuration and kept in the cache: unpacked, ready to load, beside its
-/// archive.
+/// An FMU prepared for a configuration and kept in the cache, unpacked and ready to load.
 #[derive(Clone, Debug)]
 pub struct Prepared {
-    /// The unpacked folder (modelDescription.xml, binaries/, resources/, documentation/).
+    /// The unpacked folder (modelDescription.xml, binaries/, resources/, documentation/); its binary
+    /// is a link to the cache's one copy of the library.
     pub dir: PathBuf,
-    /// The .fmu archive of the same content.
-    pub archive: PathBuf,
+    /// That copy of the library.
+    pub library: PathBuf,
 }
 
 /// The cache of prepared FMUs: `$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus`, else
@@ -198,66 +210,203 @@ pub fn cache_dir() -> PathBuf {
     std::path::absolute(&dir).unwrap_or(dir)
 }
 
-/// Changes whenever what `package` writes changes, so that older cache entries are not used.
-const PACKAGE_FORMAT: &str = "vbi-fmu-package-2";
+/// Changes whenever what the cache holds changes, so that older entries are not used.
+const PACKAGE_FORMAT: &str = "vbi-fmu-package-3";
 
-/// The key of a prepared FMU: SHA-256 of vbi's version, the packaging format, the identifier, the
-/// library's path, size and modification time, and the configuration text (96 bits of it kept).
-fn cache_key(identifier: &str, library: &Path, config: &str) -> Result<String> {
-    use sha2::{Digest, Sha256};
-    let meta = std::fs::metadata(library).with_context(|| format!("cannot read {}", library.display()))?;
-    let modified = meta.modified().ok().and_then(|m| m.duration_since(std::time::UNIX_EPOCH).ok()).unwrap_or_default();
-    let mut h = Sha256::new();
-    for part in [env!("CARGO_PKG_VERSION"), PACKAGE_FORMAT, identifier, &library.display().to_string(), config] {
-        h.update((part.len() as u64).to_le_bytes());
-        h.update(part.as_bytes());
-    }
-    h.update(meta.len().to_le_bytes());
-    h.update(modified.as_nanos().to_le_bytes());
-    Ok(h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect())
+/// The most bytes the cache's library copies may take before the least recently used are removed
+/// (`$VBI_CACHE_MAX_MB`, default 1024 MB); an entry of a removed library is made again when used.
+fn cache_limit() -> u64 {
+    std::env::var("VBI_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(1024) << 20
 }
 
-/// The FMU `identifier` built from `library` for `config`, from the cache, or packaged and unpacked
-/// into it now. A new entry is made in a private folder and renamed into place, so that concurrent
-/// runs never see half an entry.
-pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepared> {
-    let root = cache_dir();
-    let name = format!("{identifier}-{}", cache_key(identifier, library, config)?);
-    let entry = root.join(&name);
-    let ready = Prepared { dir: entry.join("unpacked"), archive: entry.join(format!("{identifier}.fmu")) };
-    let binary =
-        ready.dir.join("binaries").join(platform()).join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
-    let complete = || ready.archive.is_file() && ready.dir.join("modelDescription.xml").is_file() && binary.is_file();
-    if complete() {
-        return Ok(ready);
+/// The most entries (configurations) the cache keeps before the least recently used are removed.
+const MAX_ENTRIES: usize = 2048;
+
+/// SHA-256 of length-prefixed parts, 96 bits of it in hex.
+fn key_of(parts: &[&[u8]]) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    for part in parts {
+        h.update((part.len() as u64).to_le_bytes());
+        h.update(part);
     }
-    if entry.exists() && !complete() {
-        // Half gone (a cleaner removed part of it): moved aside whole (one rename, so that a run
-        // that has just put a complete entry in place is never left without it) and made again.
+    h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect()
+}
+
+/// The key of a library build: vbi's version, the format, the identifier, and the library's path,
+/// size and modification time.
+fn library_key(identifier: &str, library: &Path) -> Result<String> {
+    let meta = std::fs::metadata(library).with_context(|| format!("cannot read {}", library.display()))?;
+    let modified = meta.modified().ok().and_then(|m| m.duration_since(std::time::UNIX_EPOCH).ok()).unwrap_or_default();
+    let path = library.display().to_string();
+    Ok(key_of(&[
+        env!("CARGO_PKG_VERSION").as_bytes(),
+        PACKAGE_FORMAT.as_bytes(),
+        identifier.as_bytes(),
+        path.as_bytes(),
+        &meta.len().to_le_bytes(),
+        &modified.as_nanos().to_le_bytes(),
+    ]))
+}
+
+/// Marks a cache folder as used now (the pruning removes the least recently used first).
+fn touch(dir: &Path) {
+    if let Ok(f) = std::fs::File::open(dir) {
+        let _ = f.set_modified(std::time::SystemTime::now());
+    }
+}
+
+/// Puts `dir` (filled in a private folder by `fill`) into place as `entry` in one rename, so that
+/// concurrent runs never see half of it. An entry that is there but not `complete` (a cleaner
+/// removed part of it, its library was pruned) is moved aside whole and made again.
+fn put_in_place(root: &Path, entry: &Path, complete: impl Fn() -> bool, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    if complete() {
+        touch(entry);
+        return Ok(());
+    }
+    let name = entry.file_name().and_then(|n| n.to_str()).unwrap_or("entry").to_string();
+    if entry.exists() {
         let aside = root.join(format!(".{name}-stale-{}", std::process::id()));
-        if std::fs::rename(&entry, &aside).is_ok() {
-            let archive = aside.join(format!("{identifier}.fmu"));
-            // Another run completed it in between: put it back.
-            if !(archive.is_file() && std::fs::rename(&aside, &entry).is_ok()) {
-                let _ = std::fs::remove_dir_all(&aside);
-            }
+        if std::fs::rename(entry, &aside).is_ok() {
+            let _ = std::fs::remove_dir_all(&aside);
         }
     }
-    std::fs::create_dir_all(&root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
+    std::fs::create_dir_all(root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
     let scratch = tempfile::Builder::new()
         .prefix(&format!(".{name}-"))
-        .tempdir_in(&root)
+        .tempdir_in(root)
         .with_context(|| format!("cannot write in the FMU cache {}", root.display()))?;
-    let archive = package(identifier, library, config, scratch.path())?;
-    let unpacked = scratch.path().join("unpacked");
-    vbi_cosim::import::unpack(&archive, &unpacked)?;
+    fill(scratch.path())?;
     let scratch = scratch.keep();
-    if std::fs::rename(&scratch, &entry).is_err() {
+    if std::fs::rename(&scratch, entry).is_err() {
         // Another run put the same entry in place first; ours is not needed.
         let _ = std::fs::remove_dir_all(&scratch);
-        if !ready.archive.is_file() {
-            bail!("cannot put {} into the FMU cache {}", identifier, root.display());
+        if !complete() {
+            bail!("cannot put {} into the FMU cache {}", name, root.display());
         }
     }
-    Ok(ready)
+    Ok(())
+}
+
+/// The cache's one copy of `library` (made now if missing): `<cache>/lib-<key>/<identifier>.so`.
+fn library_copy(root: &Path, identifier: &str, library: &Path) -> Result<PathBuf> {
+    let file = format!("{identifier}{}", std::env::consts::DLL_SUFFIX);
+    let entry = root.join(format!("lib-{}", library_key(identifier, library)?));
+    let copy = entry.join(&file);
+    let size = std::fs::metadata(library).map(|m| m.len()).ok();
+    let complete = || std::fs::metadata(&copy).ok().map(|m| m.len()) == size;
+    put_in_place(root, &entry, complete, |dir| {
+        std::fs::copy(library, dir.join(&file)).with_context(|| format!("cannot copy {}", library.display()))?;
+        Ok(())
+    })?;
+    Ok(copy)
+}
+
+/// The FMU `identifier` built from `library` for `config` (its structure: one entry serves every
+/// scenario of that structure), from the cache, or written into it now: modelDescription.xml,
+/// resources/config.toml and the documentation, the binary a link to the cache's copy of the library.
+pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepared> {
+    let root = cache_dir();
+    let copy = library_copy(&root, identifier, library)?;
+    let copy_name = copy.display().to_string();
+    let key = key_of(&[PACKAGE_FORMAT.as_bytes(), identifier.as_bytes(), copy_name.as_bytes(), config.as_bytes()]);
+    let entry = root.join(format!("{identifier}-{key}"));
+    let binary = entry.join(binary_entry(identifier));
+    let complete =
+        || entry.join("modelDescription.xml").is_file() && entry.join("resources/config.toml").is_file() && binary.is_file();
+    put_in_place(&root, &entry, complete, |dir| {
+        let (xml, html) = contents(identifier, &copy, config)?;
+        let write = |name: &str, data: &[u8]| -> Result<()> {
+            let path = dir.join(name);
+            std::fs::create_dir_all(path.parent().unwrap_or(dir))?;
+            std::fs::write(&path, data).with_context(|| format!("cannot write {}", path.display()))
+        };
+        write("modelDescription.xml", xml.as_bytes())?;
+        write("resources/config.toml", config.as_bytes())?;
+        write("documentation/index.html", html.as_bytes())?;
+        let link = dir.join(binary_entry(identifier));
+        std::fs::create_dir_all(link.parent().unwrap_or(dir))?;
+        link_library(&copy, &link)
+    })?;
+    prune(&root, &[&entry, copy.parent().unwrap_or(&root)]);
+    Ok(Prepared { dir: entry, library: copy })
+}
+
+#[cfg(unix)]
+fn link_library(copy: &Path, link: &Path) -> Result<()> {
+    std::os::unix::fs::symlink(copy, link).with_context(|| format!("cannot link {}", link.display()))
+}
+
+#[cfg(not(unix))]
+fn link_library(copy: &Path, link: &Path) -> Result<()> {
+    std::fs::copy(copy, link).map(|_| ()).with_context(|| format!("cannot copy {}", link.display()))
+}
+
+/// What the cache holds: (entries, library copies, bytes).
+pub fn cache_usage(root: &Path) -> (usize, usize, u64) {
+    let (mut entries, mut libraries, mut bytes) = (0, 0, 0);
+    for (path, _, size) in cache_folders(root) {
+        if path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("lib-")) {
+            libraries += 1;
+        } else {
+            entries += 1;
+        }
+        bytes += size;
+    }
+    (entries, libraries, bytes)
+}
+
+/// The cache's folders, with when each was last used and the bytes of its files (links not followed).
+fn cache_folders(root: &Path) -> Vec<(PathBuf, std::time::SystemTime, u64)> {
+    fn size(path: &Path) -> u64 {
+        let Ok(meta) = std::fs::symlink_metadata(path) else { return 0 };
+        if meta.is_dir() {
+            std::fs::read_dir(path).map(|d| d.flatten().map(|e| size(&e.path())).sum()).unwrap_or(0)
+        } else {
+            meta.len()
+        }
+    }
+    let Ok(dir) = std::fs::read_dir(root) else { return vec![] };
+    dir.flatten()
+        .filter(|e| e.file_name().to_str().is_some_and(|n| !n.starts_with('.')))
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .map(|e| {
+            let used = e.metadata().and_then(|m| m.modified()).unwrap_or(std::time::UNIX_EPOCH);
+            (e.path(), used, size(&e.path()))
+        })
+        .collect()
+}
+
+/// Removes the least recently used folders past [`cache_limit`] bytes or [`MAX_ENTRIES`] entries,
+/// never one of `keep`.
+fn prune(root: &Path, keep: &[&Path]) {
+    let mut folders = cache_folders(root);
+    folders.sort_by_key(|(_, used, _)| std::cmp::Reverse(*used));
+    let (mut bytes, mut count) = (0u64, 0usize);
+    let limit = cache_limit();
+    for (path, _, size) in folders {
+        bytes += size;
+        count += 1;
+        if (bytes > limit || count > MAX_ENTRIES) && !keep.contains(&path.as_path()) {
+            let _ = std::fs::remove_dir_all(&path);
+            bytes -= size;
+            count -= 1;
+        }
+    }
+}
+
+/// Empties the cache (`vbi cache clean`): every entry and library copy; returns what it removed.
+pub fn clean_cache(root: &Path) -> Result<(usize, usize, u64)> {
+    let usage = cache_usage(root);
+    let Ok(dir) = std::fs::read_dir(root) else { return Ok((0, 0, 0)) };
+    for entry in dir.flatten() {
+        let path = entry.path();
+        let removed = if entry.file_type().is_ok_and(|t| t.is_dir()) {
+            std::fs::remove_dir_all(&path)
+        } else {
+            std::fs::remove_file(&path)
+        };
+        removed.with_context(|| format!("cannot remove {}", path.display()))?;
+    }
+    Ok(usage)
 }

@@ -97,11 +97,10 @@ fn vehicles(masses: &[Mass]) -> String {
         .collect()
 }
 
-/// The recorded columns of a run with the scenario's own coupling. Its FMUs leave the cache after
-/// it (every case is a new configuration: kept, they would fill the disk).
+/// The recorded columns of a run with the scenario's own coupling (cases of one structure share
+/// their FMUs in the cache).
 fn run(s: &Scenario, names: &[&str]) -> Vec<Vec<f64>> {
     let fmus = ScenarioFmus::new(s).unwrap();
-    let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
     let mut sim = fmus.system(false).unwrap();
     let columns = names.iter().map(|n| Column::of(&sim, n).unwrap()).collect();
     let mut recorder = Recorder::in_memory(columns, 1);
@@ -110,17 +109,6 @@ fn run(s: &Scenario, names: &[&str]) -> Vec<Vec<f64>> {
     recorder.finish().unwrap();
     let rows: Vec<Vec<f64>> = recorder.rows().map(|r| r.to_vec()).collect();
     (1..=names.len()).map(|c| rows.iter().map(|r| r[c]).collect()).collect()
-}
-
-/// Removes the cache entries it holds when dropped.
-struct Cleanup(Vec<std::path::PathBuf>);
-
-impl Drop for Cleanup {
-    fn drop(&mut self) {
-        for dir in &self.0 {
-            let _ = std::fs::remove_dir_all(dir);
-        }
-    }
 }
 
 /// A train of the thesis's kinds: explicit 1-DOF masses, or the VIRM-6 as 2-DOF bogies or coaches.
@@ -172,7 +160,6 @@ fn standing_energy(
     );
     let s = Scenario::parse(&text, "case.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
     let fmus = ScenarioFmus::new(&s).unwrap();
-    let _cleanup = Cleanup(fmus.files.iter().filter_map(|f| f.parent().map(std::path::Path::to_path_buf)).collect());
     vbi::standing::standing_energy(&fmus, &s.run, start, step, 1.0).unwrap()
 }
 

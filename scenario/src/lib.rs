@@ -5,6 +5,7 @@
 
 mod consist;
 mod file;
+mod structure;
 mod validate;
 
 pub use validate::{MAX_MODES, MAX_STEPS, number};

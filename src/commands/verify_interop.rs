@@ -12,7 +12,6 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use serde_json::{Value, json};
 use vbi::coupled::ScenarioFmus;
-use vbi_cosim::Fmu;
 use vbi_verification::report::{Figure, Section, Tolerance, peak};
 use vbi_verification::scenario_reference::reference_problem;
 
@@ -64,14 +63,16 @@ fn ask(request: &Value) -> Answer {
 /// One FMU alone, held inputs, in fmpy and in our FMI layer: the largest difference of each
 /// output's history over its peak (NaN when fmpy failed, with why), or why fmpy was not run.
 fn alone(
-    fmu: &Fmu,
+    fmus: &ScenarioFmus,
+    which: usize,
     file: &Path,
     parameters: &[(&str, f64)],
     inputs: &[(&str, f64)],
     outputs: &[&str],
 ) -> Result<Result<(Vec<f64>, String), String>> {
     let names: Vec<String> = outputs.iter().map(|s| s.to_string()).collect();
-    let ours = ring(fmu, parameters, inputs, &names, RUN)?;
+    let fmu = fmus.fmu(which);
+    let ours = ring(fmus, which, parameters, inputs, &names, RUN)?;
     let start: serde_json::Map<String, Value> =
         undamped(fmu, parameters).into_iter().map(|(n, v)| (n, json!(v))).collect();
     let request = json!({
@@ -114,22 +115,22 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     for (who, fmu, file, parameters, inputs, outputs) in [
         (
             "Bridge.fmu",
-            &fmus.bridge,
-            &fmus.files[1],
+            1,
+            &fmus.archives()?[1],
             vec![("speed", 0.0)],
             vec![("contact[1].x", 12.5), ("contact[1].force", 1e5)],
             vec!["midspan.u", "contact[1].u", "midspan.a"],
         ),
         (
             "Vehicle.fmu",
-            &fmus.vehicle,
-            &fmus.files[0],
+            0,
+            &fmus.archives()?[0],
             vec![],
             vec![("contact[1].u", -1e-3)],
             vec!["body[1].u", "contact[1].force"],
         ),
     ] {
-        match alone(fmu, file, &parameters, &inputs, &outputs).with_context(|| format!("{who} in fmpy"))? {
+        match alone(&fmus, fmu, file, &parameters, &inputs, &outputs).with_context(|| format!("{who} in fmpy"))? {
             Ok((differences, failure)) => {
                 for (name, d) in outputs.iter().zip(differences) {
                     let _ = writeln!(

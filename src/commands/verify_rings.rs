@@ -10,7 +10,7 @@ use super::verify_report::scenario;
 use anyhow::{Context, Result};
 use vbi::coupled::ScenarioFmus;
 use vbi_comfort::spectrum::amplitude;
-use vbi_cosim::{Fmu, Instance, Simulator};
+use vbi_cosim::{Fmu, Simulator};
 use vbi_scenario::TrainModel;
 use vbi_verification::report::{Figure, Section, Tolerance};
 
@@ -31,15 +31,17 @@ pub fn undamped(fmu: &Fmu, parameters: &[(&str, f64)]) -> Vec<(String, f64)> {
 /// `fmu` alone with the parameters of [`undamped`], `inputs` held from t = 0, for `length` s in
 /// steps of `step`: the histories of `outputs` after each step.
 pub fn ring(
-    fmu: &Fmu,
+    fmus: &ScenarioFmus,
+    which: usize,
     parameters: &[(&str, f64)],
     inputs: &[(&str, f64)],
     outputs: &[String],
     (length, step): (f64, f64),
 ) -> Result<Vec<Vec<f64>>> {
+    let fmu = fmus.fmu(which);
     let d = &fmu.description;
     let vr = |name: &str| d.variable(name).map(|v| v.value_reference);
-    let mut instance = Instance::new(fmu, "ring", false)?;
+    let mut instance = fmus.instance(which, "ring", false)?;
     for (name, value) in undamped(fmu, parameters) {
         instance.set_real(&[vr(&name)?], &[value])?;
     }
@@ -94,8 +96,8 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     let down = -1e-3;
     // 1-DOF: contacts 1 (motor coach) and 3 (trailer coach), eqs. C.39–C.40.
     let one = virm6(TrainModel::OneDof)?;
-    let h = ring(&one.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
-    let h3 = ring(&one.vehicle, &[], &[("contact[3].u", down)], &["body[3].u".into()], (LENGTH, STEP))?;
+    let h = ring(&one, 0, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
+    let h3 = ring(&one, 0, &[], &[("contact[3].u", down)], &["body[3].u".into()], (LENGTH, STEP))?;
     for (id, what, history, thesis, eq) in
         [("motor", "motor coach", &h[0], 0.95, "C.39"), ("trailer", "trailer coach", &h3[0], 1.04, "C.40")]
     {
@@ -118,7 +120,8 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         (3, "trailer-trailer", "trailer coach on a trailer bogie", [0.91, 4.72], "C.37–C.38"),
     ] {
         let h = ring(
-            &two.vehicle,
+            &two,
+            0,
             &[],
             &[(&format!("contact[{contact}].u"), down)],
             &[format!("body[{contact}].u")],
@@ -146,7 +149,8 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     // The coach: coach 2 (a trailer coach on trailer bogies), its front wheel stepped down.
     let coach = virm6(TrainModel::Coach)?;
     let h = ring(
-        &coach.vehicle,
+        &coach,
+        0,
         &[],
         &[("contact[3].u", down)],
         &["coach[2].u".into(), "coach[2].pitch".into()],
@@ -172,7 +176,8 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
     // G.2.3: the 25 m beam and the 5750 kg sprung mass.
     let e13 = ScenarioFmus::new(&scenario("thesis-e1-single-25m.toml")?)?;
     let h = ring(
-        &e13.bridge,
+        &e13,
+        1,
         &[("speed", 0.0), ("EI", 8.29e9)],
         &[("contact[1].x", 12.5), ("contact[1].force", 1e5)],
         &["midspan.u".into()],
@@ -188,7 +193,7 @@ pub fn section(tick: &dyn Fn()) -> Result<Section> {
         4.77,
         "App. G.2.3, eq. G.2",
     ));
-    let mass = ring(&e13.vehicle, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
+    let mass = ring(&e13, 0, &[], &[("contact[1].u", down)], &["body[1].u".into()], (LENGTH, STEP))?;
     let sprung = peak_between(&mass[0], 0.5, 10.0);
     let _ = writeln!(table, "| Vehicle, sprung mass | 5750 kg on 1.595e6 N/m | {sprung:.3} | 2.65 |");
     figures.push(frequency(

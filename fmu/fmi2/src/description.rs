@@ -27,7 +27,7 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
         x,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" generationTool="vbi {v}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         id = M::IDENTIFIER,
-        guid = guid(M::IDENTIFIER, config),
+        guid = guid(M::IDENTIFIER, &M::structure_of(config)),
         d = escape(M::DESCRIPTION),
         v = env!("CARGO_PKG_VERSION"),
     );

@@ -131,7 +131,7 @@ pub unsafe fn instantiate<M: Model>(
         let config_path = folder.join(CONFIG_FILE);
         let config = std::fs::read_to_string(&config_path)
             .map_err(|e| format!("cannot read the configuration {}: {e}", config_path.display()))?;
-        let expected = guid(M::IDENTIFIER, &config);
+        let expected = guid(M::IDENTIFIER, &M::structure_of(&config));
         let given = text(fmu_guid).ok_or("fmuGUID is NULL")?;
         if given != expected {
             return Err(format!("GUID mismatch: the importer gave {given}, this FMU's configuration has {expected}"));

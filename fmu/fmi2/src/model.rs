@@ -44,6 +44,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn for_description(config: &str) -> Result<Self, String> {
         Self::from_config(config)
     }
+
+    /// The part of a configuration that fixes the model's variables, sizes and equations: the GUID
+    /// is made of it, so that configurations that differ only in their parameters' start values
+    /// share one. Default: the whole configuration.
+    fn structure_of(config: &str) -> String {
+        config.to_string()
+    }
     /// The variable table; a variable's value reference is its index.
     fn variables(&self) -> Vec<Variable>;
     /// The default experiment.

@@ -171,6 +171,10 @@ impl Model for VehicleFmu {
     const IDENTIFIER: &'static str = "Vehicle";
     const DESCRIPTION: &'static str = "Railway vehicle: 1-DOF sprung masses, 2-DOF bogies or full coaches (Komen 2016, App. C.3), exact steps for polynomial rail inputs";
 
+    fn structure_of(config: &str) -> String {
+        Scenario::parse(config, "config.toml").map_or_else(|_| config.to_string(), |s| s.structure_text())
+    }
+
     fn from_config(config: &str) -> Result<Self, String> {
         let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
         let (specs, offsets) = units(&s)?;

@@ -1,0 +1,56 @@
+//! What of a scenario fixes its FMUs' structure (their variables, sizes and equations' form), as
+//! opposed to what only changes numbers, which reaches the FMUs as FMI parameters.
+
+use crate::file::{BridgeModel, ReferenceSettings, Run, Scenario};
+
+/// The canonical values a structure puts where a scenario has a number that is an FMU parameter.
+/// They only need to pass validation: every one is set again before an FMU is initialized.
+mod canonical {
+    pub const SPEED: f64 = 1.0;
+    pub const LENGTH: f64 = 25.0;
+    pub const BENDING_STIFFNESS: f64 = 1e12;
+    pub const MASS_PER_LENGTH: f64 = 1e4;
+    pub const MASS: f64 = 1.0;
+    pub const STIFFNESS: f64 = 1.0;
+    pub const FORCE: f64 = 1.0;
+    pub const END: f64 = 1.0;
+}
+
+impl Scenario {
+    /// The scenario's structure: the same bridge model, mesh and modes kept, train model, units and
+    /// contacts (with their offsets), wheelset partition, Rayleigh damping and HHT-α, with every value
+    /// that is an FMU parameter (speed, the beam's length, EI and mass, the modal damping ratio, the
+    /// vehicles' masses, springs and dampers, the forces, gravity) and everything the FMUs do not read
+    /// (`description`, `[reference]`, the master's `[run]` keys) set to fixed canonical values.
+    /// Whether a contact carries an unsprung mass is structure (it decides which outputs depend on
+    /// which inputs); its size is a parameter. Two scenarios of one structure share one FMU pair.
+    pub fn structure(&self) -> Scenario {
+        let mut s = self.clone();
+        s.description = None;
+        s.reference = ReferenceSettings::default();
+        s.run = Run { unsprung: self.run.unsprung, end: Some(canonical::END), ..Run::default() };
+        let b = &mut s.bridge;
+        if b.model == BridgeModel::Beam {
+            b.length = Some(canonical::LENGTH);
+            b.bending_stiffness = Some(canonical::BENDING_STIFFNESS);
+            (b.youngs_modulus, b.second_moment) = (None, None);
+            b.mass_per_length = Some(canonical::MASS_PER_LENGTH);
+        }
+        b.damping_ratio = 0.0;
+        let t = &mut s.train;
+        (t.speed, t.speed_kmh) = (Some(canonical::SPEED), None);
+        for v in &mut t.vehicle {
+            (v.mass, v.stiffness, v.damping) = (canonical::MASS, canonical::STIFFNESS, 0.0);
+            v.unsprung_mass = if v.unsprung_mass > 0.0 { canonical::MASS } else { 0.0 };
+        }
+        for f in &mut t.force {
+            f.force = canonical::FORCE;
+        }
+        s
+    }
+
+    /// [`Scenario::structure`] as the TOML text an FMU is configured with.
+    pub fn structure_text(&self) -> String {
+        toml::to_string(&self.structure()).unwrap_or_else(|e| format!("# unwritable structure: {e}"))
+    }
+}
