@@ -111,6 +111,13 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The FMU cache (`$VBI_CACHE_DIR`, else `~/.cache/vbi/fmus`): one entry per FMU structure,
+    /// one copy of each library; bounded by `$VBI_CACHE_MAX_MB` (default 1024).
+    Cache {
+        /// `info` (the default) or `clean`.
+        #[arg(value_enum, default_value = "info")]
+        action: commands::cache::Action,
+    },
     /// The verification report: every study, each figure beside its reference with a tolerance,
     /// written as DIR/report.md (with SVG plots) and DIR/report.json; a non-zero exit when a figure
     /// does not hold. With a STUDY, that study's tables on standard output instead.
@@ -241,6 +248,7 @@ fn main() -> ExitCode {
             commands::comfort::run(&results, &column, json, report.as_deref())
         }
         Command::Sweep(cli) => sweep(cli),
+        Command::Cache { action } => commands::cache::run(action),
         Command::Modes { scenario, count, max_frequency, json } => {
             let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
             commands::modes::run(&scenario, count, max_frequency, json)

@@ -111,35 +111,38 @@ fn modes_are_ascending_and_start_at_the_first_bending_frequency() {
     assert!(v["kinds"].as_array().unwrap().iter().all(|k| k == "vertical"));
 }
 
-/// The 2D tied arch (App. M) from its plane-frame model: the frequencies of
-/// `fmu/bridge-model/tests/arch2d.rs` (the symmetric second is the thesis's 1.91 Hz), and the 3D
-/// model's from its space frame.
+/// The tied arches' modes as `vbi modes` prints them: the 2D model's are its plane frame's (the
+/// command reports the library's eigensolution, to rounding), its symmetric second mode is the
+/// thesis's 1.91 Hz (Ansys 2D, App. M.4; 0.5 %, the thesis's two digits), and the 3D model (App. N,
+/// another frame, solved by spectrum slicing) sways laterally first and then has the 2D model's
+/// first vertical mode (0.5 %: two meshes of the same bridge).
 #[test]
 fn modes_of_the_arches_come_from_their_frame_models() {
     let dir = scratch("arch-modes");
     let path = dir.join("arch2d.toml");
     let scenario = "[bridge]\nmodel = \"arch2d\"\n[train]\nspeed_kmh = 125.0\nmodel = \"coach\"\npreset = \"virm6\"\n";
     std::fs::write(&path, scenario).unwrap();
-    let run = vbi(&["modes", path.to_str().unwrap(), "--count", "3", "--json"]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    let f: Vec<f64> = v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-    for (ours, expected) in f.iter().zip([1.1371, 1.9103, 2.7458]) {
-        assert!((ours - expected).abs() < 1e-3, "{f:?}");
+    let printed = |count: &str| -> (Vec<f64>, serde_json::Value) {
+        let run = vbi(&["modes", path.to_str().unwrap(), "--count", count, "--json"]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        (v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect(), v)
+    };
+    let (f, v) = printed("3");
+    let (frame, _) = vbi_bridge_model::arch::frame_of(vbi_scenario::BridgeModel::Arch2d).unwrap();
+    let library = frame.modes(3, None).unwrap().frequencies();
+    for (ours, model) in f.iter().zip(&library) {
+        assert!((ours / model - 1.0).abs() < 1e-12, "printed {f:?}, the frame's {library:?}");
     }
+    assert!((f[1] / 1.91 - 1.0).abs() < 5e-3, "the symmetric mode {} Hz against the thesis's 1.91 Hz", f[1]);
     // The antisymmetric first mode moves almost no net vertical mass (0.1 % of the bridge: the
     // supports are not symmetric in x); the symmetric second moves half of it.
     let m: Vec<f64> = v["effective_vertical_mass_kg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert!(m[0] < 0.01 * m[1] && m[1] > 0.3 * 2_464_266.0 && m[1] < 2_464_266.0, "{m:?}");
-    // The 3D model (App. N): a lateral sway first (0.60 Hz), then the vertical antisymmetric mode
-    // at the 2D model's 1.137 Hz (the thesis's 3D model: 1.10 Hz).
     std::fs::write(&path, scenario.replace("arch2d", "arch3d")).unwrap();
-    let run = vbi(&["modes", path.to_str().unwrap(), "--count", "2", "--json"]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    let f: Vec<f64> = v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-    assert!((f[0] - 0.599).abs() < 0.005 && (f[1] - 1.137).abs() < 0.005, "{f:?}");
-    assert_eq!((v["kinds"][0].as_str(), v["kinds"][1].as_str()), (Some("lateral"), Some("vertical")));
+    let (f3, v3) = printed("2");
+    assert_eq!((v3["kinds"][0].as_str(), v3["kinds"][1].as_str()), (Some("lateral"), Some("vertical")), "{v3}");
+    assert!((f3[1] / f[0] - 1.0).abs() < 5e-3, "3D {f3:?} against 2D {f:?}");
 }
 
 #[test]

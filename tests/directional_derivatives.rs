@@ -78,6 +78,61 @@ fn the_bridges_acceleration_derivatives_are_the_beams_closed_form() {
     assert!(gain > 0.5, "the VIRM's unsprung masses make a strong loop: gain {gain}");
 }
 
+/// In a contact's position the beam's rail outputs have closed forms too: u(x) = Σ q_n sin(β_n x) and
+/// v(x) = Σ q̇_n sin(β_n x) + s Σ q_n β_n cos(β_n x) (eq. D.11 and the convective term, s the contacts'
+/// speed), so ∂u/∂x = Σ q_n β_n cos(β_n x) and ∂v/∂x = Σ q̇_n β_n cos(β_n x) − s Σ q_n β_n² sin(β_n x).
+/// The modal state is read off the FMU's own outputs (the rail under the twelve contacts put at
+/// twelve points of the span: q from u, then q̇ from v, by least squares), and the Bridge FMU's
+/// derivatives in the positions are checked against these slopes.
+#[test]
+fn the_bridges_position_derivatives_are_the_beams_slopes() {
+    let (scenario, fmus, mut sim) = virm6_after_one_second(UnsprungSide::Vehicle);
+    let (length, modes, speed) = (scenario.bridge.length.unwrap(), scenario.bridge.modes, scenario.train.speed_ms());
+    let bridge = sim.index_of("bridge").unwrap();
+    let description = fmus.bridge.description.clone();
+    let vr = |name: &str| description.variable(name).unwrap().value_reference;
+    let contacts = fmus.contacts;
+    assert!(contacts > modes, "{contacts} contacts sample {modes} modes");
+    let names = |what: &str| -> Vec<u32> { (1..=contacts).map(|i| vr(&format!("contact[{i}].{what}"))).collect() };
+    let (xs, us, vs) = (names("x"), names("u"), names("v"));
+    let mut held = vec![0.0; contacts];
+    sim.simulator_mut(bridge).get_real(&xs, &mut held).unwrap();
+    let beta = |n: usize| n as f64 * std::f64::consts::PI / length;
+    let samples: Vec<f64> = (0..contacts).map(|k| (k as f64 + 0.5) * length / contacts as f64).collect();
+    sim.simulator_mut(bridge).set_real(&xs, &samples).unwrap();
+    let (mut u, mut v) = (vec![0.0; contacts], vec![0.0; contacts]);
+    sim.simulator_mut(bridge).get_real(&us, &mut u).unwrap();
+    sim.simulator_mut(bridge).get_real(&vs, &mut v).unwrap();
+    sim.simulator_mut(bridge).set_real(&xs, &held).unwrap();
+    let shapes = nalgebra::DMatrix::from_fn(contacts, modes, |k, n| (beta(n + 1) * samples[k]).sin());
+    let solve = |rhs: &[f64]| shapes.clone().svd(true, true).solve(&nalgebra::DVector::from_column_slice(rhs), 1e-14).unwrap();
+    let q = solve(&u);
+    let slope = |x: f64| (0..modes).map(|n| q[n] * beta(n + 1) * (beta(n + 1) * x).cos()).sum::<f64>();
+    let rest: Vec<f64> = samples.iter().zip(&v).map(|(&x, &v)| v - speed * slope(x)).collect();
+    let qd = solve(&rest);
+    let fit = (&shapes * &q).iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(fit <= 1e-12 * u.iter().fold(0.0f64, |m, x| m.max(x.abs())), "u is not the sine series: {fit}");
+    let on_span: Vec<usize> = (0..contacts).filter(|&i| held[i] > 0.0 && held[i] < length).collect();
+    assert!(on_span.len() >= 2, "positions {held:?}");
+    for &i in &on_span {
+        let x = held[i];
+        let du = slope(x);
+        let dv = (0..modes)
+            .map(|n| qd[n] * beta(n + 1) * (beta(n + 1) * x).cos() - speed * q[n] * beta(n + 1).powi(2) * (beta(n + 1) * x).sin())
+            .sum::<f64>();
+        let mut out = [0.0; 2];
+        sim.simulator_mut(bridge).directional_derivative(&[us[i], vs[i]], &[xs[i]], &[1.0], &mut out).unwrap();
+        for (what, ours, exact) in [("u", out[0], du), ("v", out[1], dv)] {
+            assert!(
+                (ours - exact).abs() <= 1e-6 * exact.abs().max(1e-9),
+                "∂{what}{}/∂x{}: {ours} by the FMU, {exact} from the modal state",
+                i + 1,
+                i + 1
+            );
+        }
+    }
+}
+
 /// Both FMUs' directional derivatives, every column a test of its own, against central differences
 /// of their outputs through fmi2SetReal/fmi2GetReal: the vehicle's wheel loads and body
 /// accelerations in the rail inputs, the bridge's rail outputs in the wheel loads and positions.

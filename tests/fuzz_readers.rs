@@ -144,9 +144,22 @@ proptest! {
             vbi_fmi2::description::model_description(&vbi_bridge_model::BridgeFmu::from_config(&config).unwrap(), &config)
         };
         let text = String::from_utf8_lossy(&mutated(xml.as_bytes(), &edits)).into_owned();
-        if let Ok(d) = vbi_cosim::ModelDescription::parse(&text, "fuzz") {
-            for v in &d.variables {
-                prop_assert!(d.variable(&v.name).is_ok());
+        match vbi_cosim::ModelDescription::parse(&text, "fuzz") {
+            // What is read keeps the reader's promise: every output and every dependency it lists
+            // is a declared variable's value reference.
+            Ok(d) => {
+                let declared = |vr: u32| d.variables.iter().any(|v| v.value_reference == vr);
+                for (output, dependencies) in &d.output_dependencies {
+                    prop_assert!(declared(*output), "output {output} is not declared");
+                    if let vbi_cosim::import::description::Dependencies::Only(list) = dependencies {
+                        prop_assert!(list.iter().all(|&vr| declared(vr)), "a dependency of {output} is not declared");
+                    }
+                }
+            }
+            // A refusal says why, and the unchanged description is never refused.
+            Err(e) => {
+                prop_assert!(text != xml, "the FMU's own description was refused: {e}");
+                prop_assert!(e.to_string().starts_with("fuzz"), "the message does not name its origin: {e}");
             }
         }
     }
@@ -172,13 +185,23 @@ proptest! {
     }
 
     #[test]
-    fn damaged_bridge_states_are_refused(edits in prop::collection::vec(mutation(), 1..6), reseal in any::<bool>()) {
-        damaged_states_are_refused::<vbi_bridge_model::BridgeFmu>(&edits, reseal)?;
+    fn damaged_bridge_states_are_refused(edits in prop::collection::vec(mutation(), 1..6)) {
+        restore::<vbi_bridge_model::BridgeFmu>(&edits, false)?;
     }
 
     #[test]
-    fn damaged_vehicle_states_are_refused(edits in prop::collection::vec(mutation(), 1..6), reseal in any::<bool>()) {
-        damaged_states_are_refused::<vehicle::VehicleFmu>(&edits, reseal)?;
+    fn damaged_vehicle_states_are_refused(edits in prop::collection::vec(mutation(), 1..6)) {
+        restore::<vehicle::VehicleFmu>(&edits, false)?;
+    }
+
+    #[test]
+    fn forged_bridge_states_are_refused_or_stay_finite(edits in prop::collection::vec(mutation(), 1..6)) {
+        restore::<vbi_bridge_model::BridgeFmu>(&edits, true)?;
+    }
+
+    #[test]
+    fn forged_vehicle_states_are_refused_or_stay_finite(edits in prop::collection::vec(mutation(), 1..6)) {
+        restore::<vehicle::VehicleFmu>(&edits, true)?;
     }
 }
 
@@ -226,11 +249,12 @@ fn stepped<M: Model>() -> Fmi2Component {
     c
 }
 
-/// A serialized state of M mutated, and, if `reseal`, given a matching checksum again (a forged
-/// state, past the integrity check, that tests the decoding and what the FMU does with its values):
-/// deserializing it is refused (fmi2Error) or, if accepted, the instance set to it steps and answers
-/// every variable with finite values or refuses; no call ends in fmi2Fatal.
-fn damaged_states_are_refused<M: Model>(edits: &[Mutation], reseal: bool) -> Result<(), TestCaseError> {
+/// A serialized state of M mutated (damaged), and, if `reseal`, given a matching checksum again (a
+/// forged state, past the integrity check, that tests the decoding and what the FMU does with its
+/// values). A damaged state that differs from the good one is refused with fmi2Error. A forged one
+/// is refused (fmi2Error) or, if accepted, the instance set to it steps and answers every variable
+/// with finite values or refuses. No call ends in fmi2Fatal.
+fn restore<M: Model>(edits: &[Mutation], reseal: bool) -> Result<(), TestCaseError> {
     use sha2::{Digest, Sha256};
     let c = stepped::<M>();
     let good = common::serialized_state::<M>(c);
@@ -248,8 +272,10 @@ fn damaged_states_are_refused<M: Model>(edits: &[Mutation], reseal: bool) -> Res
     let mut state = std::ptr::null_mut();
     let status = unsafe { entry::deserialize_fmu_state::<M>(c, data.as_ptr(), data.len(), &mut state) };
     prop_assert_ne!(status, Fmi2Status::Fatal);
+    if !reseal && bytes != good {
+        prop_assert_eq!(status, Fmi2Status::Error, "a damaged state passed the integrity check");
+    }
     if status == Fmi2Status::Ok && bytes != good {
-        prop_assert!(reseal, "a damaged state passed the integrity check");
         let restored = unsafe { entry::set_fmu_state::<M>(c, state) };
         prop_assert_ne!(restored, Fmi2Status::Fatal);
         if restored == Fmi2Status::Ok {

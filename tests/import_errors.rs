@@ -153,13 +153,7 @@ fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_record() {
     use vbi_cosim::observer::Recorder;
     use vbi_cosim::scheme::GaussSeidel;
     use vbi_cosim::simulate;
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "-p", "vbi-faulty-fmu"])
-        .current_dir(root)
-        .status()
-        .unwrap();
-    assert!(status.success());
+    common::cargo_build(&["-p", "vbi-faulty-fmu"]);
     let dir = tempfile::tempdir().unwrap();
     let libraries = vbi::package::fmu_libraries().unwrap();
     let (_, vehicle_lib) = libraries.iter().find(|(id, _)| id == "Vehicle").unwrap();

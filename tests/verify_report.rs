@@ -1,7 +1,8 @@
-//! `vbi verify --quick --out DIR` (issue 12): the report's artefacts — report.md with its plots, and
-//! report.json with every figure's value, reference, tolerance, source and pass — and an exit status
-//! of 0 only when no figure fails (each holds, or is a known difference from the thesis with its
-//! cause); an output directory that is a file is refused.
+//! `vbi verify --quick --out target/verification` (issue 12), the report's quick subset run once by
+//! the test command (`.ci/run` keeps what it writes): report.md with its plots, and report.json with
+//! every figure's value, reference, tolerance, source and pass, and an exit status of 0 only when no
+//! figure fails (each holds, or is a known difference from the thesis with its cause); an output
+//! directory that is a file is refused.
 
 use std::process::Command;
 
@@ -9,15 +10,48 @@ fn verify(out: &std::path::Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_vbi")).args(["verify", "--quick", "--out"]).arg(out).output().unwrap()
 }
 
+/// Whether a figure holds, computed here from its value, reference and tolerance (report.rs's rule,
+/// written again: a figure's verdict must follow from what it shows).
+fn holds(f: &serde_json::Value) -> bool {
+    let (value, reference) = (f["value"].as_f64(), f["reference"].as_f64());
+    let (Some(value), Some(reference)) = (value, reference) else { return false };
+    let t = f["tolerance"]["value"].as_f64().unwrap_or(f64::NAN);
+    value.is_finite()
+        && reference.is_finite()
+        && match f["tolerance"]["kind"].as_str() {
+            Some("absolute") => (value - reference).abs() <= t,
+            Some("relative") => (value - reference).abs() <= t * reference.abs(),
+            Some("atleast") => value >= reference,
+            other => panic!("{}: tolerance kind {other:?}", f["id"]),
+        }
+}
+
+/// The quick report's known differences from the thesis, each with its cause in the report (README,
+/// "The tied-arch bridges"): a change to this list is a change of what the report finds.
+const KNOWN: [&str; 5] = [
+    "rings.coach.pitch",
+    "thesis.arch2d.f1",
+    "thesis.arch2d.f3",
+    "thesis.arch2d.antisymmetric-ansys",
+    "passages.arch2d.coach-over-2dof",
+];
+
 #[test]
 fn the_quick_report_is_written_and_no_figure_fails() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = verify(dir.path());
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/verification");
+    let out = verify(&dir);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(json["quick"], true);
     let figures: Vec<&serde_json::Value> =
         json["sections"].as_array().unwrap().iter().flat_map(|s| s["figures"].as_array().unwrap()).collect();
+    for f in &figures {
+        for key in ["id", "what", "value", "reference", "tolerance", "source", "pass"] {
+            assert!(!f[key].is_null(), "{} has no {key}", f["id"]);
+        }
+        assert_eq!(f["pass"].as_bool(), Some(holds(f)), "{}: its pass does not follow from its numbers", f["id"]);
+    }
     // A figure fails unless it holds or is a known difference from the thesis, with its cause.
     let failing: Vec<&str> = figures
         .iter()
@@ -26,23 +60,24 @@ fn the_quick_report_is_written_and_no_figure_fails() {
         .collect();
     assert!(out.status.success() == failing.is_empty(), "exit status and figures disagree: {failing:?}\n{stderr}");
     assert!(failing.is_empty(), "{failing:?}\n{stderr}");
-    let known: Vec<&str> = figures.iter().filter(|f| f["pass"] != true).map(|f| f["id"].as_str().unwrap()).collect();
-    assert!(known.len() <= 5, "known differences grew: {known:?}");
-    assert!(figures.len() >= 60, "{} figures", figures.len());
-    for f in &figures {
-        for key in ["id", "what", "value", "reference", "tolerance", "source", "pass"] {
-            assert!(!f[key].is_null(), "{} has no {key}", f["id"]);
-        }
+    let mut known: Vec<&str> = figures.iter().filter(|f| f["pass"] != true).map(|f| f["id"].as_str().unwrap()).collect();
+    known.sort_unstable();
+    let mut expected = KNOWN.to_vec();
+    expected.sort_unstable();
+    assert_eq!(known, expected, "the known differences changed");
+    // Every study of the quick subset is there, each with figures of its own.
+    for study in ["convergence.e13.", "convergence.k2", "thesis.", "modes.", "passages.arch2d.", "rings.", "energy.", "mesh.", "interop."] {
+        assert!(figures.iter().any(|f| f["id"].as_str().unwrap().starts_with(study)), "no figure of {study}*");
     }
-    // The orders of every scheme and degree on App. E.1.3 and K.2 are among them.
+    // The orders of every scheme and degree on App. E.1.3 are their degree plus one.
     for degree in 0..=2 {
         let id = format!("convergence.e13.gauss-seidel-vehicle.degree{degree}.midspan-order");
         let f = figures.iter().find(|f| f["id"] == id.as_str()).unwrap_or_else(|| panic!("no {id}"));
         assert!((f["value"].as_f64().unwrap() - (degree + 1) as f64).abs() <= 0.15, "{f}");
     }
-    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("none fails") && md.contains("](plots/convergence-e13.svg)"), "{md}");
-    let svg = std::fs::read_to_string(dir.path().join("plots/convergence-e13.svg")).unwrap();
+    let svg = std::fs::read_to_string(dir.join("plots/convergence-e13.svg")).unwrap();
     assert!(svg.starts_with("<svg"), "an SVG");
     for degree in 0..=2 {
         for scheme in ["Jacobi", "Gauss–Seidel, vehicle first", "implicit, IQN-ILS"] {

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod cache;
 pub mod comfort;
 pub mod demo;
 pub mod fmu;

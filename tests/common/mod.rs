@@ -10,11 +10,23 @@ pub fn cargo_build(args: &[&str]) {
     let status = Command::new(env!("CARGO"))
         .arg("build")
         .arg("--quiet")
+        .args(["--profile", profile()])
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .status()
         .expect("cargo runs");
     assert!(status.success(), "cargo build {args:?} failed");
+}
+
+/// The cargo profile this test executable was built in (`target/<dir>/deps/`): `release`, or `dev`
+/// for `target/debug`.
+pub fn profile() -> &'static str {
+    let exe = std::env::current_exe().expect("test executable");
+    let dir = exe.parent().and_then(|p| p.parent()).and_then(|p| p.file_name()).and_then(|n| n.to_str());
+    match dir {
+        Some("release") => "release",
+        _ => "dev",
+    }
 }
 
 /// A workspace library beside the FMU libraries of this profile, by its cargo name (e.g. `faulty`).
@@ -118,17 +130,21 @@ pub fn serialized_state<M: vbi_fmi2::Model>(c: vbi_fmi2::ffi::Fmi2Component) -> 
     }
 }
 
-/// The property tests' configuration: `PROPTEST_CASES` cases (default `default_cases`), nothing
-/// persisted, and a seed drawn here unless `PROPTEST_RNG_SEED` gives one. The seed is printed, so
-/// that a failing test (whose output cargo shows) names the seed that reruns it, beside proptest's
-/// shrunk input.
+/// The seed every property test draws its cases from unless `PROPTEST_RNG_SEED` gives another, so
+/// that every run (CI's among them) tries the same cases.
+pub const PROPTEST_SEED: u64 = 0x7669_6b6f_6d65_6e16;
+
+/// The property tests' configuration: `PROPTEST_CASES` cases (default `default_cases`), the seed
+/// [`PROPTEST_SEED`] unless `PROPTEST_RNG_SEED` gives one, and failures persisted beside the test's
+/// source (`tests/NAME.proptest-regressions`), whose cases are replayed before any new one. The seed
+/// is printed, so that a failing test names the seed that reruns it beside proptest's shrunk input.
 pub fn proptest_config(default_cases: u32) -> proptest::test_runner::Config {
-    use proptest::test_runner::{Config, RngSeed};
+    use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(default_cases);
-    let mut config = Config { cases, failure_persistence: None, ..Config::default() };
+    let persistence = FileFailurePersistence::SourceParallel("proptest-regressions");
+    let mut config = Config { cases, failure_persistence: Some(Box::new(persistence)), ..Config::default() };
     if config.rng_seed == RngSeed::Random {
-        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
-        config.rng_seed = RngSeed::Fixed(nanos as u64 ^ u64::from(std::process::id()).rotate_left(32));
+        config.rng_seed = RngSeed::Fixed(PROPTEST_SEED);
     }
     eprintln!("proptest: {cases} cases, seed {} (rerun with PROPTEST_RNG_SEED={})", config.rng_seed, config.rng_seed);
     config

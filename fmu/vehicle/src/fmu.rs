@@ -103,6 +103,13 @@ fn yes() -> bool {
 }
 
 impl VehicleFmu {
+    /// Unit `u` built again for its current parameters, its step operators dropped.
+    fn rebuild(&mut self, u: usize) {
+        let built = self.build(&self.units[u].spec);
+        let unit = &mut self.units[u];
+        (unit.built, unit.step, unit.odd, unit.generator) = (built, None, None, None);
+    }
+
     /// The unit for the current parameters, with the unsprung masses' inertia where it is carried.
     fn build(&self, spec: &UnitSpec) -> LinearUnit {
         let mut built = spec.build(self.gravity);
@@ -361,8 +368,16 @@ impl Model for VehicleFmu {
         match self.slots[vr] {
             Slot::Speed => self.speed = value,
             Slot::Start => self.start = value,
-            Slot::Gravity => self.gravity = value,
-            Slot::UnitParameter(u, k) => self.units[u].spec.parameters[k] = value,
+            // A unit's equations follow its parameters at once: the outputs a master reads in
+            // initialization mode are those of the values it has set.
+            Slot::Gravity => {
+                self.gravity = value;
+                (0..self.units.len()).for_each(|u| self.rebuild(u));
+            }
+            Slot::UnitParameter(u, k) => {
+                self.units[u].spec.parameters[k] = value;
+                self.rebuild(u);
+            }
             Slot::RailU(c) => self.rail[c][0] = value,
             Slot::RailV(c) => self.rail[c][1] = value,
             Slot::RailA(c) => self.rail[c][2] = value,
