@@ -19,7 +19,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_bridge_model::space::arch3d;
+use vbi_structure::space::arch3d;
 use vbi_cosim::observer::{Observer, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
@@ -61,7 +61,7 @@ fn main() {
     let mut modes = None;
     for _ in 0..3 {
         let start = Instant::now();
-        let (frame, _) = arch3d::kuilenburg(vbi_bridge_model::arch::ARCH3D_GIRDER_ELEMENTS);
+        let (frame, _) = arch3d::kuilenburg(vbi_structure::arch::ARCH3D_GIRDER_ELEMENTS);
         let found = frame.modes(vbi_scenario::MAX_MODES, CUT_OFF_HZ).unwrap();
         ours = ours.min(start.elapsed().as_secs_f64());
         modes = Some(found);
@@ -76,7 +76,7 @@ fn main() {
 
     let python = std::env::var("VBI_PYTHON").unwrap_or_else(|_| root.join(".venv/bin/python").display().to_string());
     if Path::new(&python).exists() || std::env::var("VBI_PYTHON").is_ok() {
-        let (frame, _) = arch3d::kuilenburg(vbi_bridge_model::arch::ARCH3D_GIRDER_ELEMENTS);
+        let (frame, _) = arch3d::kuilenburg(vbi_structure::arch::ARCH3D_GIRDER_ELEMENTS);
         let (free, k, m) = frame.free_matrices().unwrap();
         std::fs::write(dir.path().join("n.txt"), free.len().to_string()).unwrap();
         write_entries(dir.path(), "k", &k);

@@ -72,7 +72,7 @@ fn newest_source(workspace: &Path) -> Option<std::time::SystemTime> {
         .max();
     // The FMU crates and the workspace crates they depend on (cargo metadata would say; these are
     // fixed by the workspace's Cargo.toml files).
-    for dir in ["fmu", "scenario", "reference"] {
+    for dir in ["fmu", "structure", "scenario", "reference"] {
         walk(&workspace.join(dir), &mut newest);
     }
     newest

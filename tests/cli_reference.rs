@@ -129,7 +129,7 @@ fn modes_of_the_arches_come_from_their_frame_models() {
         (v["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect(), v)
     };
     let (f, v) = printed("3");
-    let (frame, _) = vbi_bridge_model::arch::frame_of(vbi_scenario::BridgeModel::Arch2d).unwrap();
+    let (frame, _) = vbi_structure::arch::frame_of(vbi_structure::arch::Arch::Plane);
     let library = frame.modes(3, None).unwrap().frequencies();
     for (ours, model) in f.iter().zip(&library) {
         assert!((ours / model - 1.0).abs() < 1e-12, "printed {f:?}, the frame's {library:?}");

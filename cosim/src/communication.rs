@@ -9,32 +9,10 @@
 //! the trajectory does not depend on what is recorded. An algebraic loop (an output that depends on
 //! itself through the other FMUs) is swept n + 1 times, not solved: the implicit scheme solves it.
 
+pub use crate::feedthrough::Feedthrough;
+
 use crate::Result;
-use crate::import::{Dependencies, ModelDescription};
 use crate::system::System;
-
-/// Which outputs of one FMU depend directly on which of its inputs: per output value reference,
-/// its direct dependencies.
-#[derive(Clone, Debug)]
-pub struct Feedthrough(Vec<(u32, Dependencies)>);
-
-impl Feedthrough {
-    /// As the modelDescription declares it.
-    pub fn of(description: &ModelDescription) -> Self {
-        let outputs = description.variables.iter().filter(|v| v.causality == "output");
-        Feedthrough(outputs.map(|v| (v.value_reference, description.dependencies(v.value_reference).clone())).collect())
-    }
-
-    /// Whether any output depends directly on the input `vr`.
-    pub fn reaches_outputs(&self, vr: u32) -> bool {
-        self.0.iter().any(|(_, d)| d.contains(vr))
-    }
-
-    /// Whether one of the outputs `outputs` depends directly on the input `vr`.
-    pub fn reaches_any(&self, vr: u32, mut outputs: impl Iterator<Item = u32>) -> bool {
-        outputs.any(|o| self.0.iter().any(|(out, d)| *out == o && d.contains(vr)))
-    }
-}
 
 impl System {
     /// Makes the inputs consistent at communication point t (the newest samples are at t) for the

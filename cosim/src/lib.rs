@@ -18,9 +18,11 @@
 
 pub mod acceleration;
 pub mod communication;
+pub mod connection;
 pub mod double;
 pub mod error;
 pub mod extrapolation;
+pub mod feedthrough;
 pub mod import;
 pub mod interface;
 pub mod lifecycle;

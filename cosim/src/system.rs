@@ -2,34 +2,12 @@
 //! each simulator's connected outputs for extrapolation. Built in code with [`SystemBuilder`], which
 //! checks the connections, or from an SSP archive ([`crate::ssp`]).
 
-use crate::communication::Feedthrough;
+pub use crate::connection::{Connection, Discontinuity, Port};
+use crate::feedthrough::Feedthrough;
 use crate::extrapolation::{SampleRing, TaylorWeights};
 use crate::simulator::Simulator;
 use crate::wiring::Wiring;
 use crate::{Error, Result};
-
-/// One end of a connection.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Port {
-    /// Index of the simulator.
-    pub instance: usize,
-    /// Value reference.
-    pub vr: u32,
-    /// `<instance>.<variable>`.
-    pub name: String,
-}
-
-/// An output feeding an input.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Connection {
-    /// Source (an output).
-    pub from: Port,
-    /// Destination (an input).
-    pub to: Port,
-    /// Scale of the signal for convergence measures (None: the input's nominal value if declared,
-    /// otherwise the largest magnitude seen so far).
-    pub scale: Option<f64>,
-}
 
 /// Simulators joined by connections, ready to be stepped by a [`crate::scheme::CouplingScheme`].
 pub struct System {
@@ -59,15 +37,6 @@ pub struct System {
     discontinuities: Vec<Discontinuity>,
     /// How many of them the run has passed.
     passed: usize,
-}
-
-/// A time at which some connected signals jump or kink.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Discontinuity {
-    /// When, s.
-    pub time: f64,
-    /// The connections whose signals jump (indices into [`System::connections`]); empty: all.
-    pub connections: Vec<usize>,
 }
 
 /// Builds a [`System`]: add simulators, connect `<instance>.<variable>` names, build.

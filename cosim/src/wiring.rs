@@ -1,7 +1,7 @@
 //! The fixed index tables of a coupled system, made once from its connections: per FMU its inputs
 //! and connected outputs with their value references, and per connection where its samples are kept.
 
-use crate::system::Connection;
+use crate::connection::Connection;
 
 /// An input of an instance as (position among the instance's inputs, connection, column in the
 /// source's sample ring).

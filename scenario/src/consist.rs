@@ -144,6 +144,19 @@ impl Scenario {
         }
     }
 
+    /// A preset consist's bogies' static weights, N, in the order of the contacts: g (m_body / 2 +
+    /// m_frame + m_wheelsets) each (App. C); none without a preset.
+    pub fn static_bogie_loads(&self) -> Option<Vec<f64>> {
+        let g = self.run.gravity;
+        let c = self.consist()?;
+        Some(
+            c.coaches
+                .iter()
+                .flat_map(|k| k.bogies.iter().map(move |b| g * (0.5 * k.body_mass + b.frame_mass + b.wheelset_mass)))
+                .collect(),
+        )
+    }
+
     /// Whether the vehicles are 1-DOF sprung masses (as the reference needs).
     pub fn is_one_dof(&self) -> bool {
         self.train.model == TrainModel::OneDof

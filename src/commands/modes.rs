@@ -4,6 +4,7 @@ use std::path::Path;
 
 use anyhow::{Result, bail};
 use vbi_scenario::{BridgeModel, Scenario};
+use vbi_structure::arch::Arch;
 use vbi_verification::scenario_reference::reference_problem;
 
 /// The subcommand: the natural frequencies (Hz, ascending) with each mode's kind and effective
@@ -23,7 +24,8 @@ pub fn run(path: &Path, count: usize, max_frequency: Option<f64>, json: bool) ->
     let scenario = Scenario::load(path)?;
     let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<f64>) = match scenario.bridge.model {
         BridgeModel::Arch2d | BridgeModel::Arch3d => {
-            let (frame, _) = vbi_bridge_model::arch::frame_of(scenario.bridge.model).map_err(anyhow::Error::msg)?;
+            let arch = if scenario.bridge.model == BridgeModel::Arch2d { Arch::Plane } else { Arch::Space };
+            let (frame, _) = vbi_structure::arch::frame_of(arch);
             if count > frame.dofs() {
                 bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
             }

@@ -3,10 +3,10 @@
 use serde::{Deserialize, Serialize};
 use vbi_fmi2::{DefaultExperiment, Model, Variability, Variable};
 use vbi_scenario::{BridgeModel, Integrator, Scenario, UnsprungSide};
-
-use crate::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
-use crate::direct::DirectBridge;
-use crate::rails::RailResponse;
+use vbi_structure::arch::{Arch, Kept};
+use vbi_structure::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
+use vbi_structure::direct::DirectBridge;
+use vbi_structure::rails::RailResponse;
 
 const PARAMETERS: usize = 5;
 const PER_CONTACT: usize = 5;
@@ -36,9 +36,8 @@ enum Slot {
 #[derive(Clone, Serialize, Deserialize)]
 pub struct BridgeFmu {
     beam: ModalBeam,
-    /// A finite-element bridge's total mass, kg (none: the beam).
-    #[serde(default)]
-    fe_mass: Option<f64>,
+    /// Which bridge.
+    kind: Kind,
     contacts: usize,
     experiment: (f64, f64, f64),
     /// Speed of the contacts when no input derivative gives it, m/s.
@@ -57,13 +56,46 @@ pub struct BridgeFmu {
     /// step (a master that sets the positions again at the communication point does not change it).
     #[serde(default)]
     step_speed: Vec<f64>,
-    /// HHT-α on the full system instead of the modal superposition (`integrator = "hht"`).
-    #[serde(default)]
-    direct: Option<DirectBridge>,
+    /// How it is integrated in time.
+    method: Method,
     #[serde(skip)]
     cache: StepCache,
     #[serde(skip)]
     outputs: Outputs,
+}
+
+/// Which bridge.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+enum Kind {
+    /// The simply supported beam: its span, EI and mass are parameters.
+    Beam,
+    /// A finite-element model of the Kuilenburgse spoorbrug, with its total mass, kg.
+    Arch {
+        /// Which model.
+        arch: Arch,
+        /// The frame's mass, kg.
+        mass: f64,
+    },
+}
+
+impl Kind {
+    /// The same bridge (the mass to the bit).
+    fn same(&self, other: &Kind) -> bool {
+        match (self, other) {
+            (Kind::Beam, Kind::Beam) => true,
+            (Kind::Arch { arch: a, mass: m }, Kind::Arch { arch: b, mass: n }) => a == b && m.to_bits() == n.to_bits(),
+            _ => false,
+        }
+    }
+}
+
+/// How the bridge is integrated in time.
+#[derive(Clone, Serialize, Deserialize)]
+enum Method {
+    /// Modal superposition of the kept modes, each mode's step exact (thesis App. D.3).
+    Modal,
+    /// HHT-α on a finite-element bridge's full system (`integrator = "hht"`, App. L.1).
+    Hht(DirectBridge),
 }
 
 /// Outputs computed from the current state and inputs (u, v, a per contact, then the three section
@@ -88,6 +120,20 @@ struct Outputs {
 }
 
 impl BridgeFmu {
+    /// Whether the full system is integrated by HHT-α.
+    fn is_hht(&self) -> bool {
+        matches!(self.method, Method::Hht(_))
+    }
+
+    /// The lowest natural frequency, Hz: of the kept modes, or with HHT-α (which keeps none) the
+    /// frame's own, computed when first asked for.
+    fn first_frequency(&self) -> f64 {
+        match (self.kind, &self.method) {
+            (Kind::Arch { arch, .. }, Method::Hht(_)) => vbi_structure::arch::first_frequency(arch).unwrap_or(f64::NAN),
+            _ => self.beam.circular_frequency(1) / (2.0 * std::f64::consts::PI),
+        }
+    }
+
     fn slot(&self, vr: usize) -> Slot {
         if vr < PARAMETERS {
             return Slot::Parameter(vr);
@@ -126,7 +172,7 @@ impl BridgeFmu {
             self.loads_into(&mut o.loads, false);
             let b = &self.beam;
             o.values.clear();
-            if let Some(direct) = &mut self.direct {
+            if let Method::Hht(direct) = &mut self.method {
                 let response = direct.response(&o.loads, 0.5 * b.length, 0.25 * b.length);
                 match response {
                     Ok(r) => o.values.extend((0..3 * self.contacts + 3).map(|k| r.value(k, &self.force))),
@@ -160,7 +206,7 @@ impl BridgeFmu {
     fn moved(&mut self, moved: bool) {
         if moved {
             self.outputs.response_valid = false;
-            if let Some(d) = &mut self.direct {
+            if let Method::Hht(d) = &mut self.method {
                 d.moved();
             }
         }
@@ -170,10 +216,13 @@ impl BridgeFmu {
     /// (M_n the modal mass, eq. D.20), or HHT's ½ vᵀMv + ½ uᵀKu, and ½ m ṙ² of the wheelsets it
     /// carries.
     fn energy(&mut self) -> Result<f64, String> {
-        if self.direct.is_some() {
+        if self.is_hht() {
             let mut loads = std::mem::take(&mut self.outputs.loads);
             self.loads_into(&mut loads, false);
-            let energy = self.direct.as_mut().map_or(Ok(f64::NAN), |d| d.energy(&loads));
+            let energy = match &mut self.method {
+                Method::Hht(d) => d.energy(&loads),
+                Method::Modal => Ok(f64::NAN),
+            };
             self.outputs.loads = loads;
             return energy;
         }
@@ -228,13 +277,13 @@ impl Model for BridgeFmu {
 
     fn variables(&self) -> Vec<Variable> {
         let b = &self.beam;
-        let bridge = match self.fe_mass {
-            None => vec![
+        let bridge = match self.kind {
+            Kind::Beam => vec![
                 Variable::parameter("length", b.length, "m", "span L"),
                 Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
                 Variable::parameter("mass_per_length", b.mass_per_length, "kg/m", "mass per unit length"),
             ],
-            Some(_) => vec![
+            Kind::Arch { .. } => vec![
                 Variable::fixed_local("length", "m", "length of track on the bridge, fixed by the model"),
                 Variable::fixed_local("first_frequency", "Hz", "lowest natural frequency of the kept modes"),
                 Variable::fixed_local("mass", "kg", "total mass of the finite-element model"),
@@ -267,7 +316,7 @@ impl Model for BridgeFmu {
                 format!("wheel load of contact {c}, downward positive; acts while 0 <= x <= L"),
             ));
             // HHT's end state depends on the end loads: every output feeds them through.
-            let state = if self.direct.is_some() { all_inputs.clone() } else { vec![x_index(i)] };
+            let state = if self.is_hht() { all_inputs.clone() } else { vec![x_index(i)] };
             v.push(Variable::output(
                 format!("contact[{c}].u"),
                 "m",
@@ -287,7 +336,7 @@ impl Model for BridgeFmu {
                 all_inputs.clone(),
             ));
         }
-        let sections = if self.direct.is_some() { all_inputs.clone() } else { vec![] };
+        let sections = if self.is_hht() { all_inputs.clone() } else { vec![] };
         v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", sections.clone()));
         v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", sections));
         v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs));
@@ -301,10 +350,10 @@ impl Model for BridgeFmu {
             p.variability = Variability::Fixed;
             v.push(p);
         }
-        let energy_inputs = match (&self.direct, self.wheelsets_on_bridge()) {
-            (Some(_), _) => (0..self.contacts).flat_map(|i| [x_index(i), x_index(i) + 1]).collect(),
-            (None, true) => (0..self.contacts).map(x_index).collect(),
-            (None, false) => vec![],
+        let energy_inputs = match (&self.method, self.wheelsets_on_bridge()) {
+            (Method::Hht(_), _) => (0..self.contacts).flat_map(|i| [x_index(i), x_index(i) + 1]).collect(),
+            (Method::Modal, true) => (0..self.contacts).map(x_index).collect(),
+            (Method::Modal, false) => vec![],
         };
         v.push(Variable::output(
             "energy",
@@ -327,8 +376,11 @@ impl Model for BridgeFmu {
         let b = &self.beam;
         match self.slot(vr) {
             Slot::Parameter(0) => b.length,
-            Slot::Parameter(1) if self.fe_mass.is_some() => b.circular_frequency(1) / (2.0 * std::f64::consts::PI),
-            Slot::Parameter(2) if self.fe_mass.is_some() => self.fe_mass.unwrap_or_default(),
+            Slot::Parameter(1) if self.kind != Kind::Beam => self.first_frequency(),
+            Slot::Parameter(2) if self.kind != Kind::Beam => match self.kind {
+                Kind::Arch { mass, .. } => mass,
+                Kind::Beam => f64::NAN,
+            },
             Slot::Parameter(1) => b.bending_stiffness,
             Slot::Parameter(2) => b.mass_per_length,
             Slot::Parameter(3) => b.damping_ratio,
@@ -381,7 +433,7 @@ impl Model for BridgeFmu {
     /// finite-element modes), so ∂a(x)/∂F_j = −Σ_n φ_n(x) φ_n(x_j) / M_n
     /// at the contacts and at midspan, through the modal mass matrix M I + Σ m φφᵀ when wheelsets
     /// ride on the span; the displacements and velocities do not depend on them. With HHT-α every
-    /// output is affine in the loads at the open step's end ([`crate::direct`]): G times the seed.
+    /// output is affine in the loads at the open step's end ([`vbi_structure::direct`]): G times the seed.
     fn directional_derivative(
         &mut self,
         unknowns: &[usize],
@@ -396,7 +448,7 @@ impl Model for BridgeFmu {
         for (&j, &s) in forces.iter().zip(seed) {
             f[j] += s;
         }
-        if self.direct.is_some() {
+        if self.is_hht() {
             // G times the seed, for every output (the end state is affine in the loads).
             let mut loads = std::mem::take(&mut self.outputs.loads);
             self.loads_into(&mut loads, false);
@@ -415,7 +467,7 @@ impl Model for BridgeFmu {
                 })
                 .collect();
             let energy: Vec<bool> = unknowns.iter().map(|&u| self.slot(u) == Slot::Energy).collect();
-            let direct = self.direct.as_mut()?;
+            let Method::Hht(direct) = &mut self.method else { return None };
             let mut result = direct.response(&loads, midspan, quarter).map(|response| {
                 for (o, row) in out.iter_mut().zip(&rows) {
                     *o = row.map_or(0.0, |k| response.gain_times(k, &f));
@@ -502,24 +554,24 @@ impl Model for BridgeFmu {
 
     fn keep_configuration(&self, restored: &mut Self) {
         // A finite-element bridge's tables and span are the configuration's, not the state's.
-        if self.fe_mass.is_some() {
+        if self.kind != Kind::Beam {
             restored.beam.track = self.beam.track.clone();
             restored.beam.length = self.beam.length;
             restored.beam.bending_stiffness = self.beam.bending_stiffness;
             restored.beam.mass_per_length = self.beam.mass_per_length;
         }
-        if let (Some(ours), Some(theirs)) = (&self.direct, &mut restored.direct) {
+        if let (Method::Hht(ours), Method::Hht(theirs)) = (&self.method, &mut restored.method) {
             ours.keep_configuration(theirs);
         }
     }
 
     fn fits(&self, saved: &Self) -> Result<(), String> {
-        if saved.fe_mass.map(f64::to_bits) != self.fe_mass.map(f64::to_bits) {
+        if !saved.kind.same(&self.kind) {
             return Err("it is of another bridge model".into());
         }
-        match (&self.direct, &saved.direct) {
-            (Some(ours), Some(theirs)) => ours.fits(theirs)?,
-            (None, None) => {}
+        match (&self.method, &saved.method) {
+            (Method::Hht(ours), Method::Hht(theirs)) => ours.fits(theirs)?,
+            (Method::Modal, Method::Modal) => {}
             _ => return Err("it is of another integrator (modal or hht)".into()),
         }
         let n = self.contacts;
@@ -559,9 +611,9 @@ impl Model for BridgeFmu {
         }
         let mut loads = std::mem::take(&mut self.outputs.loads);
         self.loads_into(&mut loads, true);
-        let stepped = match &mut self.direct {
-            Some(direct) => direct.step(&loads, step),
-            None => self.beam.advance(time, step, &loads, &mut self.cache),
+        let stepped = match &mut self.method {
+            Method::Hht(direct) => direct.step(&loads, step),
+            Method::Modal => self.beam.advance(time, step, &loads, &mut self.cache),
         };
         if let Err(e) = stepped {
             self.outputs.loads = loads;
@@ -593,8 +645,15 @@ impl BridgeFmu {
         let n = s.contact_count();
         let b = &s.bridge;
         let required = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("{key} is required"));
-        let (beam, fe_mass) = match b.model {
-            BridgeModel::Beam => (
+        let arch = match b.model {
+            BridgeModel::Beam => None,
+            BridgeModel::Arch2d => Some(Arch::Plane),
+            BridgeModel::Arch3d => Some(Arch::Space),
+        };
+        // HHT-α integrates the full system: the modes are not computed for it.
+        let modal = b.integrator == Integrator::Modal;
+        let (beam, kind) = match arch {
+            None => (
                 ModalBeam::new(
                     required(b.length, "bridge.length")?,
                     required(b.ei(), "bridge.EI")?,
@@ -602,32 +661,35 @@ impl BridgeFmu {
                     b.damping_ratio,
                     b.modes,
                 ),
-                None,
+                Kind::Beam,
             ),
-            BridgeModel::Arch2d | BridgeModel::Arch3d if !with_modes => {
-                let (frame, _) = crate::arch::frame_of(b.model)?;
-                (ModalBeam::new(vbi_scenario::KUILENBURG_SPAN, 0.0, 0.0, b.damping_ratio, 0), Some(frame.mass()))
+            Some(arch) if with_modes && modal => {
+                let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
+                let fe = vbi_structure::arch::build(arch, Kept { count, max_frequency: b.max_frequency })
+                    .map_err(|e| format!("bridge.{e}"))?;
+                (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), Kind::Arch { arch, mass: fe.mass })
             }
-            BridgeModel::Arch2d | BridgeModel::Arch3d => {
-                let fe = crate::arch::build(b)?;
-                (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), Some(fe.mass))
+            Some(arch) => {
+                let (frame, _) = vbi_structure::arch::frame_of(arch);
+                let span = vbi_structure::frame::arch2d::SPAN;
+                (ModalBeam::new(span, 0.0, 0.0, b.damping_ratio, 0), Kind::Arch { arch, mass: frame.mass() })
             }
         };
         let mut beam = beam;
         beam.rayleigh = b.rayleigh;
-        let direct = match b.integrator {
-            Integrator::Hht if with_modes => {
-                let system = crate::arch::full_system(b.model)?;
+        let method = match (b.integrator, arch) {
+            (Integrator::Hht, Some(arch)) if with_modes => {
+                let system = vbi_structure::arch::full_system(arch)?;
                 let alpha = b.hht_alpha.unwrap_or(vbi_scenario::THESIS_HHT_ALPHA);
-                Some(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?)
+                Method::Hht(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?)
             }
-            Integrator::Hht => Some(DirectBridge::describing()),
-            Integrator::Modal => None,
+            (Integrator::Hht, _) => Method::Hht(DirectBridge::describing()),
+            (Integrator::Modal, _) => Method::Modal,
         };
         Ok(BridgeFmu {
-            direct,
+            method,
             beam,
-            fe_mass,
+            kind,
             contacts: n,
             unsprung: match s.run.unsprung {
                 UnsprungSide::Bridge => s.unsprung_masses(),
@@ -650,7 +712,7 @@ impl BridgeFmu {
     fn check_parameters(&self) -> Result<(), String> {
         let b = &self.beam;
         let beam = [("length", b.length), ("EI", b.bending_stiffness), ("mass_per_length", b.mass_per_length)];
-        for (name, value) in beam.into_iter().filter(|_| self.fe_mass.is_none()) {
+        for (name, value) in beam.into_iter().filter(|_| self.kind == Kind::Beam) {
             if !(value > 0.0 && value.is_finite()) {
                 return Err(format!("parameter `{name}` must be > 0, got {value}"));
             }
@@ -658,13 +720,13 @@ impl BridgeFmu {
         if !(0.0..1.0).contains(&b.damping_ratio) {
             return Err(format!("parameter `damping_ratio` must be in [0, 1), got {}", b.damping_ratio));
         }
-        if self.direct.is_some() && self.wheelsets_on_bridge() {
+        if self.is_hht() && self.wheelsets_on_bridge() {
             return Err(
                 "the parameters `contact[i].unsprung_mass` must be 0 with HHT-α (the vehicle carries the wheelsets)"
                     .into(),
             );
         }
-        if self.direct.is_some() && b.damping_ratio != 0.0 {
+        if self.is_hht() && b.damping_ratio != 0.0 {
             return Err(format!(
                 "parameter `damping_ratio` must be 0 with HHT-α (the full system takes Rayleigh damping), got {}",
                 b.damping_ratio

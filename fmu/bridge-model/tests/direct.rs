@@ -5,10 +5,10 @@
 //! gives the same bits.
 
 use vbi_bridge_model::BridgeFmu;
-use vbi_bridge_model::arch::frame_of;
-use vbi_bridge_model::hht::{Hht, MovingForces};
+use vbi_structure::arch::{Arch, frame_of};
+use vbi_structure::hht::{Hht, MovingForces};
 use vbi_fmi2::Model;
-use vbi_scenario::{BridgeModel, Scenario};
+use vbi_scenario::Scenario;
 
 const STEP: f64 = 2e-3;
 const ALPHA: f64 = -0.1;
@@ -33,7 +33,11 @@ const LEAD: f64 = 0.5;
 /// The bogies' static loads, as the test of the modal superposition against HHT takes them,
 /// starting [`LEAD`] before the bridge.
 fn loads(scenario: &Scenario) -> MovingForces {
-    let forces = MovingForces::static_bogie_loads(scenario).unwrap();
+    let forces = MovingForces {
+        offsets: scenario.contact_offsets(),
+        forces: scenario.static_bogie_loads().unwrap(),
+        speed: scenario.train.speed_ms(),
+    };
     MovingForces { offsets: forces.offsets.iter().map(|o| o + LEAD).collect(), ..forces }
 }
 
@@ -75,21 +79,21 @@ fn step(fmu: &mut BridgeFmu, layout: &Layout, forces: &MovingForces, k: usize) -
 
 #[test]
 fn the_fmu_s_hht_steps_are_the_full_system_s_on_the_2d_arch() {
-    against_the_full_system("arch2d", BridgeModel::Arch2d);
+    against_the_full_system("arch2d", Arch::Plane);
 }
 
 #[test]
 fn the_fmu_s_hht_steps_are_the_full_system_s_on_the_3d_arch() {
-    against_the_full_system("arch3d", BridgeModel::Arch3d);
+    against_the_full_system("arch3d", Arch::Space);
 }
 
-fn against_the_full_system(name: &str, model: BridgeModel) {
+fn against_the_full_system(name: &str, model: Arch) {
     let text = config(name);
     let scenario = Scenario::parse(&text, "hht.toml").unwrap();
     let forces = loads(&scenario);
     let layout = Layout { contacts: forces.forces.len() };
     let mut fmu = BridgeFmu::from_config(&text).unwrap();
-    let (frame, track) = frame_of(model).unwrap();
+    let (frame, track) = frame_of(model);
     let system = frame.full_system(&track).unwrap();
     let span = system.span();
     let end = (span + forces.offsets.iter().copied().fold(0.0, f64::max)) / forces.speed;
@@ -122,7 +126,7 @@ fn against_the_full_system(name: &str, model: BridgeModel) {
         println!(
             "{model:?}: contact 1's {name} against the difference of its history: {worst:.2e} of a peak {peak:.3e}"
         );
-        let checked = name == "v" || model == BridgeModel::Arch2d;
+        let checked = name == "v" || model == Arch::Plane;
         assert!(peak > 0.0 && (!checked || worst < 0.05 * peak), "{name}: {worst} of {peak}");
     }
 }

@@ -8,9 +8,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Result;
-use vbi_bridge_model::beam::{ContactLoad, ModalBeam, StepCache};
-use vbi_bridge_model::frame::element::Section as Profile;
-use vbi_bridge_model::frame::simply_supported_beam;
+use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
+use vbi_structure::frame::element::Section as Profile;
+use vbi_structure::frame::simply_supported_beam;
 
 use crate::plot::{Plot, Series};
 use crate::report::{Figure, Section, Tolerance, number};

@@ -7,9 +7,8 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use vbi_bridge_model::arch::{Kind, Model, frame_of};
-use vbi_bridge_model::frame::Frame;
-use vbi_scenario::BridgeModel;
+use vbi_structure::arch::{Arch, Kind, Model, frame_of};
+use vbi_structure::frame::Frame;
 
 use crate::matlab_comparison::{compare_run, thesis_runs};
 use crate::report::{Figure, Section, Tolerance};
@@ -70,7 +69,7 @@ pub fn matlab_section() -> Result<Section> {
 pub fn arch_section(space: bool) -> Result<Section> {
     let started = Instant::now();
     let mut figures = Vec::new();
-    let (plane, track) = frame_of(BridgeModel::Arch2d).map_err(anyhow::Error::msg)?;
+    let (plane, track) = frame_of(Arch::Plane);
     figures.push(Figure::new(
         "thesis.arch2d.mass",
         "2D model: total mass",
@@ -105,7 +104,7 @@ pub fn arch_section(space: bool) -> Result<Section> {
         tables.push(table);
     }
     if space {
-        let (frame, _) = frame_of(BridgeModel::Arch3d).map_err(anyhow::Error::msg)?;
+        let (frame, _) = frame_of(Arch::Space);
         figures.push(Figure::new(
             "thesis.arch3d.mass",
             "3D model: total mass",

@@ -17,7 +17,7 @@ use faer::sparse::{SparseColMat, Triplet};
 
 use element::SpaceSection;
 
-use crate::frame::Modes;
+use crate::modes::Modes;
 
 /// A member: a frame element (with its depth direction) or an axial-only link.
 #[derive(Clone, Copy, Debug, PartialEq)]

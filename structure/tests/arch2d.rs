@@ -11,7 +11,7 @@
 //! and the APDL code of M.2.1 does not say why (the frequencies converge with the mesh to four digits
 //! here at 10 girder elements a panel; pinning both supports does not bring it either).
 
-use vbi_bridge_model::frame::arch2d::{HANGER_SPACING, SPAN, kuilenburg};
+use vbi_structure::frame::arch2d::{HANGER_SPACING, SPAN, kuilenburg};
 
 /// The mesh of the checks: 10 girder elements a panel (the thesis: 50; the frequencies and
 /// deflections agree with it to four digits) and 3 elements an arch segment and a hanger.

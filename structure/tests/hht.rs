@@ -6,19 +6,19 @@
 
 use std::sync::Arc;
 
-use vbi_bridge_model::arch::{FeBridge, TRACK_SHARE, frame_of};
-use vbi_bridge_model::beam::{ContactLoad, ModalBeam, StepCache};
-use vbi_bridge_model::hht::{Hht, MovingForces};
-use vbi_scenario::{BridgeModel, Scenario};
+use vbi_structure::arch::{Arch, FeBridge, TRACK_SHARE, frame_of};
+use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
+use vbi_structure::hht::{Hht, MovingForces};
+use vbi_scenario::Scenario;
 
 const SPEED: f64 = 125.0 / 3.6;
 const STEP: f64 = 1e-3;
 
 /// The VIRM-6's bogies: offsets and static loads g (m_body / 2 + m_frame + m_wheelsets).
 fn virm6() -> MovingForces {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/virm6-2dof-arch2d.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/virm6-2dof-arch2d.toml");
     let scenario = Scenario::load(&path).unwrap();
-    MovingForces { speed: SPEED, ..MovingForces::static_bogie_loads(&scenario).unwrap() }
+    MovingForces { offsets: scenario.contact_offsets(), forces: scenario.static_bogie_loads().unwrap(), speed: SPEED }
 }
 
 /// The end time: the last bogie off the span.
@@ -28,18 +28,18 @@ fn end(forces: &MovingForces, span: f64) -> f64 {
 
 /// The peak |midspan deflection| by modal superposition with the modes up to `cut_off` Hz, as the
 /// FMU steps them (the modes that move the track, exact steps for the moving loads).
-fn modal_peak(model: BridgeModel, cut_off: f64, forces: &MovingForces) -> (usize, f64) {
+fn modal_peak(model: Arch, cut_off: f64, forces: &MovingForces) -> (usize, f64) {
     modal_peak_damped(model, cut_off, forces, None)
 }
 
 /// [`modal_peak`] with Rayleigh damping [a_M, a_K] (none: undamped).
 fn modal_peak_damped(
-    model: BridgeModel,
+    model: Arch,
     cut_off: f64,
     forces: &MovingForces,
     rayleigh: Option<[f64; 2]>,
 ) -> (usize, f64) {
-    let (frame, track_nodes) = frame_of(model).unwrap();
+    let (frame, track_nodes) = frame_of(model);
     let modes = frame.modes(vbi_scenario::MAX_MODES, Some(cut_off)).unwrap();
     let track = Arc::new(frame.track_modes(&modes, &track_nodes).unwrap().moving_the_track(TRACK_SHARE).unwrap());
     let kept = track.modes();
@@ -64,12 +64,12 @@ fn modal_peak_damped(
     (kept, peak)
 }
 
-fn hht_peak(model: BridgeModel, forces: &MovingForces) -> f64 {
+fn hht_peak(model: Arch, forces: &MovingForces) -> f64 {
     hht_peak_damped(model, forces, [0.0, 0.0])
 }
 
-fn hht_peak_damped(model: BridgeModel, forces: &MovingForces, rayleigh: [f64; 2]) -> f64 {
-    let (frame, track_nodes) = frame_of(model).unwrap();
+fn hht_peak_damped(model: Arch, forces: &MovingForces, rayleigh: [f64; 2]) -> f64 {
+    let (frame, track_nodes) = frame_of(model);
     let system = frame.full_system(&track_nodes).unwrap();
     let span = system.span();
     let method = Hht { alpha: 0.0, rayleigh, step: STEP };
@@ -77,7 +77,7 @@ fn hht_peak_damped(model: BridgeModel, forces: &MovingForces, rayleigh: [f64; 2]
     series[0].iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
-fn study(model: BridgeModel, cut_offs: &[f64]) -> (f64, Vec<(f64, usize, f64)>) {
+fn study(model: Arch, cut_offs: &[f64]) -> (f64, Vec<(f64, usize, f64)>) {
     let forces = virm6();
     let full = hht_peak(model, &forces);
     let rows: Vec<(f64, usize, f64)> = cut_offs
@@ -101,7 +101,7 @@ fn study(model: BridgeModel, cut_offs: &[f64]) -> (f64, Vec<(f64, usize, f64)>) 
 /// 2D arch: from 30 Hz on the modal peak is within 1 % of HHT's.
 #[test]
 fn on_the_2d_arch_the_modal_peaks_converge_to_hht() {
-    let (full, rows) = study(BridgeModel::Arch2d, &[3.0, 10.0, 30.0, 60.0]);
+    let (full, rows) = study(Arch::Plane, &[3.0, 10.0, 30.0, 60.0]);
     for &(f, _, peak) in &rows {
         if f >= 30.0 {
             assert!((peak / full - 1.0).abs() < 0.01, "{f} Hz: modal {peak} against HHT {full}");
@@ -113,7 +113,7 @@ fn on_the_2d_arch_the_modal_peaks_converge_to_hht() {
 /// the wheels is still missing.
 #[test]
 fn on_the_3d_arch_the_modal_peaks_converge_to_hht() {
-    let (full, rows) = study(BridgeModel::Arch3d, &[10.0, 30.0, 60.0]);
+    let (full, rows) = study(Arch::Space, &[10.0, 30.0, 60.0]);
     for &(f, _, peak) in &rows {
         if f >= 30.0 {
             assert!((peak / full - 1.0).abs() < 0.01, "{f} Hz: modal {peak} against HHT {full}");
@@ -129,9 +129,9 @@ fn with_rayleigh_damping_the_modal_peak_is_hht_s() {
     let forces = virm6();
     let (w1, w2, zeta) = (std::f64::consts::TAU * 1.1, std::f64::consts::TAU * 3.0, 0.05);
     let rayleigh = [2.0 * zeta * w1 * w2 / (w1 + w2), 2.0 * zeta / (w1 + w2)];
-    let full = hht_peak_damped(BridgeModel::Arch2d, &forces, rayleigh);
-    let (_, modal) = modal_peak_damped(BridgeModel::Arch2d, 60.0, &forces, Some(rayleigh));
-    let (_, undamped) = modal_peak(BridgeModel::Arch2d, 60.0, &forces);
+    let full = hht_peak_damped(Arch::Plane, &forces, rayleigh);
+    let (_, modal) = modal_peak_damped(Arch::Plane, 60.0, &forces, Some(rayleigh));
+    let (_, undamped) = modal_peak(Arch::Plane, 60.0, &forces);
     println!(
         "Rayleigh {rayleigh:?}: HHT {:.4} mm, modal {:.4} mm ({:+.3} %), undamped {:.4} mm",
         full * 1e3,

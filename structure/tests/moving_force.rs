@@ -1,7 +1,7 @@
 //! The beam model under a moving constant force, stepped as an FMU would be, against Frýba's series
 //! (the independent reference crate).
 
-use bridge::beam::{ContactLoad, ModalBeam, StepCache};
+use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 use vbi_reference::fryba::{deflection, speed_for_parameter};
 use vbi_reference::{Beam, MovingForce};
 
@@ -66,7 +66,7 @@ fn long_steps_and_many_modes_keep_the_bound() {
 
 /// Peak midspan acceleration of a force crossing the beam of `modes` modes at 100 km/h, stepped by h.
 fn peak_acceleration(modes: usize, h: f64) -> f64 {
-    use bridge::beam::RailScratch;
+    use vbi_structure::beam::RailScratch;
     let speed = 100.0 / 3.6;
     let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, 0.02, modes);
     let (mut cache, mut scratch, mut rails) = (StepCache::default(), RailScratch::default(), vec![]);

@@ -2,10 +2,10 @@
 //! simply supported beam's frequencies), its sparse eigensolver against the dense one on the 2D arch,
 //! the sections against the thesis's Table M.2, and the 3D Kuilenburgse spoorbrug beside App. N.
 
-use vbi_bridge_model::frame::arch2d::kuilenburg as arch2d;
-use vbi_bridge_model::space::element::SpaceSection;
-use vbi_bridge_model::space::sections::{hat, hollow_rectangle, i_section};
-use vbi_bridge_model::space::{SpaceFrame, SpaceMember, arch3d};
+use vbi_structure::frame::arch2d::kuilenburg as arch2d;
+use vbi_structure::space::element::SpaceSection;
+use vbi_structure::space::sections::{hat, hollow_rectangle, i_section};
+use vbi_structure::space::{SpaceFrame, SpaceMember, arch3d};
 
 const SECTION: SpaceSection = SpaceSection {
     youngs_modulus: 2.1e11,
@@ -170,13 +170,13 @@ fn the_3d_model_beside_app_n() {
     let (frame, track) = arch3d::kuilenburg(10);
     let mass = frame.mass();
     let modes = frame.modes(200, 4.0).unwrap();
-    let model = vbi_bridge_model::arch::Model::Space(frame);
+    let model = vbi_structure::arch::Model::Space(frame);
     let info = model.describe(&modes).unwrap();
     let f = modes.frequencies();
     let vertical: Vec<f64> = f
         .iter()
         .zip(&info)
-        .filter(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Vertical)
+        .filter(|(_, i)| i.kind == vbi_structure::arch::Kind::Vertical)
         .map(|(f, _)| *f)
         .collect();
     println!(
@@ -192,12 +192,12 @@ fn the_3d_model_beside_app_n() {
         println!("Table N.4 {thesis} Hz: our nearest vertical mode {nearest:.3} Hz");
         assert!((nearest / thesis - 1.0).abs() < 0.05, "{thesis}: {nearest}");
     }
-    assert_eq!(info[0].kind, vbi_bridge_model::arch::Kind::Lateral, "the lowest is the arches' lateral sway");
+    assert_eq!(info[0].kind, vbi_structure::arch::Kind::Lateral, "the lowest is the arches' lateral sway");
     // The cluster at 1.38 Hz: the longitudinal girders twisting between cross girders.
     let cluster: Vec<_> = f.iter().zip(&info).filter(|(f, _)| (1.37..1.39).contains(*f)).collect();
-    assert!(cluster.len() > 10 && cluster.iter().all(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Local));
+    assert!(cluster.len() > 10 && cluster.iter().all(|(_, i)| i.kind == vbi_structure::arch::Kind::Local));
     // The deck's first torsion mode (the two main girders in opposition), above the first vertical ones.
-    let torsion = f.iter().zip(&info).find(|(_, i)| i.kind == vbi_bridge_model::arch::Kind::Torsion).map(|(f, _)| *f);
+    let torsion = f.iter().zip(&info).find(|(_, i)| i.kind == vbi_structure::arch::Kind::Torsion).map(|(f, _)| *f);
     println!("3D: {} local modes at 1.38 Hz, the first torsion mode at {torsion:?} Hz", cluster.len());
     assert!(torsion.is_some_and(|t| t > 2.74 && t < 4.0), "{torsion:?}");
 }
@@ -214,7 +214,7 @@ fn refining_the_3d_mesh_twice_changes_little() {
     let figures = |girder: usize, size: f64| {
         let (frame, _) = arch3d::meshed(girder, size).unwrap();
         let modes = frame.modes(200, 3.0).unwrap();
-        let model = vbi_bridge_model::arch::Model::Space(frame.clone());
+        let model = vbi_structure::arch::Model::Space(frame.clone());
         let info = model.describe(&modes).unwrap();
         let f = modes.frequencies();
         // The global vertical modes: each moves more than a tenth of the mass vertically.
@@ -230,8 +230,8 @@ fn refining_the_3d_mesh_twice_changes_little() {
                 .min_by(|&a, &b| distance(&frame.nodes[a]).total_cmp(&distance(&frame.nodes[b])))
                 .unwrap()
         };
-        let spacing = vbi_bridge_model::frame::arch2d::HANGER_SPACING;
-        let hangers = vbi_bridge_model::frame::arch2d::HANGERS;
+        let spacing = vbi_structure::frame::arch2d::HANGER_SPACING;
+        let hangers = vbi_structure::frame::arch2d::HANGERS;
         let deflection = |sign: &dyn Fn(usize) -> f64, at: [f64; 3]| {
             let mut f = vec![0.0; frame.dofs()];
             for i in 1..=hangers {

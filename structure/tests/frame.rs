@@ -3,8 +3,8 @@
 //! elements, its first axial frequency c/4L, the static deflection PL³/48EI at midspan (exact at the
 //! nodes), a hanger's elongation PL/EA, mass-normalised modes, and refusals.
 
-use vbi_bridge_model::frame::element::Section;
-use vbi_bridge_model::frame::{Frame, Member, simply_supported_beam};
+use vbi_structure::frame::element::Section;
+use vbi_structure::frame::{Frame, Member, simply_supported_beam};
 
 /// The 25 m beam of App. E.1.3: E 2.87e9 N/m², I 2.90 m⁴, 2303 kg/m (A 1 m² for its axial stiffness).
 const SECTION: Section = Section { youngs_modulus: 2.87e9, area: 1.0, second_moment: 2.90, mass_per_length: 2303.0 };

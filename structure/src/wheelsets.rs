@@ -12,49 +12,9 @@
 //!   quadratic is an interpolation, not an extrapolation, so the fast modes are not amplified.
 
 use crate::beam::{ContactLoad, ModalBeam, StepCache, same_step};
+use crate::wheelset_scratch::{Instant, InstantScratch, StepScratch};
 use crate::modal_step::{FORCE_TERMS, ModeStep};
 use crate::track::dot;
-
-/// A contact at one instant.
-#[derive(Clone, Copy, Debug, Default)]
-struct Instant {
-    x: f64,
-    speed: f64,
-    force: f64,
-    mass: f64,
-}
-
-/// Scratch space of the instantaneous solve, kept by the caller (nothing is allocated once it is
-/// large enough).
-#[derive(Clone, Debug, Default)]
-pub struct InstantScratch {
-    instants: Vec<Instant>,
-    shape: Vec<f64>,
-    wheel_shapes: Vec<f64>,
-    wheel_masses: Vec<f64>,
-    small: Vec<f64>,
-    small_rhs: Vec<f64>,
-    qdd: Vec<f64>,
-}
-
-/// Scratch space of a step with wheelsets, kept in the [`StepCache`].
-#[derive(Clone, Debug, Default)]
-pub struct StepScratch {
-    instant: InstantScratch,
-    start: Vec<f64>,
-    on: Vec<usize>,
-    wheels: Vec<usize>,
-    coefficients: Vec<[f64; FORCE_TERMS]>,
-    unit: Vec<[f64; FORCE_TERMS]>,
-    /// Per node (middle, end): q then q̇ of the known part.
-    bases: Vec<f64>,
-    /// Per unknown, per node: q then q̇ of its response from rest.
-    responses: Vec<f64>,
-    /// Per node, per contact on the span: its mode shapes there.
-    shapes: Vec<f64>,
-    matrix: Vec<f64>,
-    rhs: Vec<f64>,
-}
 
 /// Solves A x = b (n × n, row-major, overwritten) by Gaussian elimination with partial pivoting; b
 /// becomes x. Small systems only (one row per wheelset on the span).

@@ -1,44 +1,11 @@
-//! The finite-element bridges of a scenario (`bridge.model = "arch2d"` or `"arch3d"`): the frame, its modes up to
-//! the scenario's cut-off, and their shapes along the track, computed once per process and shared by
-//! every instance of the same configuration (a speed study instantiates the FMU once per case).
+//! A finite-element bridge's frame, plane (2D) or space (3D): its size, mass, modes, their shapes
+//! along the track, and what each mode mostly does.
 
-use std::sync::{Arc, Mutex, OnceLock};
-
-use vbi_scenario::{Bridge, BridgeModel};
-
-use crate::frame::{Frame, Modes, arch2d};
+use crate::frame::Frame;
+use crate::modes::Modes;
+use crate::space::SpaceFrame;
 use crate::space::lanczos::Csr;
-use crate::space::{SpaceFrame, arch3d};
 use crate::track::TrackModes;
-
-/// Girder elements per hanger spacing of the 2D arch in the Bridge FMU: 1.103 m elements, whose
-/// frequencies and static deflections are those of the thesis's 50 to 0.1 % (`tests/arch2d.rs`).
-pub const ARCH2D_GIRDER_ELEMENTS: usize = 10;
-
-/// Longitudinal-girder elements per hanger spacing of the 3D arch in the Bridge FMU (1.103 m, as
-/// the 2D model's girder; the thesis: 25).
-pub const ARCH3D_GIRDER_ELEMENTS: usize = 10;
-
-/// The modes kept in the Bridge FMU move the track by at least this share of the most any mode
-/// moves it (mass-normalised): a train loads a mode by φ(x) and reads it by φ(x), so one moving the
-/// track by less than 1e-3 of the others adds less than 1e-6 of their response under a wheel.
-pub const TRACK_SHARE: f64 = 1e-3;
-
-/// A built finite-element bridge: its frame, kept modes and their track shapes.
-#[derive(Debug)]
-pub struct FeBridge {
-    /// The frame.
-    pub frame: Model,
-    /// The kept modes (all degrees of freedom).
-    pub modes: Modes,
-    /// Their shapes along the track.
-    pub track: Arc<TrackModes>,
-    /// The frame's total mass, kg.
-    pub mass: f64,
-}
-
-type Key = (BridgeModel, Option<u64>, usize);
-type Cache = Mutex<Vec<(Key, Arc<OnceLock<Result<Arc<FeBridge>, String>>>)>>;
 
 /// A finite-element bridge's frame: plane (2D) or space (3D).
 #[derive(Debug)]
@@ -217,71 +184,3 @@ impl Model {
     }
 }
 
-/// The frame of a finite-element model, and its track's nodes (from x = 0): the 2D arch's girder,
-/// the 3D arch's longitudinal girder at z = 7.15 m.
-pub fn frame_of(model: BridgeModel) -> Result<(Model, Vec<usize>), String> {
-    match model {
-        BridgeModel::Arch2d => {
-            let frame = arch2d::kuilenburg(ARCH2D_GIRDER_ELEMENTS, 3, 3);
-            let track = (0..=(arch2d::HANGERS + 1) * ARCH2D_GIRDER_ELEMENTS).collect();
-            Ok((Model::Plane(frame), track))
-        }
-        BridgeModel::Arch3d => {
-            let (frame, track) = arch3d::kuilenburg(ARCH3D_GIRDER_ELEMENTS);
-            Ok((Model::Space(frame), track))
-        }
-        BridgeModel::Beam => Err("the beam is modal, not a finite-element model".into()),
-    }
-}
-
-/// The scenario's finite-element bridge, built or from this process's cache: one slot per
-/// configuration, built once even when several threads instantiate it at the same time.
-pub fn build(bridge: &Bridge) -> Result<Arc<FeBridge>, String> {
-    static CACHE: OnceLock<Cache> = OnceLock::new();
-    let key = (bridge.model, bridge.max_frequency.map(f64::to_bits), bridge.modes);
-    let slot = {
-        let mut slots = CACHE.get_or_init(Default::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        match slots.iter().find(|(k, _)| *k == key) {
-            Some((_, slot)) => slot.clone(),
-            None => {
-                let slot = Arc::new(OnceLock::new());
-                slots.push((key, slot.clone()));
-                slot
-            }
-        }
-    };
-    slot.get_or_init(|| built(bridge)).clone()
-}
-
-/// Builds the bridge of a scenario.
-fn built(bridge: &Bridge) -> Result<Arc<FeBridge>, String> {
-    let (frame, track_nodes) = frame_of(bridge.model)?;
-    let count = if bridge.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { bridge.modes };
-    let modes = frame.modes(count, bridge.max_frequency).map_err(|e| format!("bridge.max_frequency: {e}"))?;
-    if modes.omega.is_empty() {
-        let first = frame.modes(1, None)?.frequencies().first().copied().unwrap_or(f64::NAN);
-        return Err(format!(
-            "bridge.max_frequency: no mode below {} Hz (the first is at {first:.4} Hz)",
-            bridge.max_frequency.unwrap_or_default()
-        ));
-    }
-    let track = Arc::new(frame.track_modes(&modes, &track_nodes)?.moving_the_track(TRACK_SHARE)?);
-    Ok(Arc::new(FeBridge { mass: frame.mass(), frame, modes, track }))
-}
-
-/// The full system of a finite-element model with its track (for HHT-α), built once per process.
-pub fn full_system(model: BridgeModel) -> Result<Arc<crate::hht::FullSystem>, String> {
-    type Slot = OnceLock<Result<Arc<crate::hht::FullSystem>, String>>;
-    static PLANE: Slot = OnceLock::new();
-    static SPACE: Slot = OnceLock::new();
-    let slot = match model {
-        BridgeModel::Arch2d => &PLANE,
-        BridgeModel::Arch3d => &SPACE,
-        BridgeModel::Beam => return Err("the beam is modal, not a finite-element model".into()),
-    };
-    slot.get_or_init(|| {
-        let (frame, track) = frame_of(model)?;
-        frame.full_system(&track).map(Arc::new)
-    })
-    .clone()
-}

@@ -10,6 +10,7 @@ use nalgebra::{DMatrix, DVector};
 
 use element::Section;
 
+pub use crate::modes::Modes;
 use crate::track::TrackModes;
 
 /// A member: a frame element or an axial-only link between two nodes.
@@ -32,23 +33,6 @@ pub struct Frame {
     pub members: Vec<Member>,
     /// Supports: (node, degree of freedom) held at zero.
     pub fixed: Vec<(usize, usize)>,
-}
-
-/// Natural modes: circular frequencies (rad/s, ascending) and mode shapes (columns over all degrees
-/// of freedom, fixed ones zero), mass-normalised (φᵀ M φ = 1).
-#[derive(Clone, Debug)]
-pub struct Modes {
-    /// ω_n, rad/s.
-    pub omega: Vec<f64>,
-    /// Columns φ_n over the 3 × nodes degrees of freedom.
-    pub shapes: DMatrix<f64>,
-}
-
-impl Modes {
-    /// f_n, Hz.
-    pub fn frequencies(&self) -> Vec<f64> {
-        self.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
-    }
 }
 
 impl Frame {

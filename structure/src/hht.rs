@@ -12,8 +12,8 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 
-use crate::arch::Model;
-use crate::frame::Modes;
+use crate::fe::Model;
+use crate::modes::Modes;
 use crate::space::lanczos::Csr;
 use crate::track::TrackModes;
 
@@ -46,21 +46,6 @@ pub struct MovingForces {
     pub forces: Vec<f64>,
     /// m/s.
     pub speed: f64,
-}
-
-impl MovingForces {
-    /// A preset consist's bogies as constant forces, each its static weight g (m_body / 2 +
-    /// m_frame + m_wheelsets; App. C), at the scenario's speed and offsets.
-    pub fn static_bogie_loads(scenario: &vbi_scenario::Scenario) -> Result<Self, String> {
-        let consist = scenario.consist().ok_or("the scenario has no preset consist (train.preset)")?;
-        let g = scenario.run.gravity;
-        let forces = consist
-            .coaches
-            .iter()
-            .flat_map(|c| c.bogies.iter().map(move |b| g * (0.5 * c.body_mass + b.frame_mass + b.wheelset_mass)))
-            .collect();
-        Ok(MovingForces { offsets: scenario.contact_offsets(), forces, speed: scenario.train.speed_ms() })
-    }
 }
 
 /// The integration: α, Rayleigh coefficients (a_M 1/s, a_K s), step, s.

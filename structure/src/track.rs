@@ -11,7 +11,7 @@
 //! from degree 5 (Galerkin orthogonality), and the impulse J = ∫Q dσ and the first five moments are
 //! kept exactly.
 
-use crate::frame::Modes;
+use crate::modes::Modes;
 use crate::modal_step::FORCE_TERMS;
 
 /// Mode shapes along a track of nodes x₀ < x₁ < … (the first at 0, the last at the span).

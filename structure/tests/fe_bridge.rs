@@ -4,12 +4,12 @@
 
 use std::sync::Arc;
 
-use vbi_bridge_model::beam::{ContactLoad, ModalBeam, RailScratch, StepCache};
-use vbi_bridge_model::frame::arch2d::{HANGER_SPACING, SPAN, kuilenburg};
+use vbi_structure::beam::{ContactLoad, ModalBeam, RailScratch, StepCache};
+use vbi_structure::frame::arch2d::{HANGER_SPACING, SPAN, kuilenburg};
 
 const GIRDER: usize = 10;
 
-fn arch_with(count: usize, zeta: f64) -> (vbi_bridge_model::frame::Frame, ModalBeam) {
+fn arch_with(count: usize, zeta: f64) -> (vbi_structure::frame::Frame, ModalBeam) {
     let frame = kuilenburg(GIRDER, 3, 3);
     let modes = frame.modes(count).unwrap();
     let track: Vec<usize> = (0..=14 * GIRDER).collect();
@@ -29,7 +29,7 @@ fn hermite(s: f64, l: f64) -> [f64; 4] {
 
 /// The consistent nodal loads of a point force P (downward) at x on the girder: the Hermite shape
 /// functions of its element (Przemieniecki §5.8), an independent route to the frame's loads.
-fn point_load(frame: &vbi_bridge_model::frame::Frame, x: f64, p: f64) -> Vec<f64> {
+fn point_load(frame: &vbi_structure::frame::Frame, x: f64, p: f64) -> Vec<f64> {
     let dx = HANGER_SPACING / GIRDER as f64;
     let e = ((x / dx).floor() as usize).min(14 * GIRDER - 1);
     let n = hermite(x / dx - e as f64, dx);
@@ -153,9 +153,9 @@ fn steps_across_nodes_keep_the_passage() {
 /// is taken, not refused as needing 10¹² parts.
 #[test]
 fn a_mode_with_its_nodes_at_the_mesh_nodes_has_a_bounded_wavenumber() {
-    use vbi_bridge_model::frame::element::Section;
+    use vbi_structure::frame::element::Section;
     let section = Section { youngs_modulus: 2.87e9, area: 4.52, second_moment: 2.887, mass_per_length: 2303.0 };
-    let frame = vbi_bridge_model::frame::simply_supported_beam(25.0, section, 5);
+    let frame = vbi_structure::frame::simply_supported_beam(25.0, section, 5);
     let modes = frame.modes(usize::MAX).unwrap();
     let track = frame.track_modes(&modes, &(0..=5).collect::<Vec<_>>()).unwrap();
     assert!(track.wavenumber() <= 2.0 * std::f64::consts::PI / 5.0 * (1.0 + 1e-12), "{}", track.wavenumber());

@@ -10,7 +10,7 @@ use super::element::Section;
 use super::{Frame, Member};
 
 /// The span, m.
-pub const SPAN: f64 = vbi_scenario::KUILENBURG_SPAN;
+pub const SPAN: f64 = 154.42;
 /// The hanger spacing, m.
 pub const HANGER_SPACING: f64 = 11.03;
 /// The number of hangers.

@@ -5,7 +5,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use bridge::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
+use vbi_structure::beam::{ContactLoad, ModalBeam, Rail, RailScratch, StepCache};
 
 struct Counting;
 

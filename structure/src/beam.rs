@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::modal_step::{FORCE_TERMS, ModeStep};
 use crate::track::TrackModes;
-use crate::wheelsets::{InstantScratch, StepScratch};
+use crate::wheelset_scratch::{InstantScratch, StepScratch};
 
 /// A contact over one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -106,7 +106,13 @@ pub struct StepCache {
     pub(crate) odd: Option<(f64, Vec<ModeStep>, Vec<ModeStep>, bool)>,
 }
 
-pub use vbi_fmi2::same_step;
+/// Whether step size `b` is step size `a` up to rounding, so that a mode reuses the exact step it
+/// made for `a`: 1e-12 relative, plus the rounding of a master's t_{k+1} − t_k at time `time` (8 ulp
+/// of t), which grows with t.
+pub fn same_step(a: f64, b: f64, time: f64) -> bool {
+    let size = a.abs().max(b.abs());
+    (a - b).abs() <= 1e-12 * size + 8.0 * f64::EPSILON * (time.abs() + size)
+}
 
 /// The largest phase β_N v h_part of the highest mode over one part of a step: the degree-5 expansion
 /// of a moving force is then in error by at most 1/720 of it, and in the deflection by far less
@@ -197,7 +203,7 @@ impl ModalBeam {
     }
 
     /// m L / 2 (eq. D.20); 1 for mass-normalised finite-element modes.
-    pub(crate) fn modal_mass(&self) -> f64 {
+    pub fn modal_mass(&self) -> f64 {
         match &self.track {
             Some(_) => 1.0,
             None => self.mass_per_length * self.length / 2.0,
@@ -294,8 +300,8 @@ impl ModalBeam {
             return Err(format!(
                 "a step of {} s at {} m/s moves the loads through a phase β_N v h = {phase:.3e} of the highest mode: \
                  more than {MAX_PARTS:e} parts of {MAX_PHASE_PER_PART} would be needed; take a smaller step or fewer modes",
-                vbi_scenario::number(h),
-                vbi_scenario::number(speed)
+                crate::number(h),
+                crate::number(speed)
             ));
         }
         Ok(parts as usize)
