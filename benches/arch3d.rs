@@ -19,10 +19,10 @@ use std::process::Command;
 use std::time::Instant;
 
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_structure::space::arch3d;
 use vbi_cosim::observer::{Observer, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
+use vbi_structure::space::arch3d;
 
 const CUT_OFF_HZ: f64 = 30.0;
 

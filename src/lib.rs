@@ -3,10 +3,8 @@
 
 pub mod accelerations;
 pub mod comfort_report;
-pub mod coupled;
-pub mod package;
 pub mod reference_table;
-pub mod standing;
 pub mod summary;
-pub mod sweep;
 pub mod table;
+
+pub use vbi_system::{coupled, package, standing, sweep};

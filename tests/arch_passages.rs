@@ -87,10 +87,6 @@ fn the_free_vibration_rings_at_the_first_frequency() {
     assert!((top - first).abs() <= resolution, "{top} against {first}");
 }
 
-
-
-
-
 /// The peaks of a passage: midspan and quarter-span deflection, and the largest body acceleration.
 fn passage_peaks(dir: &Path, name: &str, text: &str) -> [f64; 3] {
     let path = dir.join(format!("{name}.toml"));

@@ -105,7 +105,8 @@ fn the_bridges_position_derivatives_are_the_beams_slopes() {
     sim.simulator_mut(bridge).get_real(&vs, &mut v).unwrap();
     sim.simulator_mut(bridge).set_real(&xs, &held).unwrap();
     let shapes = nalgebra::DMatrix::from_fn(contacts, modes, |k, n| (beta(n + 1) * samples[k]).sin());
-    let solve = |rhs: &[f64]| shapes.clone().svd(true, true).solve(&nalgebra::DVector::from_column_slice(rhs), 1e-14).unwrap();
+    let solve =
+        |rhs: &[f64]| shapes.clone().svd(true, true).solve(&nalgebra::DVector::from_column_slice(rhs), 1e-14).unwrap();
     let q = solve(&u);
     let slope = |x: f64| (0..modes).map(|n| q[n] * beta(n + 1) * (beta(n + 1) * x).cos()).sum::<f64>();
     let rest: Vec<f64> = samples.iter().zip(&v).map(|(&x, &v)| v - speed * slope(x)).collect();
@@ -118,7 +119,10 @@ fn the_bridges_position_derivatives_are_the_beams_slopes() {
         let x = held[i];
         let du = slope(x);
         let dv = (0..modes)
-            .map(|n| qd[n] * beta(n + 1) * (beta(n + 1) * x).cos() - speed * q[n] * beta(n + 1).powi(2) * (beta(n + 1) * x).sin())
+            .map(|n| {
+                qd[n] * beta(n + 1) * (beta(n + 1) * x).cos()
+                    - speed * q[n] * beta(n + 1).powi(2) * (beta(n + 1) * x).sin()
+            })
             .sum::<f64>();
         let mut out = [0.0; 2];
         sim.simulator_mut(bridge).directional_derivative(&[us[i], vs[i]], &[xs[i]], &[1.0], &mut out).unwrap();

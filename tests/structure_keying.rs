@@ -104,8 +104,14 @@ fn the_cache_holds_one_entry_per_structure() {
     let base = "[bridge]\nlength = 25.0\nEI = 8.3e9\nmass_per_length = 2303.0\n[train]\nspeed = 27.0\n\
                 [[train.vehicle]]\nmass = 5750.0\nstiffness = 1.595e6\n[run]\nend = 0.2\n";
     run(base);
-    run(&base.replace("speed = 27.0", "speed = 33.0").replace("5750.0", "9000.0").replace("end = 0.2", "end = 0.3\nstep = 5e-4"));
-    run(&format!("description = \"another\"\n{}", base.replace("length = 25.0", "length = 40.0\ndamping_ratio = 0.02")));
+    run(&base
+        .replace("speed = 27.0", "speed = 33.0")
+        .replace("5750.0", "9000.0")
+        .replace("end = 0.2", "end = 0.3\nstep = 5e-4"));
+    run(&format!(
+        "description = \"another\"\n{}",
+        base.replace("length = 25.0", "length = 40.0\ndamping_ratio = 0.02")
+    ));
     let entries = |prefix: &str| {
         std::fs::read_dir(cache.path().join("cache"))
             .unwrap()
@@ -113,11 +119,16 @@ fn the_cache_holds_one_entry_per_structure() {
             .filter(|e| e.file_name().to_string_lossy().starts_with(prefix))
             .count()
     };
-    assert_eq!((entries("Vehicle-"), entries("Bridge-"), entries("lib-")), (1, 1, 2), "one pair, one copy of each library");
+    assert_eq!(
+        (entries("Vehicle-"), entries("Bridge-"), entries("lib-")),
+        (1, 1, 2),
+        "one pair, one copy of each library"
+    );
     run(&base.replace("mass_per_length = 2303.0", "mass_per_length = 2303.0\nmodes = 20"));
     assert_eq!((entries("Vehicle-"), entries("Bridge-")), (2, 2), "20 modes are another structure");
     let a = Scenario::parse(base, "a").unwrap();
-    let b = Scenario::parse(&base.replace("mass_per_length = 2303.0", "mass_per_length = 2303.0\nmodes = 20"), "b").unwrap();
+    let b = Scenario::parse(&base.replace("mass_per_length = 2303.0", "mass_per_length = 2303.0\nmodes = 20"), "b")
+        .unwrap();
     let fmus = ScenarioFmus::new(&a).unwrap();
     let refused = fmus.system_for(&b, false).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(refused.contains("not of the structure"), "{refused}");

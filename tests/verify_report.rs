@@ -60,13 +60,24 @@ fn the_quick_report_is_written_and_no_figure_fails() {
         .collect();
     assert!(out.status.success() == failing.is_empty(), "exit status and figures disagree: {failing:?}\n{stderr}");
     assert!(failing.is_empty(), "{failing:?}\n{stderr}");
-    let mut known: Vec<&str> = figures.iter().filter(|f| f["pass"] != true).map(|f| f["id"].as_str().unwrap()).collect();
+    let mut known: Vec<&str> =
+        figures.iter().filter(|f| f["pass"] != true).map(|f| f["id"].as_str().unwrap()).collect();
     known.sort_unstable();
     let mut expected = KNOWN.to_vec();
     expected.sort_unstable();
     assert_eq!(known, expected, "the known differences changed");
     // Every study of the quick subset is there, each with figures of its own.
-    for study in ["convergence.e13.", "convergence.k2", "thesis.", "modes.", "passages.arch2d.", "rings.", "energy.", "mesh.", "interop."] {
+    for study in [
+        "convergence.e13.",
+        "convergence.k2",
+        "thesis.",
+        "modes.",
+        "passages.arch2d.",
+        "rings.",
+        "energy.",
+        "mesh.",
+        "interop.",
+    ] {
         assert!(figures.iter().any(|f| f["id"].as_str().unwrap().starts_with(study)), "no figure of {study}*");
     }
     // The orders of every scheme and degree on App. E.1.3 are their degree plus one.

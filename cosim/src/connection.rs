@@ -31,4 +31,3 @@ pub struct Discontinuity {
     /// The connections whose signals jump (indices into [`crate::System::connections`]); empty: all.
     pub connections: Vec<usize>,
 }
-

@@ -3,8 +3,8 @@
 //! checks the connections, or from an SSP archive ([`crate::ssp`]).
 
 pub use crate::connection::{Connection, Discontinuity, Port};
-use crate::feedthrough::Feedthrough;
 use crate::extrapolation::{SampleRing, TaylorWeights};
+use crate::feedthrough::Feedthrough;
 use crate::simulator::Simulator;
 use crate::wiring::Wiring;
 use crate::{Error, Result};

@@ -19,11 +19,7 @@ pub fn run(action: Action) -> Result<()> {
     match action {
         Action::Info => {
             let (entries, libraries, bytes) = cache_usage(&root);
-            println!(
-                "{}: {entries} FMU entries, {libraries} library copies, {:.1} MB",
-                root.display(),
-                mb(bytes)
-            );
+            println!("{}: {entries} FMU entries, {libraries} library copies, {:.1} MB", root.display(), mb(bytes));
         }
         Action::Clean => {
             let (entries, libraries, bytes) = clean_cache(&root)?;

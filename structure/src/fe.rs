@@ -183,4 +183,3 @@ impl Model {
         Ok(info)
     }
 }
-

@@ -11,8 +11,8 @@
 //! from degree 5 (Galerkin orthogonality), and the impulse J = ∫Q dσ and the first five moments are
 //! kept exactly.
 
-use crate::modes::Modes;
 use crate::modal_step::FORCE_TERMS;
+use crate::modes::Modes;
 
 /// Mode shapes along a track of nodes x₀ < x₁ < … (the first at 0, the last at the span).
 #[derive(Clone, Debug, PartialEq)]

@@ -43,4 +43,3 @@ pub struct StepScratch {
     pub(crate) matrix: Vec<f64>,
     pub(crate) rhs: Vec<f64>,
 }
-

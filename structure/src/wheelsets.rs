@@ -12,9 +12,9 @@
 //!   quadratic is an interpolation, not an extrapolation, so the fast modes are not amplified.
 
 use crate::beam::{ContactLoad, ModalBeam, StepCache, same_step};
-use crate::wheelset_scratch::{Instant, InstantScratch, StepScratch};
 use crate::modal_step::{FORCE_TERMS, ModeStep};
 use crate::track::dot;
+use crate::wheelset_scratch::{Instant, InstantScratch, StepScratch};
 
 /// Solves A x = b (n × n, row-major, overwritten) by Gaussian elimination with partial pivoting; b
 /// becomes x. Small systems only (one row per wheelset on the span).

@@ -6,10 +6,10 @@
 
 use std::sync::Arc;
 
+use vbi_scenario::Scenario;
 use vbi_structure::arch::{Arch, FeBridge, TRACK_SHARE, frame_of};
 use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 use vbi_structure::hht::{Hht, MovingForces};
-use vbi_scenario::Scenario;
 
 const SPEED: f64 = 125.0 / 3.6;
 const STEP: f64 = 1e-3;
@@ -33,12 +33,7 @@ fn modal_peak(model: Arch, cut_off: f64, forces: &MovingForces) -> (usize, f64) 
 }
 
 /// [`modal_peak`] with Rayleigh damping [a_M, a_K] (none: undamped).
-fn modal_peak_damped(
-    model: Arch,
-    cut_off: f64,
-    forces: &MovingForces,
-    rayleigh: Option<[f64; 2]>,
-) -> (usize, f64) {
+fn modal_peak_damped(model: Arch, cut_off: f64, forces: &MovingForces, rayleigh: Option<[f64; 2]>) -> (usize, f64) {
     let (frame, track_nodes) = frame_of(model);
     let modes = frame.modes(vbi_scenario::MAX_MODES, Some(cut_off)).unwrap();
     let track = Arc::new(frame.track_modes(&modes, &track_nodes).unwrap().moving_the_track(TRACK_SHARE).unwrap());

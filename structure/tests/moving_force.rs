@@ -1,9 +1,9 @@
 //! The beam model under a moving constant force, stepped as an FMU would be, against Frýba's series
 //! (the independent reference crate).
 
-use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 use vbi_reference::fryba::{deflection, speed_for_parameter};
 use vbi_reference::{Beam, MovingForce};
+use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 
 fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
     run_with(alpha, zeta, h, 10)

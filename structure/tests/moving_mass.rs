@@ -2,8 +2,8 @@
 //! and a train of them, stepped as an FMU would be, against the reference crate's monolithic solution
 //! (the same masses in its modal mass matrix, integrated by DOP853).
 
-use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 use vbi_reference::{Beam, Crossing, GRAVITY, SolveOptions, SprungMass, Tolerances, solve};
+use vbi_structure::beam::{ContactLoad, ModalBeam, StepCache};
 
 const SPEED: f64 = 125.0 / 3.6;
 

@@ -173,12 +173,8 @@ fn the_3d_model_beside_app_n() {
     let model = vbi_structure::arch::Model::Space(frame);
     let info = model.describe(&modes).unwrap();
     let f = modes.frequencies();
-    let vertical: Vec<f64> = f
-        .iter()
-        .zip(&info)
-        .filter(|(_, i)| i.kind == vbi_structure::arch::Kind::Vertical)
-        .map(|(f, _)| *f)
-        .collect();
+    let vertical: Vec<f64> =
+        f.iter().zip(&info).filter(|(_, i)| i.kind == vbi_structure::arch::Kind::Vertical).map(|(f, _)| *f).collect();
     println!(
         "3D: {} track nodes; mass {mass:.0} kg (the bridge 2 446 800); {} modes below 4 Hz, the lowest {:.3?} Hz",
         track.len(),

@@ -3,16 +3,15 @@
 //! comes from a factory, so that this crate needs only the co-simulation library, not the application.
 
 use anyhow::{Context, Result};
-use vbi_cosim::observer::{Column, EnergyMonitor, Recorder};
+use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::scheme::CouplingScheme;
-use vbi_cosim::{RunReport, System, simulate};
+use vbi_cosim::{RunReport, simulate};
 use vbi_reference::{SolveOptions, Tolerances, solve};
 use vbi_scenario::Scenario;
 
 use crate::scenario_reference::reference_problem;
 
-/// Makes a fresh system of a scenario with the energy monitor of its contacts.
-pub type SystemFactory = Box<dyn Fn() -> Result<(System, EnergyMonitor)>>;
+pub use vbi_system::coupled::SystemFactory;
 
 /// Errors of one scheme at one macro step.
 #[derive(Clone, Debug)]

@@ -11,3 +11,5 @@ pub mod plot;
 pub mod report;
 pub mod scenario_reference;
 pub mod sections;
+pub mod shipped;
+pub mod suite;

@@ -284,10 +284,7 @@ pub fn correlation(a: &[f64], b: &[f64]) -> f64 {
     cov / (spread(a, ma) * spread(b, mb)).sqrt()
 }
 
-/// The largest |v|; not a number if any is (a NaN sample must not pass as a small error).
-pub fn peak(values: &[f64]) -> f64 {
-    values.iter().fold(0.0, |m: f64, v| if v.is_nan() || m.is_nan() { f64::NAN } else { m.max(v.abs()) })
-}
+pub use vbi_system::peak;
 
 /// A number as a reader wants it: four significant digits, an exponent where positional would be long.
 pub fn number(x: f64) -> String {

@@ -5,10 +5,10 @@
 //! gives the same bits.
 
 use vbi_bridge_model::BridgeFmu;
-use vbi_structure::arch::{Arch, frame_of};
-use vbi_structure::hht::{Hht, MovingForces};
 use vbi_fmi2::Model;
 use vbi_scenario::Scenario;
+use vbi_structure::arch::{Arch, frame_of};
+use vbi_structure::hht::{Hht, MovingForces};
 
 const STEP: f64 = 2e-3;
 const ALPHA: f64 = -0.1;

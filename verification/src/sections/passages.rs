@@ -6,14 +6,14 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use crate::komen2016::{PublishedSeries, data_folder};
+use crate::report::{Figure, Section, Tolerance, peak};
+use crate::sections::thesis::THESIS_TOLERANCE;
 use anyhow::{Context, Result};
-use vbi::coupled::{ScenarioFmus, scheme_of};
 use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
-use vbi_verification::komen2016::{PublishedSeries, data_folder};
-use vbi_verification::report::{Figure, Section, Tolerance, peak};
-use vbi_verification::sections::thesis::THESIS_TOLERANCE;
+use vbi_system::coupled::{ScenarioFmus, scheme_of};
 
 /// Peaks of one passage: midspan and quarter-span deflection (m), the largest body acceleration.
 #[derive(Clone, Copy, Debug)]
@@ -28,7 +28,7 @@ pub(super) struct Peaks {
 
 /// A shipped scenario run through both FMUs with its own coupling.
 fn passage(file: &str) -> Result<Peaks> {
-    passage_of(&super::verify_report::scenario(file)?).with_context(|| format!("the passage of {file}"))
+    passage_of(&crate::shipped::scenario(file)?).with_context(|| format!("the passage of {file}"))
 }
 
 /// A scenario run through both FMUs with its own coupling: its peaks.

@@ -9,14 +9,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use crate::report::{Figure, Section, Tolerance, peak};
+use crate::scenario_reference::reference_problem;
 use anyhow::{Context, Result};
 use serde_json::{Value, json};
-use vbi::coupled::ScenarioFmus;
-use vbi_verification::report::{Figure, Section, Tolerance, peak};
-use vbi_verification::scenario_reference::reference_problem;
+use vbi_system::coupled::ScenarioFmus;
 
-use super::verify_report::scenario;
-use super::verify_rings::{ring, undamped};
+use super::rings::{ring, undamped};
+use crate::shipped::scenario;
 
 /// The single-FMU runs: 2 s in steps of 1 ms.
 const RUN: (f64, f64) = (2.0, 1e-3);
@@ -33,7 +33,8 @@ enum Answer {
 
 /// A peer's answer to `request`.
 fn ask(request: &Value) -> Answer {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::shipped::workspace();
+    let root = root.as_path();
     let python = std::env::var("VBI_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv/bin/python"));
     if !python.exists() {
         return Answer::Skipped(format!("no Python environment at {} (scripts/test makes it)", python.display()));

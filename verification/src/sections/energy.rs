@@ -7,13 +7,13 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::Result;
-use vbi::coupled::ScenarioFmus;
-use vbi::standing::{StandingEnergy, standing_energy};
 use vbi_scenario::{Coupling, TrainModel, UnsprungSide};
+use vbi_system::coupled::ScenarioFmus;
+use vbi_system::standing::{StandingEnergy, standing_energy};
 
-use super::verify_report::scenario;
-use vbi_verification::plot::{Plot, Series};
-use vbi_verification::report::{Figure, Section, Tolerance};
+use crate::plot::{Plot, Series};
+use crate::report::{Figure, Section, Tolerance};
+use crate::shipped::scenario;
 
 /// The macro steps, s: 1 ms (ω₁₀H = 3 on the 25 m beam) down to 0.125 ms.
 const STEPS: [f64; 4] = [1e-3, 5e-4, 2.5e-4, 1.25e-4];

@@ -5,13 +5,13 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use super::verify_report::scenario;
+use crate::komen2016::{PublishedSeries, data_folder};
+use crate::plot::{Plot, Series};
+use crate::report::{Figure, Section, Tolerance, correlation, mean, peak};
+use crate::shipped::scenario;
 use anyhow::{Context, Result};
-use vbi::coupled::ScenarioFmus;
-use vbi::sweep::{Parameter, Study};
-use vbi_verification::komen2016::{PublishedSeries, data_folder};
-use vbi_verification::plot::{Plot, Series};
-use vbi_verification::report::{Figure, Section, Tolerance, correlation, mean, peak};
+use vbi_system::coupled::ScenarioFmus;
+use vbi_system::sweep::{Parameter, Study};
 
 /// The mode cut-off: 15, 30 (the shipped scenarios') and 60 Hz, on the 2D arch with the coaches,
 /// and in the full report on the 3D arch with the 2-DOF bogies.
@@ -36,7 +36,7 @@ pub fn cut_off_section(space: bool, tick: &dyn Fn()) -> Result<Section> {
         for cut in [15.0, 30.0, 60.0] {
             let mut s = scenario(file)?;
             s.bridge.max_frequency = Some(cut);
-            let p = super::verify_passages::passage_of(&s).with_context(|| format!("{name} with modes to {cut} Hz"))?;
+            let p = super::passages::passage_of(&s).with_context(|| format!("{name} with modes to {cut} Hz"))?;
             let p = [p.midspan, p.quarter, p.body];
             tick();
             let _ = writeln!(table, "| {name} | {cut} | {:.3} | {:.3} | {:.4} |", p[0] * 1e3, p[1] * 1e3, p[2]);

@@ -6,9 +6,9 @@ use anyhow::{Context, Result};
 use vbi_cosim::observer::{Column, Recorder};
 use vbi_cosim::{ModelDescription, simulate};
 use vbi_scenario::Run;
-use vbi_verification::report::peak;
 
 use crate::coupled::{ScenarioFmus, scheme_of};
+use crate::peak;
 
 /// The energies of a standing run, one per communication point.
 #[derive(Clone, Debug)]

@@ -6,13 +6,13 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use super::verify_report::scenario;
+use crate::report::{Figure, Section, Tolerance};
+use crate::shipped::scenario;
 use anyhow::{Context, Result};
-use vbi::coupled::ScenarioFmus;
 use vbi_comfort::spectrum::amplitude;
 use vbi_cosim::{Fmu, Simulator};
 use vbi_scenario::TrainModel;
-use vbi_verification::report::{Figure, Section, Tolerance};
+use vbi_system::coupled::ScenarioFmus;
 
 /// The ring's length, s, and its sampling interval: a resolution of 1/200 Hz.
 const LENGTH: f64 = 200.0;
@@ -23,7 +23,7 @@ const TOLERANCE: f64 = 0.005 + 1.0 / LENGTH;
 
 /// The parameters of a ring: every damper of `fmu` at 0, then `parameters`.
 pub fn undamped(fmu: &Fmu, parameters: &[(&str, f64)]) -> Vec<(String, f64)> {
-    let mut set = vbi::standing::dampers_off(&fmu.description);
+    let mut set = vbi_system::standing::dampers_off(&fmu.description);
     set.extend(parameters.iter().map(|(n, v)| (n.to_string(), *v)));
     set
 }

@@ -81,7 +81,7 @@ fn newest_source(workspace: &Path) -> Option<std::time::SystemTime> {
 /// When this binary sits in the source tree's target folder, (re)builds the FMU libraries beside it,
 /// unless both are newer than every source they are built from (then cargo is not even started).
 fn build_in_source_tree(exe_dir: &Path) -> Result<()> {
-    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new("."));
     let target = exe_dir.parent().map(Path::to_path_buf);
     if !workspace.join("Cargo.toml").is_file() || target.as_deref().and_then(Path::parent) != Some(workspace) {
         return Ok(());
@@ -259,7 +259,12 @@ fn touch(dir: &Path) {
 /// Puts `dir` (filled in a private folder by `fill`) into place as `entry` in one rename, so that
 /// concurrent runs never see half of it. An entry that is there but not `complete` (a cleaner
 /// removed part of it, its library was pruned) is moved aside whole and made again.
-fn put_in_place(root: &Path, entry: &Path, complete: impl Fn() -> bool, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+fn put_in_place(
+    root: &Path,
+    entry: &Path,
+    complete: impl Fn() -> bool,
+    fill: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
     if complete() {
         touch(entry);
         return Ok(());
@@ -312,8 +317,11 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
     let key = key_of(&[PACKAGE_FORMAT.as_bytes(), identifier.as_bytes(), copy_name.as_bytes(), config.as_bytes()]);
     let entry = root.join(format!("{identifier}-{key}"));
     let binary = entry.join(binary_entry(identifier));
-    let complete =
-        || entry.join("modelDescription.xml").is_file() && entry.join("resources/config.toml").is_file() && binary.is_file();
+    let complete = || {
+        entry.join("modelDescription.xml").is_file()
+            && entry.join("resources/config.toml").is_file()
+            && binary.is_file()
+    };
     put_in_place(&root, &entry, complete, |dir| {
         let (xml, html) = contents(identifier, &copy, config)?;
         let write = |name: &str, data: &[u8]| -> Result<()> {

@@ -410,9 +410,12 @@ pub fn scheme_of(run: &Run, names: &[String]) -> Result<Box<dyn CouplingScheme>>
     })
 }
 
+/// Makes a fresh system with its energy monitor, as often as a study asks.
+pub type SystemFactory = Box<dyn Fn() -> Result<(System, EnergyMonitor)>>;
+
 /// A factory of fresh systems of the scenario, each with its energy monitor (for studies that run
 /// many schemes and steps on the same FMUs).
-pub fn system_factory(scenario: &Scenario) -> Result<vbi_verification::cosim_convergence::SystemFactory> {
+pub fn system_factory(scenario: &Scenario) -> Result<SystemFactory> {
     let fmus = ScenarioFmus::new(scenario)?;
     Ok(Box::new(move || {
         let sim = fmus.system(false)?;
