@@ -1,13 +1,20 @@
 //! `vbi verify --quick --out target/verification` (issue 12), the report's quick subset run once by
-//! the test command (`.ci/run` keeps what it writes): report.md with its plots, and report.json with
+//! the test command (`scripts/test`; with `scripts/test --full`, `VBI_VERIFY_FULL=1` runs the whole
+//! report instead, so that no study runs twice in one command): report.md with its plots, and report.json with
 //! every figure's value, reference, tolerance, source and pass, and an exit status of 0 only when no
 //! figure fails (each holds, or is a known difference from the thesis with its cause); an output
 //! directory that is a file is refused.
 
 use std::process::Command;
 
+/// Whether the whole report is asked for (the long tier).
+fn full() -> bool {
+    std::env::var_os("VBI_VERIFY_FULL").is_some_and(|v| v == "1")
+}
+
 fn verify(out: &std::path::Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vbi")).args(["verify", "--quick", "--out"]).arg(out).output().unwrap()
+    let quick: &[&str] = if full() { &[] } else { &["--quick"] };
+    Command::new(env!("CARGO_BIN_EXE_vbi")).arg("verify").args(quick).arg("--out").arg(out).output().unwrap()
 }
 
 /// Whether a figure holds, computed here from its value, reference and tolerance (report.rs's rule,
@@ -36,6 +43,14 @@ const KNOWN: [&str; 5] = [
     "passages.arch2d.coach-over-2dof",
 ];
 
+/// The full report's, beyond the quick one's: the 3D passages.
+const KNOWN_IN_FULL: [&str; 4] = [
+    "passages.arch3d.1dof.forty-percent",
+    "passages.arch3d.2dof.body",
+    "passages.arch3d.2dof.forty-percent",
+    "passages.arch3d.coach.forty-percent",
+];
+
 #[test]
 fn the_quick_report_is_written_and_no_figure_fails() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/verification");
@@ -43,7 +58,7 @@ fn the_quick_report_is_written_and_no_figure_fails() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["quick"], true);
+    assert_eq!(json["quick"], !full());
     let figures: Vec<&serde_json::Value> =
         json["sections"].as_array().unwrap().iter().flat_map(|s| s["figures"].as_array().unwrap()).collect();
     for f in &figures {
@@ -64,6 +79,9 @@ fn the_quick_report_is_written_and_no_figure_fails() {
         figures.iter().filter(|f| f["pass"] != true).map(|f| f["id"].as_str().unwrap()).collect();
     known.sort_unstable();
     let mut expected = KNOWN.to_vec();
+    if full() {
+        expected.extend(KNOWN_IN_FULL);
+    }
     expected.sort_unstable();
     assert_eq!(known, expected, "the known differences changed");
     // Every study of the quick subset is there, each with figures of its own.

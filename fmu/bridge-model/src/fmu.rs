@@ -95,7 +95,7 @@ enum Method {
     /// Modal superposition of the kept modes, each mode's step exact (thesis App. D.3).
     Modal,
     /// HHT-α on a finite-element bridge's full system (`integrator = "hht"`, App. L.1).
-    Hht(DirectBridge),
+    Hht(Box<DirectBridge>),
 }
 
 /// Outputs computed from the current state and inputs (u, v, a per contact, then the three section
@@ -681,9 +681,9 @@ impl BridgeFmu {
             (Integrator::Hht, Some(arch)) if with_modes => {
                 let system = vbi_structure::arch::full_system(arch)?;
                 let alpha = b.hht_alpha.unwrap_or(vbi_scenario::THESIS_HHT_ALPHA);
-                Method::Hht(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?)
+                Method::Hht(Box::new(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?))
             }
-            (Integrator::Hht, _) => Method::Hht(DirectBridge::describing()),
+            (Integrator::Hht, _) => Method::Hht(Box::new(DirectBridge::describing())),
             (Integrator::Modal, _) => Method::Modal,
         };
         Ok(BridgeFmu {
