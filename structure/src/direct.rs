@@ -15,8 +15,8 @@
 use std::sync::Arc;
 
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Llt;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
 
@@ -49,7 +49,9 @@ pub struct DirectBridge {
 /// What a pending step and the contacts' positions give, recomputed when they change.
 #[derive(Clone, Default)]
 struct Work {
-    /// The factors of the last step lengths, by the length's bits.
+    /// The effective matrices' common sparsity pattern, made once.
+    pattern: Option<Arc<Pattern>>,
+    /// The factors of the last step lengths used, by the length's bits, the most recent last.
     factors: Vec<(u64, Arc<Factor>)>,
     /// ũ, ṽ and the end accelerations without loads, valid for one pending step.
     predicted: Option<[Vec<f64>; 3]>,
@@ -57,13 +59,80 @@ struct Work {
     response: Option<Response>,
 }
 
+/// The sparsity pattern every effective matrix M + c₁ M + c₂ K shares (the union of M's and K's),
+/// its symbolic Cholesky factorisation, and M's and K's values on it.
+struct Pattern {
+    symbolic: SymbolicSparseColMat<usize>,
+    llt: SymbolicLlt<usize>,
+    m: Vec<f64>,
+    k: Vec<f64>,
+}
+
+impl Pattern {
+    fn of(s: &FullSystem) -> Result<Self, String> {
+        // M's and K's entries on the union of their patterns: each with the other's as zeros.
+        let on_union = |a: &[(usize, usize, f64)], b: &[(usize, usize, f64)]| {
+            let triplets: Vec<Triplet<usize, usize, f64>> = (a.iter().map(|&(r, c, v)| Triplet::new(r, c, v)))
+                .chain(b.iter().map(|&(r, c, _)| Triplet::new(r, c, 0.0)))
+                .collect();
+            SparseColMat::<usize, f64>::try_new_from_triplets(s.n, s.n, &triplets).map_err(|e| format!("{e:?}"))
+        };
+        let (m, k) = (on_union(&s.m, &s.k)?, on_union(&s.k, &s.m)?);
+        let llt = SymbolicLlt::try_new(m.symbolic(), Side::Lower).map_err(|e| format!("{e:?}"))?;
+        Ok(Pattern {
+            symbolic: m.symbolic().to_owned().map_err(|e| format!("{e:?}"))?,
+            llt,
+            m: m.val().to_vec(),
+            k: k.val().to_vec(),
+        })
+    }
+}
+
 /// The effective matrix of one step length, factorised, and its inverse on the track's degrees of
-/// freedom (row-major over the track's pseudo-modes, zero where one is fixed).
+/// freedom: column q (the track's pseudo-mode q, zero where it is fixed) solved when first asked
+/// for, so that a step length used once (a step cut at a wheel's entry) solves only the columns
+/// under the loads.
 struct Factor {
     /// S = L Lᵀ.
     llt: Llt<usize, f64>,
-    /// S⁻¹ on the track's pseudo-modes.
-    track: Vec<f64>,
+    /// Column q of S⁻¹ at the track's pseudo-modes.
+    columns: Vec<std::sync::OnceLock<Vec<f64>>>,
+}
+
+impl Factor {
+    /// Solves the columns `wanted` not solved yet, all in one solve with as many right-hand sides.
+    fn prepare(&self, s: &FullSystem, wanted: impl Iterator<Item = usize>) {
+        let mut missing: Vec<usize> = wanted.filter(|&q| self.columns[q].get().is_none()).collect();
+        missing.sort_unstable();
+        missing.dedup();
+        let mut units = Mat::<f64>::zeros(s.n, missing.len());
+        for (j, &q) in missing.iter().enumerate() {
+            if let Some(i) = s.index[q] {
+                units[(i, j)] = 1.0;
+            }
+        }
+        self.llt.solve_in_place(units.as_mut());
+        for (j, &q) in missing.iter().enumerate() {
+            let column = s.index.iter().map(|r| match (r, s.index[q]) {
+                (Some(r), Some(_)) => units[(*r, j)],
+                _ => 0.0,
+            });
+            let _ = self.columns[q].set(column.collect());
+        }
+    }
+
+    /// S⁻¹ at the track's pseudo-modes for a unit load at pseudo-mode q.
+    fn column(&self, s: &FullSystem, q: usize) -> &[f64] {
+        self.columns[q].get_or_init(|| match s.index[q] {
+            None => vec![0.0; s.index.len()],
+            Some(i) => {
+                let mut unit = Mat::<f64>::zeros(s.n, 1);
+                unit[(i, 0)] = 1.0;
+                self.llt.solve_in_place(unit.as_mut());
+                s.index.iter().map(|r| r.map_or(0.0, |r| unit[(r, 0)])).collect()
+            }
+        })
+    }
 }
 
 /// The outputs as free part plus gain, in the Bridge FMU's order: per contact u, v, a, then
@@ -151,32 +220,30 @@ impl DirectBridge {
     /// The factorised S = M + (1 + α)(γ h C + β h² K) of the pending step (M before the first).
     fn factor(&mut self) -> Result<Arc<Factor>, String> {
         let key = self.h.to_bits();
-        if let Some((_, f)) = self.work.factors.iter().find(|(k, _)| *k == key) {
-            return Ok(f.clone());
+        if let Some(at) = self.work.factors.iter().position(|(k, _)| *k == key) {
+            // The most recently used last: the regular step's factor outlives the cut steps'.
+            let used = self.work.factors.remove(at);
+            self.work.factors.push(used.clone());
+            return Ok(used.1);
         }
         let (beta, gamma) = self.newmark();
         let ([a_m, a_k], h, c) = (self.rayleigh, self.h, 1.0 + self.alpha);
         let (sm, sk) =
             if h > 0.0 { (1.0 + c * gamma * h * a_m, c * (gamma * h * a_k + beta * h * h)) } else { (1.0, 0.0) };
-        let s = self.system()?;
-        let triplets: Vec<Triplet<usize, usize, f64>> = (s.m.iter().map(|&(r, col, v)| Triplet::new(r, col, sm * v)))
-            .chain(s.k.iter().filter(|_| sk != 0.0).map(|&(r, col, v)| Triplet::new(r, col, sk * v)))
-            .collect();
-        let matrix =
-            SparseColMat::<usize, f64>::try_new_from_triplets(s.n, s.n, &triplets).map_err(|e| format!("{e:?}"))?;
-        let llt = matrix
-            .sp_cholesky(Side::Lower)
-            .map_err(|_| format!("HHT's effective matrix for the step {h} s is not positive definite"))?;
-        let count = s.index.len();
-        let mut unit = Mat::<f64>::zeros(s.n, count);
-        for (p, i) in s.index.iter().enumerate() {
-            if let Some(i) = *i {
-                unit[(i, p)] = 1.0;
+        let pattern = match &self.work.pattern {
+            Some(p) => p.clone(),
+            None => {
+                let p = Arc::new(Pattern::of(self.system()?)?);
+                self.work.pattern = Some(p.clone());
+                p
             }
-        }
-        llt.solve_in_place(unit.as_mut());
-        let track = (0..count * count).map(|e| s.index[e / count].map_or(0.0, |i| unit[(i, e % count)])).collect();
-        let factor = Arc::new(Factor { llt, track });
+        };
+        let values = pattern.m.iter().zip(&pattern.k).map(|(m, k)| sm * m + sk * k).collect();
+        let matrix = SparseColMat::<usize, f64>::new(pattern.symbolic.clone(), values);
+        let llt = Llt::try_new_with_symbolic(pattern.llt.clone(), matrix.as_ref(), Side::Lower)
+            .map_err(|_| format!("HHT's effective matrix for the step {h} s is not positive definite"))?;
+        let columns = (0..self.system()?.index.len()).map(|_| std::sync::OnceLock::new()).collect();
+        let factor = Arc::new(Factor { llt, columns });
         if self.work.factors.len() == KEPT_FACTORS {
             self.work.factors.remove(0);
         }
@@ -201,11 +268,12 @@ impl DirectBridge {
         let (w_tilde, w_start) = if h > 0.0 { (1.0 + alpha, -alpha) } else { (1.0, 0.0) };
         let combined_u: Vec<f64> = (0..n).map(|i| w_tilde * tilde_u[i] + w_start * self.u[i]).collect();
         let combined_v: Vec<f64> = (0..n).map(|i| w_tilde * tilde_v[i] + w_start * self.v[i]).collect();
-        let (mut ku, mut mv, mut kv) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        k.apply(&combined_u, &mut ku);
+        // K ũ + a_K K ṽ in one product: K (ũ + a_K ṽ).
+        let stiffness_part: Vec<f64> = (0..n).map(|i| combined_u[i] + a_k * combined_v[i]).collect();
+        let (mut k_part, mut mv) = (vec![0.0; n], vec![0.0; n]);
+        k.apply(&stiffness_part, &mut k_part);
         m.apply(&combined_v, &mut mv);
-        k.apply(&combined_v, &mut kv);
-        let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| w_start * self.f[i] - ku[i] - a_m * mv[i] - a_k * kv[i]);
+        let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| w_start * self.f[i] - k_part[i] - a_m * mv[i]);
         llt.llt.solve_in_place(rhs.as_mut());
         let free_a = (0..n).map(|i| rhs[(i, 0)]).collect();
         self.work.predicted = Some([tilde_u, tilde_v, free_a]);
@@ -232,8 +300,7 @@ impl DirectBridge {
                 .iter()
                 .map(|l| s.loads(l.x).then(|| s.element(l.x)).map(|(e, [h0, _, _])| (e, h0.map(|w| -c * w))))
                 .collect();
-            let table = &factor.track;
-            let width = s.index.len();
+            factor.prepare(s, columns.iter().flatten().flat_map(|(f, _)| 2 * f..2 * f + 4));
             let gains = |x: f64, speed: f64| -> Vec<[f64; 3]> {
                 let (e, rows) = s.element(x);
                 columns
@@ -241,10 +308,9 @@ impl DirectBridge {
                     .map(|column| {
                         let Some((f, load)) = column else { return [0.0; 3] };
                         // The end acceleration at the reading element's four degrees of freedom.
-                        let y: [f64; 4] = std::array::from_fn(|a| {
-                            let row = &table[(2 * e + a) * width + 2 * f..(2 * e + a) * width + 2 * f + 4];
-                            row.iter().zip(load).map(|(t, w)| t * w).sum()
-                        });
+                        let loaded: [&[f64]; 4] = std::array::from_fn(|b| factor.column(s, 2 * f + b));
+                        let y: [f64; 4] =
+                            std::array::from_fn(|a| loaded.iter().zip(load).map(|(t, w)| t[2 * e + a] * w).sum());
                         let [n0, n1, n2] = rows.map(|r| r.iter().zip(&y).map(|(w, y)| w * y).sum::<f64>());
                         [du * n0, dv * n0 + speed * du * n1, n0 + 2.0 * speed * dv * n1 + speed * speed * du * n2]
                     })

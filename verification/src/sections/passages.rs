@@ -15,6 +15,11 @@ use vbi_cosim::simulate;
 use vbi_scenario::Scenario;
 use vbi_system::coupled::{ScenarioFmus, scheme_of};
 
+/// Why our coaches' accelerations are not Ansys's.
+const COACH: &str = "our coach is a rigid body in bounce and pitch on its bogies; Ansys's a massless beam of I = 10 000 m⁴ \
+                     with point masses, its accelerations second differences of displacements at 6.35 ms (App. L.4.3), \
+                     2.4 times its own 2-DOF bogies";
+
 /// Peaks of one passage: midspan and quarter-span deflection (m), the largest body acceleration.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Peaks {
@@ -88,33 +93,40 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
         let (ours, theirs) = (passage(&format!("virm6-{model}-arch2d.toml"))?, ansys(&format!("2d_arch_nv_12_{run}"))?);
         tick();
         row(&mut table, &format!("2D, {name}"), ["", ""], &ours, &theirs);
+        // 1 %: the same bridge and loads; Ansys's mesh (50 girder elements a panel) and HHT's
+        // γ = 0.1 at 6.35 ms against our modes to 30 Hz.
         figures.push(Figure::new(
             format!("passages.arch2d.{model}.midspan"),
             format!("2D arch, {name}: peak midspan deflection"),
             ours.midspan * 1e3,
             theirs.midspan * 1e3,
-            Tolerance::Relative(0.03),
+            Tolerance::Relative(0.01),
             "mm",
             format!("komen2016/ansys/2d_arch_nv_12_{run}"),
         ));
-        if model != "coach" {
-            // 10 %: Ansys's accelerations are second differences of displacements at 6.35 ms, damped
-            // by its HHT (γ = 0.1); ours are the models' own.
-            figures.push(Figure::new(
-                format!("passages.arch2d.{model}.body"),
-                format!("2D arch, {name}: peak body acceleration"),
-                ours.body,
-                theirs.body,
-                Tolerance::Relative(0.10),
-                "m/s²",
-                format!("komen2016/ansys/2d_arch_nv_12_{run}"),
-            ));
-        }
+        let body = Figure::new(
+            format!("passages.arch2d.{model}.body"),
+            format!("2D arch, {name}: peak body acceleration"),
+            ours.body,
+            theirs.body,
+            // Ansys's accelerations are second differences of displacements at 6.35 ms, damped by
+            // its HHT (γ = 0.1); ours are the models' own, 4.3 % (1-DOF) and 7.0 % (2-DOF) above.
+            Tolerance::Relative(if model == "1dof" { 0.05 } else { 0.08 }),
+            "m/s²",
+            format!("komen2016/ansys/2d_arch_nv_12_{run}"),
+        );
+        figures.push(if model == "coach" { body.known(COACH) } else { body });
         plane.push(ours);
     }
-    let coach = "our coach is a rigid body in bounce and pitch on its bogies; Ansys's a massless beam of I = 10 000 m⁴ \
-                 with point masses, its accelerations second differences of displacements at 6.35 ms (App. L.4.3), \
-                 2.4 times its own 2-DOF bogies";
+    figures.push(Figure::new(
+        "passages.arch2d.coach-against-2dof",
+        "2D arch: peak body acceleration of our full coaches against our 2-DOF bogies'",
+        plane[2].body,
+        plane[1].body,
+        Tolerance::Relative(0.05),
+        "m/s²",
+        "the same bogies under a rigid body in bounce and pitch: about the same (README, \"The tied-arch bridges\")",
+    ));
     figures.push(
         Figure::new(
             "passages.arch2d.coach-over-2dof",
@@ -125,7 +137,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
             "",
             "the thesis's conclusion: the full coach gives 20–30 % more (ch. 3, 8)",
         )
-        .known(coach),
+        .known(COACH),
     );
     if space {
         for ((name, model, run), flat) in models.iter().zip(&plane) {
@@ -166,8 +178,21 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
                         "m/s²",
                         format!("komen2016/ansys/3d_arch_nv_12_{run}"),
                     )
-                    .known("the longitudinal girders' local modes between 10 and 30 Hz: with modes only to 10 Hz ours is 0.200; Ansys's HHT (γ = 0.1 at 6.35 ms) damps them numerically"),
+                    .known("the longitudinal girders' local modes between 10 and 30 Hz, which Ansys's HHT (γ = 0.1 at 6.35 ms) damps numerically: with modes only to 10 Hz ours agrees (passages.arch3d.2dof.body-10hz)"),
                 );
+                // The cause, tested: without the modes above 10 Hz the bodies ride as in Ansys.
+                let mut low = crate::shipped::scenario(&format!("virm6-{model}-arch3d.toml"))?;
+                low.bridge.max_frequency = Some(10.0);
+                let low = passage_of(&low).context("the 3D passage with modes to 10 Hz")?;
+                figures.push(Figure::new(
+                    format!("passages.arch3d.{model}.body-10hz"),
+                    format!("3D arch, {name}, modes only to 10 Hz: peak body acceleration"),
+                    low.body,
+                    theirs.body,
+                    Tolerance::Relative(0.03),
+                    "m/s²",
+                    format!("komen2016/ansys/3d_arch_nv_12_{run}"),
+                ));
             }
         }
     }

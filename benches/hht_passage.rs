@@ -1,0 +1,76 @@
+//! The VIRM-6 coach passage at 125 km/h over the 3D Kuilenburgse spoorbrug with HHT-α in the Bridge
+//! FMU (`scenarios/virm6-coach-arch3d-hht.toml`: the full system's 5093 degrees of freedom, α = −0.1,
+//! 1 ms), through both FMUs (issue 22, item 7).
+//!
+//! Checked before the figure is printed: every output finite, and the passage's peaks agree with the
+//! independent method, the modal superposition with every mode up to 60 Hz (midspan 0.5 %, quarter
+//! span 1 %, body acceleration 3 %; measured 0.03, 0.18 and 1.1 %, `tests/arch_passages.rs`).
+//!
+//! Target: at most 3 s for the passage on this 2-core machine (the first one, which builds and
+//! factorises the system, is shown beside).
+//!
+//! Run: `cargo bench --bench hht_passage`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use vbi::coupled::{ScenarioFmus, scheme_of};
+use vbi_cosim::observer::{Observer, Recorder};
+use vbi_cosim::simulate;
+use vbi_scenario::Scenario;
+
+/// One passage in process: seconds, and the peaks of midspan, quarter span and the largest body
+/// acceleration.
+fn passage(fmus: &ScenarioFmus, scenario: &Scenario) -> (f64, [f64; 3]) {
+    let start = Instant::now();
+    let mut sim = fmus.system(false).unwrap();
+    let mut scheme = scheme_of(&scenario.run, sim.names()).unwrap();
+    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
+    let mut recorder = Recorder::in_memory(columns, 1);
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut recorder];
+    simulate(&mut sim, scheme.as_mut(), scenario.run.step, scenario.end_time(), &mut observers, |_, _| {}).unwrap();
+    recorder.finish().unwrap();
+    let elapsed = start.elapsed().as_secs_f64();
+    let peaks: Vec<(String, f64)> = recorder.peaks().map(|(n, p)| (n.to_string(), p.value)).collect();
+    for (name, value) in &peaks {
+        assert!(value.is_finite(), "{name}: {value}");
+    }
+    let peak = |name: &str| peaks.iter().find(|(n, _)| n == name).map_or(f64::NAN, |p| p.1);
+    let body = (1..=scenario.contact_count()).map(|c| peak(&format!("vehicle.body[{c}].a"))).fold(0.0, f64::max);
+    (elapsed, [peak("bridge.midspan.u"), peak("bridge.quarter.u"), body])
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    // SAFETY: no other thread runs yet.
+    unsafe { std::env::set_var("VBI_CACHE_DIR", dir.path().join("cache")) };
+    let hht = Scenario::load(&root.join("scenarios/virm6-coach-arch3d-hht.toml")).unwrap();
+    let fmus = ScenarioFmus::new(&hht).unwrap();
+    let (first, ours) = passage(&fmus, &hht);
+    let mut modal = Scenario::load(&root.join("scenarios/virm6-coach-arch3d.toml")).unwrap();
+    modal.bridge.max_frequency = Some(60.0);
+    let (_, theirs) = passage(&ScenarioFmus::new(&modal).unwrap(), &modal);
+    for (k, (what, allowed)) in
+        [("midspan", 5e-3), ("quarter span", 1e-2), ("body acceleration", 3e-2)].iter().enumerate()
+    {
+        let off = (ours[k] / theirs[k] - 1.0).abs();
+        assert!(off <= *allowed, "{what}: HHT {} against modal {} ({off:.2e} apart)", ours[k], theirs[k]);
+    }
+    println!(
+        "checked against the modal superposition to 60 Hz: midspan {:.3} / {:.3} mm, quarter {:.3} / {:.3} mm, body {:.4} / {:.4} m/s²",
+        ours[0] * 1e3,
+        theirs[0] * 1e3,
+        ours[1] * 1e3,
+        theirs[1] * 1e3,
+        ours[2],
+        theirs[2]
+    );
+    let timed: Vec<f64> = (0..3).map(|_| passage(&fmus, &hht).0).collect();
+    let best = timed.iter().copied().fold(f64::INFINITY, f64::min);
+    let steps = (hht.end_time() / hht.run.step).ceil();
+    println!(
+        "VIRM-6 coach passage at 125 km/h over the 3D arch by HHT-α ({steps} steps of {} ms): {best:.2} s, the fastest of three (first, building the system: {first:.2} s; target 3 s)",
+        hht.run.step * 1e3
+    );
+}
