@@ -133,3 +133,30 @@ fn the_cache_holds_one_entry_per_structure() {
     let refused = fmus.system_for(&b, false).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(refused.contains("not of the structure"), "{refused}");
 }
+
+/// A 251-case speed study packages one FMU pair: every case's speed reaches the same FMUs as a
+/// parameter.
+#[test]
+fn a_sweep_of_251_speeds_packages_one_pair() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/thesis-e1-single-25m.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("sweep")
+        .arg(&scenario)
+        .args(["--speeds", "50:300:1", "--quiet", "--out"])
+        .arg(dir.path().join("study"))
+        .env("VBI_CACHE_DIR", dir.path().join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cases = std::fs::read_to_string(dir.path().join("study/sweep.csv")).unwrap().lines().count() - 1;
+    assert_eq!(cases, 251);
+    let names: Vec<String> = std::fs::read_dir(dir.path().join("cache"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    let count = |prefix: &str| names.iter().filter(|n| n.starts_with(prefix)).count();
+    assert_eq!((count("Vehicle-"), count("Bridge-"), count("lib-")), (1, 1, 2), "{names:?}");
+}

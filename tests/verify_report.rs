@@ -12,10 +12,27 @@ fn full() -> bool {
     std::env::var_os("VBI_VERIFY_FULL").is_some_and(|v| v == "1")
 }
 
-fn verify(out: &std::path::Path) -> std::process::Output {
+fn verify(out: &std::path::Path, cache: &std::path::Path) -> std::process::Output {
     let quick: &[&str] = if full() { &[] } else { &["--quick"] };
-    Command::new(env!("CARGO_BIN_EXE_vbi")).arg("verify").args(quick).arg("--out").arg(out).output().unwrap()
+    let mut command = Command::new(env!("CARGO_BIN_EXE_vbi"));
+    command.arg("verify").args(quick).arg("--out").arg(out).env("VBI_CACHE_DIR", cache);
+    command.output().unwrap()
 }
+
+/// The FMU cache's entries by kind: (Vehicle, Bridge, library copies).
+fn entries(cache: &std::path::Path) -> (usize, usize, usize) {
+    let names: Vec<String> =
+        std::fs::read_dir(cache).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    let count = |prefix: &str| names.iter().filter(|n| n.starts_with(prefix)).count();
+    (count("Vehicle-"), count("Bridge-"), count("lib-"))
+}
+
+/// The structures the quick report runs, one FMU pair each: App. E.1.3's beam with one mass (the
+/// convergence, modes, rings and interoperability studies); K.2's two masses on the 25 m beam with
+/// one mode; the VIRM-6 on the 25 m beam as 1-DOF, 2-DOF and coach models with the wheelsets on the
+/// bridge (rings, energy) and on the vehicle (energy); over the 2D arch the three models with modes
+/// to 30 Hz (passages) and the coaches with modes to 15 and 60 Hz (the cut-off study).
+const QUICK_STRUCTURES: usize = 13;
 
 /// Whether a figure holds, computed here from its value, reference and tolerance (report.rs's rule,
 /// written again: a figure's verdict must follow from what it shows).
@@ -55,7 +72,8 @@ const KNOWN_IN_FULL: [&str; 4] = [
 #[test]
 fn the_quick_report_is_written_and_no_figure_fails() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/verification");
-    let out = verify(&dir);
+    let cache = tempfile::tempdir().unwrap();
+    let out = verify(&dir, cache.path());
     let stderr = String::from_utf8_lossy(&out.stderr);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
@@ -105,6 +123,13 @@ fn the_quick_report_is_written_and_no_figure_fails() {
         let f = figures.iter().find(|f| f["id"] == id.as_str()).unwrap_or_else(|| panic!("no {id}"));
         assert!((f["value"].as_f64().unwrap() - (degree + 1) as f64).abs() <= 0.15, "{f}");
     }
+    // One FMU pair per structure, one copy of each library.
+    let (vehicles, bridges, libraries) = entries(cache.path());
+    println!("the report packaged {vehicles} Vehicle and {bridges} Bridge FMUs, {libraries} library copies");
+    assert_eq!((vehicles, bridges, libraries), (vehicles, vehicles, 2));
+    if !full() {
+        assert_eq!(vehicles, QUICK_STRUCTURES, "the quick report's structures");
+    }
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("none fails") && md.contains("](plots/convergence-e13.svg)"), "{md}");
     let svg = std::fs::read_to_string(dir.join("plots/convergence-e13.svg")).unwrap();
@@ -121,7 +146,8 @@ fn an_output_directory_that_is_a_file_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("taken");
     std::fs::write(&file, "an input").unwrap();
-    let out = verify(&file);
+    let cache = tempfile::tempdir().unwrap();
+    let out = verify(&file, cache.path());
     assert!(!out.status.success());
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "an input", "nothing overwrites it");
     assert!(String::from_utf8_lossy(&out.stderr).contains("taken"), "{}", String::from_utf8_lossy(&out.stderr));
