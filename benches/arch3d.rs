@@ -18,9 +18,10 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{Observer, Recorder};
-use vbi_cosim::simulate;
+mod common;
+
+use common::passage;
+use vbi::coupled::ScenarioFmus;
 use vbi_scenario::Scenario;
 use vbi_structure::space::arch3d;
 
@@ -34,20 +35,6 @@ fn write_entries(dir: &Path, name: &str, entries: &[(usize, usize, f64)]) {
     std::fs::write(dir.join(format!("{name}_rows.bin")), rows).unwrap();
     std::fs::write(dir.join(format!("{name}_cols.bin")), columns).unwrap();
     std::fs::write(dir.join(format!("{name}_vals.bin")), values).unwrap();
-}
-
-/// One passage in process: seconds and the recorder's peaks.
-fn passage(fmus: &ScenarioFmus, scenario: &Scenario) -> (f64, Vec<(String, f64)>) {
-    let start = Instant::now();
-    let mut sim = fmus.system(false).unwrap();
-    let mut scheme = scheme_of(&scenario.run, sim.names()).unwrap();
-    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
-    let mut recorder = Recorder::in_memory(columns, 1);
-    let mut observers: Vec<&mut dyn Observer> = vec![&mut recorder];
-    simulate(&mut sim, scheme.as_mut(), scenario.run.step, scenario.end_time(), &mut observers, |_, _| {}).unwrap();
-    recorder.finish().unwrap();
-    let elapsed = start.elapsed().as_secs_f64();
-    (elapsed, recorder.peaks().map(|(n, p)| (n.to_string(), p.value)).collect())
 }
 
 fn main() {

@@ -12,29 +12,16 @@
 //! Run: `cargo bench --bench hht_passage`.
 
 use std::path::Path;
-use std::time::Instant;
+mod common;
 
-use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{Observer, Recorder};
-use vbi_cosim::simulate;
+use common::passage;
+use vbi::coupled::ScenarioFmus;
 use vbi_scenario::Scenario;
 
 /// One passage in process: seconds, and the peaks of midspan, quarter span and the largest body
 /// acceleration.
-fn passage(fmus: &ScenarioFmus, scenario: &Scenario) -> (f64, [f64; 3]) {
-    let start = Instant::now();
-    let mut sim = fmus.system(false).unwrap();
-    let mut scheme = scheme_of(&scenario.run, sim.names()).unwrap();
-    let columns = ScenarioFmus::columns(&sim, &fmus.default_column_names()).unwrap();
-    let mut recorder = Recorder::in_memory(columns, 1);
-    let mut observers: Vec<&mut dyn Observer> = vec![&mut recorder];
-    simulate(&mut sim, scheme.as_mut(), scenario.run.step, scenario.end_time(), &mut observers, |_, _| {}).unwrap();
-    recorder.finish().unwrap();
-    let elapsed = start.elapsed().as_secs_f64();
-    let peaks: Vec<(String, f64)> = recorder.peaks().map(|(n, p)| (n.to_string(), p.value)).collect();
-    for (name, value) in &peaks {
-        assert!(value.is_finite(), "{name}: {value}");
-    }
+fn peaks(fmus: &ScenarioFmus, scenario: &Scenario) -> (f64, [f64; 3]) {
+    let (elapsed, peaks) = passage(fmus, scenario);
     let peak = |name: &str| peaks.iter().find(|(n, _)| n == name).map_or(f64::NAN, |p| p.1);
     let body = (1..=scenario.contact_count()).map(|c| peak(&format!("vehicle.body[{c}].a"))).fold(0.0, f64::max);
     (elapsed, [peak("bridge.midspan.u"), peak("bridge.quarter.u"), body])
@@ -47,10 +34,10 @@ fn main() {
     unsafe { std::env::set_var("VBI_CACHE_DIR", dir.path().join("cache")) };
     let hht = Scenario::load(&root.join("scenarios/virm6-coach-arch3d-hht.toml")).unwrap();
     let fmus = ScenarioFmus::new(&hht).unwrap();
-    let (first, ours) = passage(&fmus, &hht);
+    let (first, ours) = peaks(&fmus, &hht);
     let mut modal = Scenario::load(&root.join("scenarios/virm6-coach-arch3d.toml")).unwrap();
     modal.bridge.max_frequency = Some(60.0);
-    let (_, theirs) = passage(&ScenarioFmus::new(&modal).unwrap(), &modal);
+    let (_, theirs) = peaks(&ScenarioFmus::new(&modal).unwrap(), &modal);
     for (k, (what, allowed)) in
         [("midspan", 5e-3), ("quarter span", 1e-2), ("body acceleration", 3e-2)].iter().enumerate()
     {

@@ -111,7 +111,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The FMU cache (`$VBI_CACHE_DIR`, else `~/.cache/vbi/fmus`): one entry per FMU structure,
+    /// The FMU cache (`$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus` or `~/.cache/vbi/fmus`): one entry per FMU structure,
     /// one copy of each library; bounded by `$VBI_CACHE_MAX_MB` (default 1024).
     Cache {
         /// `info` (the default) or `clean`.

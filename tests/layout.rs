@@ -47,18 +47,28 @@ fn module_of(path: &str, modules: &BTreeMap<String, PathBuf>) -> Option<String> 
     (1..=parts.len()).rev().map(|k| parts[..k].join("::")).find(|m| modules.contains_key(m))
 }
 
-/// The identifiers that follow `prefix` in the code (comments left out).
-fn paths_after<'a>(code: &'a str, prefix: &str) -> Vec<&'a str> {
-    code.match_indices(prefix)
-        .filter(|(at, _)| {
-            *at == 0 || !code.as_bytes()[at - 1].is_ascii_alphanumeric() && code.as_bytes()[at - 1] != b'_'
-        })
-        .map(|(at, _)| {
-            let rest = &code[at + prefix.len()..];
-            let end = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == ':')).unwrap_or(rest.len());
-            rest[..end].trim_end_matches(':')
-        })
-        .collect()
+/// The paths that follow `prefix` in the code (comments left out), a group `prefix{a::X, b}` giving
+/// each of its members.
+fn paths_after(code: &str, prefix: &str) -> Vec<String> {
+    let path_end =
+        |rest: &str| rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == ':')).unwrap_or(rest.len());
+    let mut paths = Vec::new();
+    for (at, _) in code.match_indices(prefix) {
+        if at > 0 && (code.as_bytes()[at - 1].is_ascii_alphanumeric() || code.as_bytes()[at - 1] == b'_') {
+            continue;
+        }
+        let rest = &code[at + prefix.len()..];
+        match rest.strip_prefix('{') {
+            Some(group) => {
+                let inner = &group[..group.find('}').unwrap_or(group.len())];
+                for member in inner.split(',').map(str::trim) {
+                    paths.push(member[..path_end(member)].trim_end_matches(':').to_string());
+                }
+            }
+            None => paths.push(rest[..path_end(rest)].trim_end_matches(':').to_string()),
+        }
+    }
+    paths
 }
 
 /// Each module's uses of its crate's other modules.
@@ -69,7 +79,7 @@ fn uses(modules: &BTreeMap<String, PathBuf>) -> BTreeMap<String, BTreeSet<String
         let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
         let mut used = BTreeSet::new();
         for path in paths_after(&code, "crate::") {
-            used.extend(module_of(path, modules));
+            used.extend(module_of(&path, modules));
         }
         let parent = name.rsplit_once("::").map_or("", |(p, _)| p);
         for path in paths_after(&code, "super::") {
@@ -146,7 +156,7 @@ fn no_module_uses_a_module_that_uses_it_back() {
 fn the_circle_check_finds_a_circle() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("lib.rs"), "mod a;\nmod b;\n").unwrap();
-    std::fs::write(dir.path().join("a.rs"), "use crate::b::Thing;\n").unwrap();
+    std::fs::write(dir.path().join("a.rs"), "use crate::{c, b::Thing};\n").unwrap();
     std::fs::write(dir.path().join("b.rs"), "pub struct Thing;\nfn f() { super::a::g() } // crate::c\n").unwrap();
     let found = circles(&uses(&modules(dir.path())));
     assert_eq!(found.len(), 1, "{found:?}");

@@ -9,49 +9,45 @@
 //! the trajectory does not depend on what is recorded. An algebraic loop (an output that depends on
 //! itself through the other FMUs) is swept n + 1 times, not solved: the implicit scheme solves it.
 
-pub use crate::feedthrough::Feedthrough;
-
 use crate::Result;
 use crate::system::System;
 
-impl System {
-    /// Makes the inputs consistent at communication point t (the newest samples are at t) for the
-    /// observers: `settled(k)` says instance k already holds its sources' values at t (the second FMU
-    /// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
-    pub fn make_consistent(&mut self, settled: impl Fn(usize) -> bool) -> Result<usize> {
-        for c in 0..self.connections().len() {
-            self.point[c] = self.latest(c);
-            self.held[c] = if settled(self.connections()[c].to.instance) { self.point[c] } else { f64::NAN };
-        }
-        let n = self.len();
-        for sweep in 0..=n {
-            let mut changed = false;
-            for k in 0..n {
-                // An input whose change reaches no output is left for the next step to set; a change
-                // within rounding (4 ulp: two FMUs computing one position) is none.
-                // Outputs that no other FMU reads are left to the observers, which read them after.
-                let (mut set, mut read) = (false, false);
-                for &c in &self.wiring.inputs[k] {
-                    let (held, point) = (self.held[c], self.point[c]);
-                    let rounding = 4.0 * f64::EPSILON * held.abs().max(point.abs());
-                    if held.is_nan() || (held - point).abs() > rounding {
-                        set |= self.reaches[c];
-                        read |= self.reaches_connected[c];
-                        self.held[c] = self.point[c];
-                    }
-                }
-                if set {
-                    self.set_point_inputs(k)?;
-                }
-                if read {
-                    self.read_point_outputs(k)?;
-                    changed = true;
-                }
-            }
-            if !changed {
-                return Ok(sweep);
-            }
-        }
-        Ok(n + 1)
+/// Makes the inputs of `sim` consistent at its communication point (the newest samples) for the
+/// observers: `settled(k)` says instance k already holds its sources' values there (the second FMU
+/// of Gauss–Seidel, a converged implicit step). Returns the sweeps taken (0: nothing to do).
+pub(crate) fn make_consistent(sim: &mut System, settled: impl Fn(usize) -> bool) -> Result<usize> {
+    for c in 0..sim.connections().len() {
+        sim.point[c] = sim.latest(c);
+        sim.held[c] = if settled(sim.connections()[c].to.instance) { sim.point[c] } else { f64::NAN };
     }
+    let n = sim.len();
+    for sweep in 0..=n {
+        let mut changed = false;
+        for k in 0..n {
+            // An input whose change reaches no output is left for the next step to set; a change
+            // within rounding (4 ulp: two FMUs computing one position) is none.
+            // Outputs that no other FMU reads are left to the observers, which read them after.
+            let (mut set, mut read) = (false, false);
+            for &c in &sim.wiring.inputs[k] {
+                let (held, point) = (sim.held[c], sim.point[c]);
+                let rounding = 4.0 * f64::EPSILON * held.abs().max(point.abs());
+                if held.is_nan() || (held - point).abs() > rounding {
+                    set |= sim.reaches[c];
+                    read |= sim.reaches_connected[c];
+                    sim.held[c] = sim.point[c];
+                }
+            }
+            if set {
+                sim.set_point_inputs(k)?;
+            }
+            if read {
+                sim.read_point_outputs(k)?;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Ok(sweep);
+        }
+    }
+    Ok(n + 1)
 }

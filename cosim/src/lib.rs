@@ -17,12 +17,13 @@
 #![warn(missing_docs)]
 
 pub mod acceleration;
-pub mod communication;
-pub mod connection;
+pub(crate) mod communication;
+pub(crate) mod connection;
 pub mod double;
 pub mod error;
-pub mod extrapolation;
-pub mod feedthrough;
+pub(crate) mod events;
+pub(crate) mod extrapolation;
+pub(crate) mod feedthrough;
 pub mod import;
 pub mod interface;
 pub mod lifecycle;
@@ -32,7 +33,7 @@ pub mod simulate;
 pub mod simulator;
 pub mod ssp;
 pub mod system;
-pub mod wiring;
+pub(crate) mod wiring;
 
 pub use double::LinearSimulator;
 pub use error::{Error, Result, Status};

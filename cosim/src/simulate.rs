@@ -113,7 +113,7 @@ pub fn simulate(
         let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };
         // Discontinuities inside the step are communication points of their own (not observed).
         while now < t_next {
-            now = sim.pass_discontinuities(now, snap, past).map_err(at)?;
+            now = crate::events::pass_discontinuities(sim, now, snap, past).map_err(at)?;
             let t1 = sim.next_discontinuity().filter(|&d| d < t_next - snap).unwrap_or(t_next);
             let s = scheme.step(sim, now, t1).map_err(at)?;
             report.iterations += s.iterations;
@@ -126,13 +126,13 @@ pub fn simulate(
             return Err(at(Error::NonFinite { output, value: sim.latest(c) }));
         }
         if observers.iter().any(|o| o.looks_at(k + 1) && o.needs_consistent_interface()) {
-            sim.make_consistent(|i| scheme.settled(i)).map_err(at)?;
+            crate::communication::make_consistent(sim, |i| scheme.settled(i)).map_err(at)?;
         }
         for o in observers.iter_mut() {
             o.observe(k + 1, t_next, sim).map_err(at)?;
         }
         if k + 1 < steps {
-            now = sim.pass_discontinuities(t_next, snap, past).map_err(at)?;
+            now = crate::events::pass_discontinuities(sim, t_next, snap, past).map_err(at)?;
         }
         if k % 256 == 0 {
             progress(k, steps);

@@ -11,14 +11,14 @@ use crate::{Error, Result};
 
 /// Simulators joined by connections, ready to be stepped by a [`crate::scheme::CouplingScheme`].
 pub struct System {
-    simulators: Vec<Box<dyn Simulator>>,
+    pub(crate) simulators: Vec<Box<dyn Simulator>>,
     names: Vec<String>,
     accepts_degree: Vec<usize>,
     connections: Vec<Connection>,
     pub(crate) wiring: Wiring,
     /// Per simulator: samples of its connected outputs at communication points (connection c is
     /// column `wiring.column[c]` of ring `wiring.source[c]`).
-    rings: Vec<SampleRing>,
+    pub(crate) rings: Vec<SampleRing>,
     /// Per connection: the input polynomial (value, d1, d2) handed over for the current step.
     sent: Vec<[f64; 3]>,
     /// Per simulator: the time its input polynomials start at.
@@ -34,9 +34,9 @@ pub struct System {
     values: Vec<f64>,
     derivatives: Vec<f64>,
     /// Where connected signals jump or kink, by time.
-    discontinuities: Vec<Discontinuity>,
+    pub(crate) discontinuities: Vec<Discontinuity>,
     /// How many of them the run has passed.
-    passed: usize,
+    pub(crate) passed: usize,
 }
 
 /// Builds a [`System`]: add simulators, connect `<instance>.<variable>` names, build.
@@ -208,73 +208,6 @@ impl System {
     /// The time of the first declared discontinuity not passed yet.
     pub fn next_discontinuity(&self) -> Option<f64> {
         self.discontinuities.get(self.passed).map(|d| d.time)
-    }
-
-    /// At the communication point t, passes every discontinuity not passed yet that lies before
-    /// t + `snap` (one within a thousandth of a step of a point is taken to be at it: a shorter step
-    /// would make the divided differences of the samples noise): steps with held inputs to `past`
-    /// beyond the latest of them and restarts the histories of the connections that jump there.
-    /// Returns the time reached (t if there was none).
-    pub fn pass_discontinuities(&mut self, t: f64, snap: f64, past: f64) -> Result<f64> {
-        let first = self.passed;
-        while self.discontinuities.get(self.passed).is_some_and(|d| d.time <= t + snap) {
-            self.passed += 1;
-        }
-        let near = &self.discontinuities[first..self.passed];
-        let Some(latest) = near.iter().map(|d| d.time).reduce(f64::max) else {
-            return Ok(t);
-        };
-        let mut jumping: Vec<usize> = near.iter().flat_map(|d| d.connections.iter().copied()).collect();
-        if near.iter().any(|d| d.connections.is_empty()) {
-            jumping.clear();
-        }
-        jumping.sort_unstable();
-        jumping.dedup();
-        let to = latest.max(t) + past;
-        self.step_held(t, to - t)?;
-        self.restart_histories(to, &jumping)?;
-        Ok(to)
-    }
-
-    /// Steps every simulator from t by h with its inputs held at the newest samples (Jacobi of
-    /// degree 0), and samples the outputs at t + h in place of those at t: the short step past a
-    /// discontinuity.
-    pub fn step_held(&mut self, t: f64, h: f64) -> Result<()> {
-        let n = self.simulators.len();
-        for k in 0..n {
-            self.set_inputs(k, t, 0)?;
-        }
-        for k in 0..n {
-            self.do_step(k, t, h)?;
-        }
-        for k in 0..n {
-            if !self.wiring.output_vrs[k].is_empty() {
-                let row = self.rings[k].newest_row_moved_to(t + h);
-                self.simulators[k].get_real(&self.wiring.output_vrs[k], row)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// Restarts histories at a discontinuity at t (the communication point the system is at): the
-    /// inputs are set to their sources' outputs and the outputs read again, in n sweeps over the n
-    /// simulators so that feedthrough settles; then the polynomials of the `jumping` connections (of
-    /// all, if empty) reach back no further than this consistent row.
-    pub fn restart_histories(&mut self, t: f64, jumping: &[usize]) -> Result<()> {
-        let n = self.simulators.len();
-        for _ in 0..n {
-            for k in 0..n {
-                self.set_inputs(k, t, 0)?;
-                self.read_outputs(k, t)?;
-            }
-        }
-        if jumping.is_empty() {
-            self.rings.iter_mut().for_each(SampleRing::keep_newest);
-        }
-        for &c in jumping {
-            self.rings[self.wiring.source[c]].restart_columns(&[self.wiring.column[c]]);
-        }
-        Ok(())
     }
 
     /// The number of simulators.

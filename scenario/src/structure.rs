@@ -20,8 +20,10 @@ impl Scenario {
     /// The scenario's structure: the same bridge model, mesh and modes kept, train model, units and
     /// contacts (with their offsets), wheelset partition, Rayleigh damping and HHT-α, with every value
     /// that is an FMU parameter (speed, the beam's length, EI and mass, the modal damping ratio, the
-    /// vehicles' masses, springs and dampers, the forces, gravity) and everything the FMUs do not read
-    /// (`description`, `[reference]`, the master's `[run]` keys) set to fixed canonical values.
+    /// vehicles' masses, springs and dampers, the forces, gravity) and what the FMUs take no number
+    /// from (`description`, `[reference]`, the master's `[run]` keys: the FMUs' DefaultExperiment then
+    /// shows the canonical step and end, and a master passes its own through fmi2SetupExperiment and
+    /// fmi2DoStep) set to fixed canonical values.
     /// Whether a contact carries an unsprung mass is structure (it decides which outputs depend on
     /// which inputs); its size is a parameter. Two scenarios of one structure share one FMU pair.
     pub fn structure(&self) -> Scenario {

@@ -116,7 +116,7 @@ pub fn same_step(a: f64, b: f64, time: f64) -> bool {
 
 /// The largest phase β_N v h_part of the highest mode over one part of a step: the degree-5 expansion
 /// of a moving force is then in error by at most 1/720 of it, and in the deflection by far less
-/// (1e-7 of the midspan peak measured at 0.9, `fmu/bridge/tests/moving_force.rs`).
+/// (1e-7 of the midspan peak measured at 0.9, `structure/tests/moving_force.rs`).
 pub const MAX_PHASE_PER_PART: f64 = 1.0;
 
 /// The most parts one step is cut into.

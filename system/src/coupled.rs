@@ -100,8 +100,13 @@ impl ScenarioFmus {
         let structure = scenario.structure_text();
         let mut opened = Vec::new();
         let mut libraries = Vec::new();
+        let mut pair = Vec::new();
         for (identifier, library) in fmu_libraries()? {
-            let p = prepared(&identifier, &library, &structure)?;
+            pair.push(prepared(&identifier, &library, &structure)?);
+        }
+        // Both prepared before the cache is pruned, so that neither removes the other's library.
+        crate::package::prune(&pair.iter().collect::<Vec<_>>());
+        for p in pair {
             opened.push(Fmu::open_unpacked(&p.dir)?);
             libraries.push(p.library);
         }

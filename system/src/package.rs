@@ -219,7 +219,8 @@ fn cache_limit() -> u64 {
     std::env::var("VBI_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(1024) << 20
 }
 
-/// The most entries (configurations) the cache keeps before the least recently used are removed.
+/// The most folders (entries, one per FMU structure, and library copies) the cache keeps before the
+/// least recently used are removed.
 const MAX_ENTRIES: usize = 2048;
 
 /// SHA-256 of length-prefixed parts, 96 bits of it in hex.
@@ -263,6 +264,7 @@ fn put_in_place(
     root: &Path,
     entry: &Path,
     complete: impl Fn() -> bool,
+    complete_at: impl Fn(&Path) -> bool,
     fill: impl FnOnce(&Path) -> Result<()>,
 ) -> Result<()> {
     if complete() {
@@ -273,7 +275,11 @@ fn put_in_place(
     if entry.exists() {
         let aside = root.join(format!(".{name}-stale-{}", std::process::id()));
         if std::fs::rename(entry, &aside).is_ok() {
-            let _ = std::fs::remove_dir_all(&aside);
+            // Another run may have put a complete entry in place in between: then it goes back.
+            let back = || std::fs::rename(&aside, entry).is_ok();
+            if !(complete_at(&aside) && back()) {
+                let _ = std::fs::remove_dir_all(&aside);
+            }
         }
     }
     std::fs::create_dir_all(root).with_context(|| format!("cannot create the FMU cache {}", root.display()))?;
@@ -299,11 +305,17 @@ fn library_copy(root: &Path, identifier: &str, library: &Path) -> Result<PathBuf
     let entry = root.join(format!("lib-{}", library_key(identifier, library)?));
     let copy = entry.join(&file);
     let size = std::fs::metadata(library).map(|m| m.len()).ok();
-    let complete = || std::fs::metadata(&copy).ok().map(|m| m.len()) == size;
-    put_in_place(root, &entry, complete, |dir| {
-        std::fs::copy(library, dir.join(&file)).with_context(|| format!("cannot copy {}", library.display()))?;
-        Ok(())
-    })?;
+    let complete_at = |dir: &Path| std::fs::metadata(dir.join(&file)).ok().map(|m| m.len()) == size;
+    put_in_place(
+        root,
+        &entry,
+        || complete_at(&entry),
+        complete_at,
+        |dir| {
+            std::fs::copy(library, dir.join(&file)).with_context(|| format!("cannot copy {}", library.display()))?;
+            Ok(())
+        },
+    )?;
     Ok(copy)
 }
 
@@ -316,27 +328,31 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
     let copy_name = copy.display().to_string();
     let key = key_of(&[PACKAGE_FORMAT.as_bytes(), identifier.as_bytes(), copy_name.as_bytes(), config.as_bytes()]);
     let entry = root.join(format!("{identifier}-{key}"));
-    let binary = entry.join(binary_entry(identifier));
-    let complete = || {
-        entry.join("modelDescription.xml").is_file()
-            && entry.join("resources/config.toml").is_file()
-            && binary.is_file()
+    let complete_at = |dir: &Path| {
+        dir.join("modelDescription.xml").is_file()
+            && dir.join("resources/config.toml").is_file()
+            && dir.join(binary_entry(identifier)).is_file()
     };
-    put_in_place(&root, &entry, complete, |dir| {
-        let (xml, html) = contents(identifier, &copy, config)?;
-        let write = |name: &str, data: &[u8]| -> Result<()> {
-            let path = dir.join(name);
-            std::fs::create_dir_all(path.parent().unwrap_or(dir))?;
-            std::fs::write(&path, data).with_context(|| format!("cannot write {}", path.display()))
-        };
-        write("modelDescription.xml", xml.as_bytes())?;
-        write("resources/config.toml", config.as_bytes())?;
-        write("documentation/index.html", html.as_bytes())?;
-        let link = dir.join(binary_entry(identifier));
-        std::fs::create_dir_all(link.parent().unwrap_or(dir))?;
-        link_library(&copy, &link)
-    })?;
-    prune(&root, &[&entry, copy.parent().unwrap_or(&root)]);
+    put_in_place(
+        &root,
+        &entry,
+        || complete_at(&entry),
+        complete_at,
+        |dir| {
+            let (xml, html) = contents(identifier, &copy, config)?;
+            let write = |name: &str, data: &[u8]| -> Result<()> {
+                let path = dir.join(name);
+                std::fs::create_dir_all(path.parent().unwrap_or(dir))?;
+                std::fs::write(&path, data).with_context(|| format!("cannot write {}", path.display()))
+            };
+            write("modelDescription.xml", xml.as_bytes())?;
+            write("resources/config.toml", config.as_bytes())?;
+            write("documentation/index.html", html.as_bytes())?;
+            let link = dir.join(binary_entry(identifier));
+            std::fs::create_dir_all(link.parent().unwrap_or(dir))?;
+            link_library(&copy, &link)
+        },
+    )?;
     Ok(Prepared { dir: entry, library: copy })
 }
 
@@ -385,9 +401,15 @@ fn cache_folders(root: &Path) -> Vec<(PathBuf, std::time::SystemTime, u64)> {
         .collect()
 }
 
-/// Removes the least recently used folders past [`cache_limit`] bytes or [`MAX_ENTRIES`] entries,
-/// never one of `keep`.
-fn prune(root: &Path, keep: &[&Path]) {
+/// Removes the cache's least recently used folders past [`cache_limit`] bytes or [`MAX_ENTRIES`]
+/// folders, never one of the FMUs `keep` (their entries and library copies): called once a run has
+/// prepared all it opens.
+pub fn prune(keep: &[&Prepared]) {
+    let kept: Vec<&Path> = keep.iter().flat_map(|p| [p.dir.as_path(), p.library.parent().unwrap_or(&p.dir)]).collect();
+    prune_folders(&cache_dir(), &kept);
+}
+
+fn prune_folders(root: &Path, keep: &[&Path]) {
     let mut folders = cache_folders(root);
     folders.sort_by_key(|(_, used, _)| std::cmp::Reverse(*used));
     let (mut bytes, mut count) = (0u64, 0usize);

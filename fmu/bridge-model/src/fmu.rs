@@ -285,7 +285,11 @@ impl Model for BridgeFmu {
             ],
             Kind::Arch { .. } => vec![
                 Variable::fixed_local("length", "m", "length of track on the bridge, fixed by the model"),
-                Variable::fixed_local("first_frequency", "Hz", "lowest natural frequency of the kept modes"),
+                Variable::fixed_local(
+                    "first_frequency",
+                    "Hz",
+                    "lowest natural frequency: of the kept modes, or with HHT-alpha the frame's own",
+                ),
                 Variable::fixed_local("mass", "kg", "total mass of the finite-element model"),
             ],
         };
