@@ -160,3 +160,58 @@ fn a_sweep_of_251_speeds_packages_one_pair() {
     let count = |prefix: &str| names.iter().filter(|n| n.starts_with(prefix)).count();
     assert_eq!((count("Vehicle-"), count("Bridge-"), count("lib-")), (1, 1, 2), "{names:?}");
 }
+
+/// The cache bounded to nothing keeps only the pair a run uses (both its libraries among them, so
+/// that the run still opens them); an entry whose library copy was removed is made again; `vbi cache
+/// clean` empties it and `vbi cache info` counts what it holds.
+#[test]
+fn the_cache_prunes_repairs_and_cleans() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let vbi = |args: &[&str], limit: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+            .args(args)
+            .env("VBI_CACHE_DIR", &cache)
+            .env("VBI_CACHE_MAX_MB", limit)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let base = "[bridge]\nlength = 25.0\nEI = 8.3e9\nmass_per_length = 2303.0\n[train]\nspeed = 27.0\n\
+                [[train.vehicle]]\nmass = 5750.0\nstiffness = 1.595e6\n[run]\nend = 0.2\n";
+    let run = |text: &str, limit: &str| {
+        let path = dir.path().join("s.toml");
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join("out.csv");
+        vbi(&["run", path.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()], limit);
+    };
+    let folders = || -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(&cache)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with('.'))
+            .collect();
+        names.sort();
+        names
+    };
+    run(base, "1024");
+    let first = folders();
+    run(&base.replace("mass_per_length = 2303.0", "mass_per_length = 2303.0\nmodes = 20"), "0");
+    let second = folders();
+    assert_eq!(second.len(), 4, "{second:?}");
+    assert!(second.iter().filter(|n| n.starts_with("lib-")).count() == 2, "both libraries kept: {second:?}");
+    assert!(first.iter().filter(|n| !n.starts_with("lib-")).all(|n| !second.contains(n)), "{first:?} {second:?}");
+    // A library copy removed by hand: its entries are made again on the next run.
+    for lib in second.iter().filter(|n| n.starts_with("lib-")) {
+        std::fs::remove_dir_all(cache.join(lib)).unwrap();
+    }
+    run(base, "1024");
+    assert_eq!(folders().iter().filter(|n| n.starts_with("lib-")).count(), 2);
+    let info = vbi(&["cache"], "1024");
+    assert!(info.contains("library copies"), "{info}");
+    let cleaned = vbi(&["cache", "clean"], "1024");
+    assert!(cleaned.starts_with("removed "), "{cleaned}");
+    assert!(folders().is_empty(), "{:?}", folders());
+}
