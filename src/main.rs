@@ -1,6 +1,7 @@
 //! The `vbi` command line (DESIGN.md, "Command line").
 
 mod commands;
+mod output;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -101,8 +102,9 @@ enum Command {
     Modes {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// How many (default 10; with --max-frequency at most how many, default 2000).
-        #[arg(long)]
+        /// How many (default 10; with --max-frequency at most how many, default all up to it), at
+        /// most 2000 (the most modes a scenario keeps).
+        #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=vbi_scenario::MAX_MODES as u64))]
         count: Option<usize>,
         /// All modes up to this frequency, Hz (finite-element bridges).
         #[arg(long)]
@@ -223,6 +225,7 @@ enum Study {
 }
 
 fn main() -> ExitCode {
+    output::install();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out_dir } => commands::demo::run(&out_dir),
@@ -250,7 +253,6 @@ fn main() -> ExitCode {
         Command::Sweep(cli) => sweep(cli),
         Command::Cache { action } => commands::cache::run(action),
         Command::Modes { scenario, count, max_frequency, json } => {
-            let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
             commands::modes::run(&scenario, count, max_frequency, json)
         }
         Command::Verify { study: None, quick, out, .. } => commands::verify_report::run(quick, &out),

@@ -12,7 +12,11 @@ use vbi_verification::scenario_reference::reference_problem;
 /// (thesis eq. D.11) bend it vertically with effective mass 8 m L / (nπ)² for odd n and 0 for even
 /// n; a finite-element bridge's come from its frame (the Bridge FMU's mesh): the lowest `count`, or
 /// with `max_frequency` all up to it (refused if more than `count`).
-pub fn run(path: &Path, count: usize, max_frequency: Option<f64>, json: bool) -> Result<()> {
+pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: bool) -> Result<()> {
+    // Without --count: the lowest 10, or with --max-frequency every mode up to it (at most the
+    // model's degrees of freedom and the most modes a scenario keeps).
+    let given = count;
+    let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
     if count == 0 {
         bail!("--count must be at least 1");
     }
@@ -26,9 +30,10 @@ pub fn run(path: &Path, count: usize, max_frequency: Option<f64>, json: bool) ->
         BridgeModel::Arch2d | BridgeModel::Arch3d => {
             let arch = if scenario.bridge.model == BridgeModel::Arch2d { Arch::Plane } else { Arch::Space };
             let (frame, _) = vbi_structure::arch::frame_of(arch);
-            if count > frame.dofs() {
+            if given.is_some_and(|c| c > frame.dofs()) {
                 bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
             }
+            let count = count.min(frame.dofs());
             let modes = frame.modes(count, max_frequency).map_err(anyhow::Error::msg)?;
             let info = frame.describe(&modes).map_err(anyhow::Error::msg)?;
             (
