@@ -65,6 +65,8 @@ pub struct Bridge {
     pub damping_ratio: f64,
     /// `rayleigh = [a_M, a_K]`: Rayleigh damping C = a_M M + a_K K (1/s, s) instead of one ratio, so
     /// that mode n has ζ_n = a_M / 2ω_n + a_K ω_n / 2 (Chopra §11.4; the full system's HHT uses C).
+    /// Exactly two values.
+    #[serde(default, deserialize_with = "two_values")]
     pub rayleigh: Option<[f64; 2]>,
     /// `integrator`: modal | hht (finite-element models; default modal).
     #[serde(default)]
@@ -93,6 +95,15 @@ pub const THESIS_HHT_ALPHA: f64 = -0.1;
 
 /// The span of the Kuilenburgse spoorbrug, m (thesis App. M.1: 154.42 m between the bearings).
 pub const KUILENBURG_SPAN: f64 = 154.42;
+
+/// `[a, b]` and nothing else (a third value would otherwise be dropped without a word).
+fn two_values<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    match Option::<Vec<f64>>::deserialize(d)? {
+        None => Ok(None),
+        Some(v) if v.len() == 2 => Ok(Some([v[0], v[1]])),
+        Some(v) => Err(serde::de::Error::custom(format!("takes two values [a_M, a_K], got {}", v.len()))),
+    }
+}
 
 fn default_modes() -> usize {
     10

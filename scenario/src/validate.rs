@@ -141,6 +141,17 @@ impl Scenario {
             }
         }
         let end = self.end_time();
+        if self.run.step > end {
+            // As `run.end` shorter than a step is refused: a run of no whole step.
+            return fail(
+                "run.step",
+                format!(
+                    "a step of {} s is longer than the run, which ends at t = {} s: give a smaller run.step",
+                    number(self.run.step),
+                    number(end)
+                ),
+            );
+        }
         let steps = end / self.run.step;
         if !end.is_finite() || steps.is_nan() || steps > MAX_STEPS {
             let until = if self.run.end.is_some() {

@@ -145,6 +145,21 @@ fn rayleigh_keys() {
     assert_refused(&with("rayleigh = [-0.5, 0.004]"), "bridge.rayleigh", ">= 0");
     assert_refused(&with("rayleigh = [0.5, 5.0]"), "bridge.rayleigh", "at most");
     assert_refused(&with("rayleigh = [0.5, 0.004]\ndamping_ratio = 0.02"), "bridge.rayleigh", "not both");
+    // A third value is refused, not dropped (issue 26, class 6).
+    assert_refused(&with("rayleigh = [0.1, 0.001, 3]"), "rayleigh", "two values");
+    assert_refused(&with("rayleigh = [0.1]"), "rayleigh", "two values");
+}
+
+/// A step longer than the whole run is refused, whether the run ends at `run.end` or when the last
+/// wheel leaves the bridge (it ran as one step of 9 s on a passage of 0.93 s; issue 26, class 6).
+#[test]
+fn a_step_longer_than_the_run_is_refused() {
+    assert_refused(&format!("{GOOD}\n[run]\nstep = 9.0\n"), "run.step", "longer than the run");
+    assert_refused(&format!("{GOOD}\n[run]\nstep = 0.5\nend = 0.1\n"), "run.end", "at least one step");
+    assert!(
+        Scenario::parse(&format!("{GOOD}\n[run]\nstep = 0.8\n"), "test.toml").is_ok(),
+        "0.8 s fits the 0.9 s passage"
+    );
 }
 
 /// HHT-α in the Bridge FMU: a finite-element model's, α in [−1/3, 0] (the thesis's −0.1 by
