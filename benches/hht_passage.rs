@@ -3,8 +3,8 @@
 //! 1 ms), through both FMUs (issue 22, item 7).
 //!
 //! Checked before the figure is printed: every output finite, and the passage's peaks agree with the
-//! independent method, the modal superposition with every mode up to 60 Hz (midspan 0.5 %, quarter
-//! span 1 %, body acceleration 3 %; measured 0.03, 0.18 and 1.1 %, `tests/arch_passages.rs`).
+//! independent method, the modal superposition with every mode up to 60 Hz (midspan 0.2 %, quarter
+//! span 0.5 %, body acceleration 2 %; measured 0.03, 0.18 and 1.1 %).
 //!
 //! Target: at most 3 s for the passage on this 2-core machine (the first one, which builds and
 //! factorises the system, is shown beside).
@@ -39,7 +39,7 @@ fn main() {
     modal.bridge.max_frequency = Some(60.0);
     let (_, theirs) = peaks(&ScenarioFmus::new(&modal).unwrap(), &modal);
     for (k, (what, allowed)) in
-        [("midspan", 5e-3), ("quarter span", 1e-2), ("body acceleration", 3e-2)].iter().enumerate()
+        [("midspan", 2e-3), ("quarter span", 5e-3), ("body acceleration", 2e-2)].iter().enumerate()
     {
         let off = (ours[k] / theirs[k] - 1.0).abs();
         assert!(off <= *allowed, "{what}: HHT {} against modal {} ({off:.2e} apart)", ours[k], theirs[k]);

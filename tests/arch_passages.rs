@@ -99,10 +99,9 @@ fn passage_peaks(dir: &Path, name: &str, text: &str) -> [f64; 3] {
 /// The Bridge FMU's second method, `integrator = "hht"` (the thesis's α = −0.1, every mode of the
 /// full system), against its modal superposition, coupled to the VIRM-6 coaches at 1 ms. On the 2D
 /// arch, with the modes up to 150 Hz, all peaks agree within 0.1 %; with 30 Hz (the shipped
-/// scenario) the body acceleration is 2 % low: the modes between 30 and 150 Hz that HHT keeps. On the
-/// 3D arch (modes to 60 Hz; HHT from the shipped `virm6-coach-arch3d-hht.toml`): the midspan within
-/// 0.2 %, the quarter span within 0.5 %, the body acceleration within 2 % (measured 0.03, 0.18 and
-/// 1.1 %; with the shipped 30 Hz the modal peaks are 0.6, 0.9 and 3.4 % lower).
+/// scenario) the body acceleration is 2 % low: the modes between 30 and 150 Hz that HHT keeps. The 3D
+/// arch's comparison (modes to 60 Hz against the shipped `virm6-coach-arch3d-hht.toml`) is the check
+/// `cargo bench --bench hht_passage` makes before it times the passage.
 #[test]
 fn hht_in_the_bridge_fmu_agrees_with_the_modal_passages() {
     let dir = tempfile::tempdir().unwrap();
@@ -113,21 +112,13 @@ fn hht_in_the_bridge_fmu_agrees_with_the_modal_passages() {
         .unwrap()
     };
     let hht = |text: &str| text.replace("max_frequency = 30.0", "max_frequency = 30.0\nintegrator = \"hht\"");
-    let (plane, space) = (read("arch2d"), read("arch3d"));
-    let cases = [
-        (
-            "2D, modes to 150 Hz",
-            plane.replace("max_frequency = 30.0", "max_frequency = 150.0"),
-            hht(&plane),
-            [1e-3, 1e-3, 5e-3],
-        ),
-        (
-            "3D, modes to 60 Hz",
-            space.replace("max_frequency = 30.0", "max_frequency = 60.0"),
-            read("arch3d-hht"),
-            [2e-3, 5e-3, 2e-2],
-        ),
-    ];
+    let plane = read("arch2d");
+    let cases = [(
+        "2D, modes to 150 Hz",
+        plane.replace("max_frequency = 30.0", "max_frequency = 150.0"),
+        hht(&plane),
+        [1e-3, 1e-3, 5e-3],
+    )];
     println!("case | midspan mm modal / HHT | quarter mm | peak body a m/s²");
     for (name, modal, full, tolerance) in cases {
         let (a, b) = (passage_peaks(dir.path(), "modal", &modal), passage_peaks(dir.path(), "hht", &full));
