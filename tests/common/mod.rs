@@ -5,13 +5,24 @@ use std::path::PathBuf;
 use std::process::Command;
 
 /// Builds a cargo target of the workspace in the test profile (`cargo test --test X` alone does not
-/// build other packages or examples): `args` are e.g. `["-p", "vbi-faulty-fmu"]`.
+/// build other packages or examples): `args` are e.g. `["-p", "vbi-faulty-fmu"]`. The whole
+/// workspace is built (`-p` only says what the caller needs): one package alone resolves other
+/// features and would rebuild its dependencies, and the FMU libraries beside them.
 pub fn cargo_build(args: &[&str]) {
+    let mut rest = Vec::new();
+    let mut given = args.iter();
+    while let Some(&arg) = given.next() {
+        if arg == "-p" {
+            given.next();
+        } else {
+            rest.push(arg);
+        }
+    }
     let status = Command::new(env!("CARGO"))
         .arg("build")
         .arg("--quiet")
-        .args(["--profile", profile()])
-        .args(args)
+        .args(["--profile", profile(), "--workspace"])
+        .args(&rest)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .status()
         .expect("cargo runs");
