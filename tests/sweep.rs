@@ -94,10 +94,7 @@ fn shards_merged_are_one_machine_bit_for_bit() {
     let python = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
     let has_dask =
         Command::new(&python).args(["-c", "import dask.distributed"]).output().is_ok_and(|o| o.status.success());
-    if !has_dask {
-        println!("skipped the Dask run: .venv has no dask.distributed (scripts/test installs it)");
-        return;
-    }
+    assert!(has_dask, "{} has no dask.distributed: scripts/test makes .venv with it", python.display());
     let dask = dir.path().join("dask");
     let out = Command::new(&python)
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/sweep-dask.py"))
