@@ -51,6 +51,12 @@ impl Scenario {
         s
     }
 
+    /// The structure text of an FMU's configuration text (a scenario); the text itself when it is no
+    /// scenario (the FMU then refuses it when it is built).
+    pub fn structure_of(config: &str) -> String {
+        Scenario::parse(config, "config.toml").map_or_else(|_| config.to_string(), |s| s.structure_text())
+    }
+
     /// [`Scenario::structure`] as the TOML text an FMU is configured with.
     pub fn structure_text(&self) -> String {
         toml::to_string(&self.structure()).unwrap_or_else(|e| format!("# unwritable structure: {e}"))

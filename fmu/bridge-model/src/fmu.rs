@@ -263,7 +263,7 @@ impl Model for BridgeFmu {
     const DESCRIPTION: &'static str = "Railway bridge by modal superposition: a simply supported Euler-Bernoulli beam (Komen 2016, App. D.3) or the finite-element modes of the 2D and 3D tied arch (App. M, N); moving contacts, exact modal steps; or the arches' full systems by HHT-alpha (App. L.1)";
 
     fn structure_of(config: &str) -> String {
-        Scenario::parse(config, "config.toml").map_or_else(|_| config.to_string(), |s| s.structure_text())
+        Scenario::structure_of(config)
     }
 
     fn from_config(config: &str) -> Result<Self, String> {

@@ -179,7 +179,7 @@ impl Model for VehicleFmu {
     const DESCRIPTION: &'static str = "Railway vehicle: 1-DOF sprung masses, 2-DOF bogies or full coaches (Komen 2016, App. C.3), exact steps for polynomial rail inputs";
 
     fn structure_of(config: &str) -> String {
-        Scenario::parse(config, "config.toml").map_or_else(|_| config.to_string(), |s| s.structure_text())
+        Scenario::structure_of(config)
     }
 
     fn from_config(config: &str) -> Result<Self, String> {
