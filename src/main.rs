@@ -95,7 +95,7 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
-    /// A parameter study over speeds or suspension damping, on all cores, in shards for many
+    /// A parameter study over speeds, suspension damping or the rail's seeds, on all cores, in shards for many
     /// machines; `vbi sweep merge DIR` joins the shards' cases.
     Sweep(SweepCli),
     /// The bridge's lowest natural frequencies, Hz, ascending.
@@ -159,6 +159,10 @@ struct SweepCli {
     /// Primary and secondary damping ratios together, A:B:STEP.
     #[arg(long)]
     damping: Option<String>,
+    /// Seeds of the random rail A:B (e.g. 1:100): a Monte Carlo study, with the distribution of each
+    /// body point's peak and Wb RMS in `seeds.csv`.
+    #[arg(long)]
+    seeds: Option<String>,
     /// The folder of the case files, `sweep.csv` and `sweep.svg`.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -192,12 +196,15 @@ fn sweep(cli: SweepCli) -> anyhow::Result<()> {
         (Parameter::PrimaryDamping, cli.primary_damping),
         (Parameter::SecondaryDamping, cli.secondary_damping),
         (Parameter::Damping, cli.damping),
+        (Parameter::Seed, cli.seeds),
     ]
     .into_iter()
     .filter_map(|(p, r)| r.map(|r| (p, r)))
     .collect();
     let [(parameter, range)] = &given[..] else {
-        anyhow::bail!("give one of --speeds, --primary-damping, --secondary-damping or --damping, as A:B:STEP");
+        anyhow::bail!(
+            "give one of --speeds, --primary-damping, --secondary-damping or --damping, as A:B:STEP, or --seeds A:B"
+        );
     };
     commands::sweep::run(commands::sweep::SweepArgs {
         scenario: &scenario,

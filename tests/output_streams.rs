@@ -3,6 +3,7 @@
 //! standard error; a full device (`> /dev/full`) gives a message and exit code 1; neither panics.
 //! And a `--count` no scenario could keep is refused before any work.
 
+use std::os::fd::FromRawFd;
 use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -34,6 +35,19 @@ fn commands(dir: &Path) -> Vec<Vec<String>> {
     .collect()
 }
 
+/// The writing end of a pipe nobody reads: its reading end closed (both ends close on exec, so no
+/// other child inherits them).
+fn closed_pipe() -> Stdio {
+    let mut ends = [0; 2];
+    // SAFETY: pipe fills the two descriptors it is given; the reading end is closed at once and the
+    // writing end handed to Stdio, which owns it from then on.
+    unsafe {
+        assert_eq!(libc::pipe2(ends.as_mut_ptr(), libc::O_CLOEXEC), 0, "pipe");
+        libc::close(ends[0]);
+        Stdio::from(std::os::fd::OwnedFd::from_raw_fd(ends[1]))
+    }
+}
+
 /// The tests of this file one at a time: a child that another test spawns while a pipe is being made
 /// here can hold the pipe's reading end open, and the writer never sees it closed.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -43,16 +57,15 @@ fn a_closed_pipe_ends_every_printing_command_quietly_and_a_full_device_fails_it(
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     for args in commands(dir.path()) {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        // A pipe whose reading end is closed before the child starts: its first write meets a closed
+        // pipe (a reader closed after the spawn races a child that writes little and fast).
+        let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
             .args(&args)
             .current_dir(root())
-            .stdout(Stdio::piped())
+            .stdout(closed_pipe())
             .stderr(Stdio::piped())
-            .spawn()
+            .output()
             .unwrap();
-        // The reader goes away before anything is read: the first write meets a closed pipe.
-        drop(child.stdout.take());
-        let out = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{args:?}: {:?}\n{stderr}", out.status);
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");

@@ -38,6 +38,6 @@ pub(crate) mod wiring;
 pub use double::LinearSimulator;
 pub use error::{Error, Result, Status};
 pub use import::{Fmu, Instance, ModelDescription};
-pub use simulate::{RunReport, simulate};
+pub use simulate::{RunReport, simulate, simulate_from};
 pub use simulator::{Simulator, StateId};
 pub use system::{Connection, Discontinuity, Port, System, SystemBuilder};

@@ -91,23 +91,41 @@ pub fn simulate(
     h: f64,
     end: f64,
     observers: &mut [&mut dyn Observer],
+    progress: impl FnMut(usize, usize),
+) -> Result<RunReport> {
+    simulate_from(sim, scheme, h, 0, end, observers, progress)
+}
+
+/// [`simulate`] from t = −lead · h: `lead` whole macro steps before t = 0 (a train's run-in on the
+/// approach track), so that t = 0 is a communication point and t_k = (k − lead) h exactly.
+pub fn simulate_from(
+    sim: &mut System,
+    scheme: &mut dyn CouplingScheme,
+    h: f64,
+    lead: usize,
+    end: f64,
+    observers: &mut [&mut dyn Observer],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<RunReport> {
     let started = Instant::now();
     let (steps, tail) = (step_count(h, end)?, has_tail(h, end)?);
-    // t_k = k h, and the end itself after a last shorter step.
-    let time = |k: usize| if tail && k == steps { end } else { k as f64 * h };
-    sim.initialize(0.0, Some(time(steps)))?;
+    if lead as f64 + steps as f64 > MAX_STEPS {
+        return Err(Error::Invalid(format!("{lead} steps of run-in and {steps} more are more than {MAX_STEPS:e}")));
+    }
+    let steps = steps + lead;
+    // t_k = (k − lead) h, and the end itself after a last shorter step.
+    let time = |k: usize| if tail && k == steps { end } else { (k as f64 - lead as f64) * h };
+    sim.initialize(time(0), Some(time(steps)))?;
     scheme.prepare(sim)?;
     for o in observers.iter_mut() {
         o.run_length(steps);
-        o.observe(0, 0.0, sim)?;
+        o.observe(0, time(0), sim)?;
     }
     let mut report = RunReport { scheme: scheme.name(), steps, ..RunReport::default() };
     // The short step past a discontinuity, and how near a step's end a discontinuity is taken to be
     // at it (a shorter step would make the divided differences of the samples noise).
     let (past, snap) = (1e-6 * h, 1e-3 * h);
-    let mut now = 0.0;
+    let mut now = time(0);
     for k in 0..steps {
         let (t, t_next) = (time(k), time(k + 1));
         let at = |e: Error| Error::AtStep { step: k + 1, t, error: Box::new(e) };

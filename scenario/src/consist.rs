@@ -20,6 +20,9 @@ pub struct Bogie {
     pub offset: f64,
     /// Frame mass m_f, kg.
     pub frame_mass: f64,
+    /// Frame pitch inertia, kg m² (m_f [`FRAME_GYRATION_SQUARED`]; the thesis's models do not pitch
+    /// their bogies).
+    pub frame_pitch_inertia: f64,
     /// Mass of its wheelsets m_w (unsprung: they follow the rail), kg.
     pub wheelset_mass: f64,
     /// Equivalent primary suspension (wheelsets to frame, eqs. C.1–C.2, C.8–C.9).
@@ -72,6 +75,7 @@ fn bogie(offset: f64, motor: bool) -> Bogie {
     Bogie {
         offset,
         frame_mass,
+        frame_pitch_inertia: frame_mass * FRAME_GYRATION_SQUARED,
         wheelset_mass,
         primary: Suspension { stiffness: kp, damping: quarter_critical(kp, frame_mass) },
         secondary: Suspension { stiffness: ks, damping: quarter_critical(ks, half_body) },
@@ -97,6 +101,17 @@ pub fn virm6() -> Consist {
     Consist { coaches }
 }
 
+/// The VIRM's wheelbase, m. The thesis gives none; 2.5 m is the wheelbase of the usual European
+/// passenger-coach bogie (the Manchester benchmark coach's is 2.56 m: Iwnicki, The Manchester
+/// Benchmarks for Rail Vehicle Simulation, Veh. Syst. Dyn. 30 (1998), Table 1).
+pub const VIRM_WHEELBASE: f64 = 2.5;
+
+/// A bogie frame's pitch inertia per unit of its mass, m² (its radius of gyration squared): the
+/// Manchester benchmark's frame, 1476 kg m² for 2615 kg (Iwnicki 1998, Table 1), for want of the
+/// VIRM's (the thesis gives none). The motor frame (8620 kg) then has 4865 kg m², the trailer
+/// (4970 kg) 2805 kg m².
+pub const FRAME_GYRATION_SQUARED: f64 = 1476.0 / 2615.0;
+
 /// The names of the built-in presets.
 pub const PRESETS: &[&str] = &["virm6"];
 
@@ -109,17 +124,34 @@ impl Scenario {
         }
     }
 
-    /// The number of wheel–rail contacts (one per bogie, or per explicit vehicle and moving force).
+    /// The number of wheel–rail contacts (one per bogie, per axle with `coach-axles`, or per
+    /// explicit vehicle and moving force).
     pub fn contact_count(&self) -> usize {
         match self.consist() {
-            Some(c) => c.bogies().count(),
+            Some(c) => c.bogies().count() * self.axles_per_bogie(),
             None => self.train.vehicle.len() + self.train.force.len(),
         }
     }
 
-    /// The offsets of the contacts, in the order of [`Scenario::contact_count`].
+    /// The contacts per bogie: 2 with `coach-axles`, else 1.
+    pub fn axles_per_bogie(&self) -> usize {
+        if self.train.model == TrainModel::CoachAxles { 2 } else { 1 }
+    }
+
+    /// The wheelbase, m: `[train] wheelbase`, else [`VIRM_WHEELBASE`].
+    pub fn wheelbase(&self) -> f64 {
+        self.train.wheelbase.unwrap_or(VIRM_WHEELBASE)
+    }
+
+    /// The offsets of the contacts, in the order of [`Scenario::contact_count`]: per axle a bogie's
+    /// front and rear axle, the front axle of the first bogie at 0 (its centre half a wheelbase
+    /// behind).
     pub fn contact_offsets(&self) -> Vec<f64> {
         match self.consist() {
+            Some(c) if self.axles_per_bogie() == 2 => {
+                let w = self.wheelbase();
+                c.bogies().flat_map(|b| [b.offset, b.offset + w]).collect()
+            }
             Some(c) => c.bogies().map(|b| b.offset).collect(),
             None => {
                 self.train.vehicle.iter().map(|v| v.offset).chain(self.train.force.iter().map(|f| f.offset)).collect()
@@ -133,9 +165,10 @@ impl Scenario {
         match self.consist() {
             Some(c) => c
                 .bogies()
-                .map(|b| match self.train.model {
-                    TrainModel::OneDof => b.frame_mass + b.wheelset_mass,
-                    TrainModel::TwoDof | TrainModel::Coach => b.wheelset_mass,
+                .flat_map(|b| match self.train.model {
+                    TrainModel::OneDof => vec![b.frame_mass + b.wheelset_mass],
+                    TrainModel::TwoDof | TrainModel::Coach => vec![b.wheelset_mass],
+                    TrainModel::CoachAxles => vec![0.5 * b.wheelset_mass; 2],
                 })
                 .collect(),
             None => {
@@ -144,15 +177,18 @@ impl Scenario {
         }
     }
 
-    /// A preset consist's bogies' static weights, N, in the order of the contacts: g (m_body / 2 +
-    /// m_frame + m_wheelsets) each (App. C); none without a preset.
+    /// A preset consist's static wheel loads, N, in the order of the contacts: per bogie the weight of
+    /// half the body, the frame and the wheelsets (App. C), shared equally by its axles with
+    /// `coach-axles`; none without a preset.
     pub fn static_bogie_loads(&self) -> Option<Vec<f64>> {
         let g = self.run.gravity;
         let c = self.consist()?;
+        let axles = self.axles_per_bogie();
         Some(
             c.coaches
                 .iter()
                 .flat_map(|k| k.bogies.iter().map(move |b| g * (0.5 * k.body_mass + b.frame_mass + b.wheelset_mass)))
+                .flat_map(|load| std::iter::repeat_n(load / axles as f64, axles))
                 .collect(),
         )
     }

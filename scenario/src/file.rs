@@ -19,6 +19,10 @@ pub struct Scenario {
     /// `[reference]`: settings of the independent reference solution.
     #[serde(default)]
     pub reference: ReferenceSettings,
+    /// `[track]`: the rail the train rides on (irregularities, shapes at the bridge's ends, wheel
+    /// defects) and the approach track it starts on; without it a smooth rail from x = 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<vbi_track::Track>,
 }
 
 /// Which bridge model.
@@ -140,6 +144,10 @@ pub enum TrainModel {
     /// Full coaches with bounce and pitch (App. C.3.3).
     #[serde(rename = "coach")]
     Coach,
+    /// The standard vertical coach: body bounce and pitch, two bogies each in bounce and pitch, and
+    /// four wheelsets following the rail, one contact per axle (10 DOF with the wheelsets).
+    #[serde(rename = "coach-axles")]
+    CoachAxles,
 }
 
 /// `[train]`.
@@ -150,7 +158,7 @@ pub struct Train {
     pub speed: Option<f64>,
     /// `speed_kmh`, km/h (instead of `speed`).
     pub speed_kmh: Option<f64>,
-    /// `model`: 1dof | 2dof | coach.
+    /// `model`: 1dof | 2dof | coach | coach-axles.
     #[serde(default)]
     pub model: TrainModel,
     /// `preset`: a built-in train (e.g. `virm6`).
@@ -161,6 +169,10 @@ pub struct Train {
     /// `[[train.force]]`: moving constant forces (no vehicle dynamics).
     #[serde(default)]
     pub force: Vec<Force>,
+    /// `wheelbase`: the distance between a bogie's axles, m (`model = "coach-axles"`; default the
+    /// preset's, [`crate::VIRM_WHEELBASE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheelbase: Option<f64>,
 }
 
 impl Train {

@@ -9,8 +9,10 @@ mod structure;
 mod validate;
 
 pub use validate::{MAX_MODES, MAX_STEPS, number};
+/// The `[track]` table's types and the rail they build.
+pub use vbi_track as track;
 
-pub use consist::{Bogie, Coach, Consist, PRESETS, Suspension, virm6};
+pub use consist::{Bogie, Coach, Consist, FRAME_GYRATION_SQUARED, PRESETS, Suspension, VIRM_WHEELBASE, virm6};
 pub use file::{
     Acceleration, Bridge, BridgeModel, Coupling, FirstFmu, Force, Integrator, KUILENBURG_SPAN, Run, Scenario,
     THESIS_HHT_ALPHA, Train, TrainModel, UnsprungSide, Vehicle,

@@ -23,7 +23,7 @@ impl Scenario {
     /// vehicles' masses, springs and dampers, the forces, gravity) and what the FMUs take no number
     /// from (`description`, `[reference]`, the master's `[run]` keys: the FMUs' DefaultExperiment then
     /// shows the canonical step and end, and a master passes its own through fmi2SetupExperiment and
-    /// fmi2DoStep) set to fixed canonical values.
+    /// fmi2DoStep) set to fixed canonical values; of `[track]`, the seed, the scale and the run-in.
     /// Whether a contact carries an unsprung mass is structure (it decides which outputs depend on
     /// which inputs); its size is a parameter. Two scenarios of one structure share one FMU pair.
     pub fn structure(&self) -> Scenario {
@@ -47,6 +47,11 @@ impl Scenario {
         }
         for f in &mut t.force {
             f.force = canonical::FORCE;
+        }
+        // The seed and the scale of a random rail are the Vehicle FMU's parameters; the run-in is the
+        // master's.
+        if let Some(track) = &mut s.track {
+            (track.seed, track.scale, track.run_in) = (1, 1.0, None);
         }
         s
     }

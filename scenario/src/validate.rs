@@ -103,6 +103,9 @@ impl Scenario {
         self.validate_bridge()?;
         self.validate_train()?;
         self.validate_run()?;
+        if let Some(track) = &self.track {
+            track.validate()?;
+        }
         self.validate_size()
     }
 
@@ -152,7 +155,7 @@ impl Scenario {
                 ),
             );
         }
-        let steps = end / self.run.step;
+        let steps = end / self.run.step + self.lead_in_steps() as f64;
         if !end.is_finite() || steps.is_nan() || steps > MAX_STEPS {
             let until = if self.run.end.is_some() {
                 "run.end".to_string()
@@ -299,6 +302,12 @@ impl Scenario {
         let key = if t.speed.is_some() { "train.speed" } else { "train.speed_kmh" };
         let speed = if t.speed.is_some() { range::SPEED } else { range::SPEED_KMH };
         within(key, t.speed.or(t.speed_kmh).unwrap_or(0.0), speed)?;
+        if let Some(w) = t.wheelbase {
+            if t.model != TrainModel::CoachAxles {
+                return fail("train.wheelbase", "belongs to model = \"coach-axles\" (one contact per axle)");
+            }
+            within("train.wheelbase", w, (0.5, 5.0, "m", "a light-rail bogie to twice the longest freight bogie"))?;
+        }
         if let Some(preset) = &t.preset {
             if !crate::consist::PRESETS.contains(&preset.as_str()) {
                 return fail(
@@ -317,7 +326,7 @@ impl Scenario {
         if t.model != TrainModel::OneDof {
             return fail(
                 "train.model",
-                "[[train.vehicle]] entries are 1-DOF sprung masses; 2dof and coach models need a preset (e.g. preset = \"virm6\")",
+                "[[train.vehicle]] entries are 1-DOF sprung masses; the 2dof, coach and coach-axles models need a preset (e.g. preset = \"virm6\")",
             );
         }
         if t.vehicle.is_empty() && t.force.is_empty() {
@@ -390,6 +399,24 @@ impl crate::file::Run {
 }
 
 impl Scenario {
+    /// The macro steps the train runs on the approach track before its first contact reaches x = 0
+    /// (`[track] run_in` at the train's speed, rounded up to whole steps so that t = 0 is a
+    /// communication point); 0 without `[track]`.
+    pub fn lead_in_steps(&self) -> usize {
+        match &self.track {
+            Some(t) => {
+                let steps = (t.run_in() / self.train.speed_ms() / self.run.step * (1.0 - 1e-12)).ceil();
+                if steps.is_finite() && steps >= 0.0 { steps.min(MAX_STEPS) as usize } else { 0 }
+            }
+            None => 0,
+        }
+    }
+
+    /// The time the run starts at, s: 0, or before it the run-in's steps.
+    pub fn start_time(&self) -> f64 {
+        -(self.lead_in_steps() as f64) * self.run.step
+    }
+
     /// The end time: `run.end`, or when the last contact has left the bridge.
     pub fn end_time(&self) -> f64 {
         self.run.end.unwrap_or_else(|| {

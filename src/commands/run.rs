@@ -9,7 +9,7 @@ use vbi::coupled::{ScenarioFmus, scheme_of};
 use vbi_cosim::observer::{EnergyMonitor, Interrupt, Observer, RangeGuard, Recorder, StabilityGuard};
 use vbi_cosim::simulate::held_inputs;
 use vbi_cosim::ssp::SspSystem;
-use vbi_cosim::{RunReport, System, simulate};
+use vbi_cosim::{RunReport, System, simulate_from};
 use vbi_scenario::{Run, Scenario};
 
 /// Options of the subcommand.
@@ -113,7 +113,7 @@ fn run_system(
     sim: &mut System,
     run: &Run,
     mut scheme: Box<dyn vbi_cosim::scheme::CouplingScheme>,
-    end: f64,
+    (lead, end): (usize, f64),
     recorder: &mut Recorder,
     energy: Option<&mut EnergyMonitor>,
     range: Option<&mut RangeGuard>,
@@ -149,7 +149,7 @@ fn run_system(
     }
     let mut interrupt = Interrupt::new(stop, "SIGINT or SIGTERM");
     observers.push(&mut interrupt);
-    let result = simulate(sim, scheme.as_mut(), run.step, end, &mut observers, |done, all| {
+    let result = simulate_from(sim, scheme.as_mut(), run.step, lead, end, &mut observers, |done, all| {
         if started.elapsed().as_secs_f64() > 1.0 {
             bar.set_length(all as u64);
             bar.set_position(done as u64);
@@ -253,7 +253,7 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let columns = ScenarioFmus::columns(&sim, &names)?;
     let scheme = scheme_of(&run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &run, scheme, end, &mut recorder, None, None, args.quiet)?;
+    let report = run_system(&mut sim, &run, scheme, (0, end), &mut recorder, None, None, args.quiet)?;
     print_summary(args, summary(&report, run.step, &recorder, None));
     Ok(())
 }
@@ -293,7 +293,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         &mut sim,
         &scenario.run,
         scheme,
-        end,
+        (scenario.lead_in_steps(), end),
         &mut recorder,
         Some(&mut energy),
         Some(&mut range),

@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use vbi::coupled::ScenarioFmus;
 use vbi::sweep::{
-    CaseResult, Parameter, Study, case_file, range, read_cases, resonance_speeds, shard, table, write_case, write_whole,
+    CaseResult, Parameter, Study, case_file, distribution, range, read_cases, resonance_speeds, seeds, shard, table,
+    write_case, write_whole,
 };
 use vbi_scenario::Scenario;
 
@@ -43,7 +44,7 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
     let origin = args.scenario.display().to_string();
     let text = std::fs::read_to_string(args.scenario).with_context(|| format!("cannot read {origin}"))?;
     let scenario = Scenario::parse(&text, &origin)?;
-    let values = range(args.range)?;
+    let values = if args.parameter == Parameter::Seed { seeds(args.range)? } else { range(args.range)? };
     let study = Study { scenario, parameter: args.parameter, values };
     study.check(&origin)?;
     let (k, n) = match args.shard {
@@ -114,6 +115,16 @@ pub fn merge(dir: &Path, quiet: bool) -> Result<()> {
     let marks = resonances(&scenario, &cases);
     let svg = dir.join("sweep.svg");
     std::fs::write(&svg, plot(&cases, &marks)?).with_context(|| format!("cannot write {}", svg.display()))?;
+    if cases[0].parameter == Parameter::Seed {
+        let path = dir.join("seeds.csv");
+        let text = distribution(&cases);
+        std::fs::write(&path, &text).with_context(|| format!("cannot write {}", path.display()))?;
+        if !quiet {
+            println!("over {} seeds, per body point (m/s²):", cases.len());
+            print!("{text}");
+            println!("wrote {}", path.display());
+        }
+    }
     if !quiet {
         let worst = cases.iter().max_by(|a, b| a.peak.total_cmp(&b.peak)).expect("a study has cases");
         println!(

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use vbi_cosim::observer::{Column, Recorder};
-use vbi_cosim::simulate;
+use vbi_cosim::simulate_from;
 use vbi_scenario::Scenario;
 
 use crate::coupled::{ScenarioFmus, scheme_of};
@@ -27,6 +27,8 @@ pub enum Parameter {
     SecondaryDamping,
     /// Both at the same ratio.
     Damping,
+    /// The seed of the random rail (`[track]`): a Monte Carlo study of the rail's randomness.
+    Seed,
 }
 
 impl Parameter {
@@ -37,6 +39,7 @@ impl Parameter {
             Parameter::PrimaryDamping => "primary damping ratio",
             Parameter::SecondaryDamping => "secondary damping ratio",
             Parameter::Damping => "primary and secondary damping ratio",
+            Parameter::Seed => "seed",
         }
     }
 }
@@ -62,6 +65,18 @@ pub fn range(text: &str) -> Result<Vec<f64>> {
     }
     // Snapped to 1e-9 so that 0:0.25:0.05 gives 0.15, not 0.15000000000000002.
     Ok((0..count as usize).map(|k| ((a + k as f64 * step) * 1e9).round() / 1e9).collect())
+}
+
+/// The seeds A, A + 1, …, B of `A:B` (integers, at most 1e5 of them).
+pub fn seeds(text: &str) -> Result<Vec<f64>> {
+    let parsed =
+        text.split_once(':').and_then(|(a, b)| Some((a.trim().parse::<u64>().ok()?, b.trim().parse::<u64>().ok()?)));
+    match parsed {
+        Some((a, b)) if a <= b && b - a < 100_000 && b <= vbi_scenario::track::spec::MAX_SEED => {
+            Ok((a..=b).map(|k| k as f64).collect())
+        }
+        _ => bail!("--seeds {text}: give A:B, whole numbers with A ≤ B, at most 1e5 seeds, up to 2^53 (e.g. 1:100)"),
+    }
 }
 
 /// Shard K of N (K from 1): the cases whose index is K − 1 modulo N (slow and fast cases spread
@@ -126,12 +141,28 @@ impl Study {
             s.train.speed = None;
             s.train.speed_kmh = Some(value);
         }
+        if let (Parameter::Seed, Some(track)) = (self.parameter, &mut s.track) {
+            track.seed = value as u64;
+        }
         s
+    }
+
+    fn varies_damping(&self) -> bool {
+        matches!(self.parameter, Parameter::PrimaryDamping | Parameter::SecondaryDamping | Parameter::Damping)
     }
 
     /// Checks every case's scenario before anything runs.
     pub fn check(&self, origin: &str) -> Result<()> {
-        if self.parameter != Parameter::SpeedKmh
+        if self.parameter == Parameter::Seed
+            && !self
+                .scenario
+                .track
+                .as_ref()
+                .is_some_and(|t| matches!(t.irregularity, vbi_scenario::track::Irregularity::Random(_)))
+        {
+            bail!("{origin}: a study over seeds needs a random rail ([track] irregularity = \"german-low\", say)");
+        }
+        if self.varies_damping()
             && (self.scenario.train.preset.is_none() || self.scenario.train.model == vbi_scenario::TrainModel::OneDof)
         {
             bail!(
@@ -139,7 +170,7 @@ impl Study {
             );
         }
         for &v in &self.values {
-            if self.parameter != Parameter::SpeedKmh && !(0.0..=2.0).contains(&v) {
+            if self.varies_damping() && !(0.0..=2.0).contains(&v) {
                 bail!("{origin}: a damping ratio of {v} is outside [0, 2]");
             }
             self.case_scenario(v).check(&format!("{origin} at {} = {v}", self.parameter.label()))?;
@@ -153,7 +184,7 @@ impl Study {
         let value = self.values[index];
         let scenario = self.case_scenario(value);
         let mut sim = fmus.system_for(&scenario, false)?;
-        if self.parameter != Parameter::SpeedKmh {
+        if self.varies_damping() {
             let scale = value / PRESET_DAMPING_RATIO;
             let suffixes: &[&str] = match self.parameter {
                 Parameter::PrimaryDamping => &[".primary_damping"],
@@ -187,16 +218,23 @@ impl Study {
         let mut recorder = Recorder::in_memory(columns, 1);
         let mut range = fmus.range_guard(&sim)?;
         let mut scheme = scheme_of(&scenario.run, sim.names())?;
-        let h = scenario.run.step;
-        simulate(&mut sim, scheme.as_mut(), h, scenario.end_time(), &mut [&mut recorder, &mut range], |_, _| {})
+        let (h, lead) = (scenario.run.step, scenario.lead_in_steps());
+        let observers: &mut [&mut dyn vbi_cosim::observer::Observer] = &mut [&mut recorder, &mut range];
+        simulate_from(&mut sim, scheme.as_mut(), h, lead, scenario.end_time(), observers, |_, _| {})
             .with_context(|| format!("{} = {value}", self.parameter.label()))?;
-        let midspan = recorder.column("bridge.midspan.u").unwrap_or_default();
-        // The samples on the grid k h (a last shorter step's sample is left out, as `vbi comfort` does).
+        // The passage from t = 0 (the run-in left out), on the grid k h (a last shorter step's sample
+        // is left out, as `vbi comfort` does).
         let on_grid = vbi_cosim::simulate::full_steps(h, scenario.end_time())? + 1;
+        let passage = |name: &str| -> Vec<f64> {
+            let mut a = recorder.column(name).unwrap_or_default();
+            a.drain(..lead.min(a.len()));
+            a.truncate(on_grid);
+            a
+        };
+        let midspan = passage("bridge.midspan.u");
         let mut bodies = vec![];
         for name in &names {
-            let mut a = recorder.column(name).unwrap_or_default();
-            a.truncate(on_grid);
+            let a = passage(name);
             let verdict = vbi_comfort::assess(&a, h).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
             bodies.push(BodyPoint { name: name.clone(), peak: verdict.peak, wb_rms: verdict.wb_rms });
         }
@@ -297,6 +335,23 @@ pub fn table(cases: &[CaseResult]) -> String {
             s += &format!(",{:?},{:?}", b.peak, b.wb_rms);
         }
         s.push('\n');
+    }
+    s
+}
+
+/// A Monte Carlo study's distribution per body point: `point,measure,mean,p5,p50,p95` for the peak
+/// and the Wb RMS over the cases (percentiles by linear interpolation between order statistics).
+pub fn distribution(cases: &[CaseResult]) -> String {
+    let mut s = String::from("point,measure,mean,p5,p50,p95\n");
+    let points = cases.first().map_or(0, |c| c.bodies.len());
+    for k in 0..points {
+        for (measure, of) in [("peak", 0), ("wb_rms", 1)] {
+            let v: Vec<f64> =
+                cases.iter().map(|c| if of == 0 { c.bodies[k].peak } else { c.bodies[k].wb_rms }).collect();
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            let p = |q: f64| vbi_comfort::measures::percentile(&v, q);
+            s += &format!("{},{measure},{mean:?},{:?},{:?},{:?}\n", cases[0].bodies[k].name, p(5.0), p(50.0), p(95.0));
+        }
     }
     s
 }

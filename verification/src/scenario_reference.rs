@@ -32,6 +32,18 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
             reason: "the reference takes one modal damping ratio for every mode (damping_ratio)".into(),
         });
     }
+    if scenario.train.model == TrainModel::CoachAxles {
+        return Err(NotCovered {
+            key: "train.model".into(),
+            reason: "the reference covers one contact per bogie (1dof, 2dof, coach), not coach-axles".into(),
+        });
+    }
+    if scenario.track.as_ref().is_some_and(|t| !t.is_smooth()) {
+        return Err(NotCovered {
+            key: "track".into(),
+            reason: "the reference rides a smooth rail: no irregularity, harmonic, transition or wheel defect".into(),
+        });
+    }
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
     let crossing = Crossing::of_masses(
         Beam {
@@ -104,7 +116,7 @@ fn with_consist(crossing: Crossing, consist: &Consist, model: TrainModel) -> Cro
                 .collect(),
             ..crossing
         },
-        TrainModel::Coach => Crossing {
+        TrainModel::Coach | TrainModel::CoachAxles => Crossing {
             coaches: consist
                 .coaches
                 .iter()

@@ -175,6 +175,7 @@ impl<M: Model> Instance<M> {
             return self.fail("fmi2SetupExperiment", &format!("startTime must be finite, got {start_time}"));
         }
         self.time = start_time;
+        self.model.setup_experiment(start_time);
         Fmi2Status::Ok
     }
 

@@ -63,6 +63,9 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// at the current communication point, valid for the next step. Derivatives not set are zero. An
     /// error says why the model cannot take it.
     fn set_input_derivative(&mut self, vr: usize, order: usize, value: f64) -> Result<(), String>;
+    /// fmi2SetupExperiment's start time, before initialization (a model whose outputs depend on
+    /// the time, such as a train's positions, takes it here). Default: nothing.
+    fn setup_experiment(&mut self, _start: f64) {}
     /// Checks the parameters and sets up the simulation; an error names the parameter at fault.
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `time` by `step` > 0; the input derivatives are cleared after the step.

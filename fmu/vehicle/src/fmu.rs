@@ -17,6 +17,10 @@ const MAX_GENERATOR_PARTS: f64 = 64.0;
 struct Unit {
     spec: UnitSpec,
     built: LinearUnit,
+    /// The unsprung mass at each of its contacts, kg, also where the Bridge FMU carries it: the
+    /// profile's part of the rail acceleration moves it in every partition.
+    #[serde(default)]
+    unsprung: Vec<f64>,
     /// (x, ẋ).
     z: Vec<f64>,
     #[serde(skip)]
@@ -45,6 +49,8 @@ struct Outputs {
     per_coach: Vec<[f64; 3]>,
     rail: Vec<(f64, f64)>,
     acceleration: Vec<f64>,
+    /// The rail's profile under each contact: height, and its first and second time derivatives.
+    profile: Vec<[f64; 3]>,
 }
 
 /// What a value reference means.
@@ -65,6 +71,9 @@ enum Slot {
     CoachPitch(usize),
     Energy,
     Start,
+    TrackSeed,
+    TrackScale,
+    TrackSpan,
 }
 
 /// The vehicle FMU's model.
@@ -96,6 +105,9 @@ pub struct VehicleFmu {
     inertia_here: bool,
     #[serde(skip)]
     outputs: Outputs,
+    /// What the contacts ride on besides the bridge ([`crate::rail`]).
+    #[serde(default)]
+    track: crate::rail::TrackState,
 }
 
 fn yes() -> bool {
@@ -106,8 +118,9 @@ impl VehicleFmu {
     /// Unit `u` built again for its current parameters, its step operators dropped.
     fn rebuild(&mut self, u: usize) {
         let built = self.build(&self.units[u].spec);
+        let unsprung = self.units[u].spec.build(self.gravity).contacts.iter().map(|c| c.unsprung_mass).collect();
         let unit = &mut self.units[u];
-        (unit.built, unit.step, unit.odd, unit.generator) = (built, None, None, None);
+        (unit.built, unit.unsprung, unit.step, unit.odd, unit.generator) = (built, unsprung, None, None, None);
     }
 
     /// The unit for the current parameters, with the unsprung masses' inertia where it is carried.
@@ -127,17 +140,30 @@ impl VehicleFmu {
     /// All outputs at once: per unit one evaluation of the accelerations and of its contact forces.
     fn outputs(&mut self) -> &Outputs {
         if !self.outputs.valid {
+            let mut profile = std::mem::take(&mut self.outputs.profile);
+            profile.clear();
+            for c in 0..self.offsets.len() {
+                let x = self.position(c);
+                profile.push(self.track.under(c + 1, x, self.speed));
+            }
             let o = &mut self.outputs;
+            o.profile = profile;
             o.per_contact.resize(self.offsets.len(), [0.0; 3]);
             o.per_coach.resize(self.coaches.len(), [0.0; 3]);
             for (k, unit) in self.units.iter().enumerate() {
                 o.rail.clear();
-                o.rail.extend(unit.spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])));
+                o.rail.extend(
+                    unit.spec
+                        .contacts
+                        .iter()
+                        .map(|&c| (self.rail[c][0] + o.profile[c][0], self.rail[c][1] + o.profile[c][1])),
+                );
                 let n = unit.built.dofs();
                 let (x, xd) = unit.z.split_at(n);
                 unit.built.accelerations(x, xd, &o.rail, &mut o.acceleration);
                 for (local, &c) in unit.spec.contacts.iter().enumerate() {
-                    let force = unit.built.contact_force(local, x, xd, &o.rail, self.rail[c][2]);
+                    let force = unit.built.contact_force(local, x, xd, &o.rail, self.rail[c][2])
+                        + unit.unsprung[local] * o.profile[c][2];
                     let (u, a) = match &unit.built.contacts[local].body {
                         Some(p) => (LinearUnit::point(p, x), LinearUnit::point(p, &o.acceleration)),
                         None => (0.0, 0.0),
@@ -158,13 +184,18 @@ impl VehicleFmu {
     /// The train's mechanical energy at the current state and rail inputs, J: per unit
     /// [`LinearUnit::energy`] (x from static equilibrium, so gravity on the sprung dofs cancels with
     /// the springs' preload), and per contact the potential W r of its static load W on the rail
-    /// (r upward). Coupled to a bridge that outputs its own energy, the sum changes only by the work
+    /// (r upward, the profile included), less the work the rail's profile has done on the train. Coupled to a bridge that outputs its own energy, the sum changes only by the work
     /// of the coupling's interface residual and of what keeps the train at its speed.
-    fn energy(&self) -> f64 {
-        let mut total = 0.0;
+    fn energy(&mut self) -> f64 {
+        let profile: Vec<[f64; 3]> = self.outputs().profile.clone();
+        let mut total = -self.track.work;
         for unit in &self.units {
-            let rail: Vec<(f64, f64)> =
-                unit.spec.contacts.iter().map(|&c| (self.rail[c][0], self.rail[c][1])).collect();
+            let rail: Vec<(f64, f64)> = unit
+                .spec
+                .contacts
+                .iter()
+                .map(|&c| (self.rail[c][0] + profile[c][0], self.rail[c][1] + profile[c][1]))
+                .collect();
             let (x, xd) = unit.z.split_at(unit.built.dofs());
             total += unit.built.energy(x, xd, &rail);
             total +=
@@ -200,7 +231,18 @@ impl Model for VehicleFmu {
                 }
                 let built = spec.build(g);
                 let z = vec![0.0; 2 * built.dofs()];
-                Unit { spec, built, z, step: None, odd: None, generator: None, inputs: vec![], scratch: vec![] }
+                let unsprung = vec![];
+                Unit {
+                    spec,
+                    built,
+                    unsprung,
+                    z,
+                    step: None,
+                    odd: None,
+                    generator: None,
+                    inputs: vec![],
+                    scratch: vec![],
+                }
             })
             .collect();
         let n = offsets.len();
@@ -214,17 +256,16 @@ impl Model for VehicleFmu {
             coaches,
             slots: vec![],
             time: 0.0,
-            experiment: (0.0, s.end_time(), s.run.step),
+            experiment: (s.start_time(), s.end_time(), s.run.step),
             rail: vec![[0.0; 3]; n],
             rail_rates: vec![[0.0; 4]; n],
             acceleration_rates: vec![[0.0; 2]; n],
             inertia_here: s.run.unsprung == UnsprungSide::Vehicle,
             outputs: Outputs::default(),
+            track: crate::rail::TrackState::new(s.track.clone(), s.bridge.span().unwrap_or(0.0)),
         };
         fmu.slots = fmu.variable_slots();
-        for k in 0..fmu.units.len() {
-            fmu.units[k].built = fmu.build(&fmu.units[k].spec);
-        }
+        (0..fmu.units.len()).for_each(|u| fmu.rebuild(u));
         Ok(fmu)
     }
 
@@ -336,6 +377,21 @@ impl Model for VehicleFmu {
             rails,
         ));
         v.push(Variable::parameter("start", self.start, "m", "position of the front (offset 0) at t = 0"));
+        if let Some(track) = &self.track.track {
+            v.push(Variable::parameter(
+                "track.seed",
+                track.seed as f64,
+                "",
+                "seed of the random rail (an integer, 0 to 2^53)",
+            ));
+            v.push(Variable::parameter("track.scale", track.scale, "", "factor on the random rail's amplitudes"));
+            v.push(Variable::parameter(
+                "track.span",
+                self.track.span,
+                "m",
+                "where the bridge ends (the exit's transition lies beyond)",
+            ));
+        }
         v
     }
 
@@ -351,7 +407,7 @@ impl Model for VehicleFmu {
             Slot::RailU(c) => self.rail[c][0],
             Slot::RailV(c) => self.rail[c][1],
             Slot::RailA(c) => self.rail[c][2],
-            Slot::X(c) => self.start + self.speed * self.time - self.offsets[c],
+            Slot::X(c) => self.position(c),
             Slot::Force(c) => self.outputs().per_contact[c][0],
             Slot::BodyU(c) => self.outputs().per_contact[c][1],
             Slot::BodyA(c) => self.outputs().per_contact[c][2],
@@ -360,6 +416,9 @@ impl Model for VehicleFmu {
             Slot::CoachPitch(j) => self.outputs().per_coach[j][2],
             Slot::Energy => self.energy(),
             Slot::Start => self.start,
+            Slot::TrackSeed => self.track.track.as_ref().map_or(0.0, |t| t.seed as f64),
+            Slot::TrackScale => self.track.track.as_ref().map_or(0.0, |t| t.scale),
+            Slot::TrackSpan => self.track.span,
         }
     }
 
@@ -381,6 +440,24 @@ impl Model for VehicleFmu {
             Slot::RailU(c) => self.rail[c][0] = value,
             Slot::RailV(c) => self.rail[c][1] = value,
             Slot::RailA(c) => self.rail[c][2] = value,
+            // An integer seed is taken as it is; another value is refused at initialization.
+            Slot::TrackSeed => {
+                if let Some(t) = &mut self.track.track {
+                    t.seed = if value.fract() == 0.0
+                        && (0.0..=vbi_scenario::track::spec::MAX_SEED as f64).contains(&value)
+                    {
+                        value as u64
+                    } else {
+                        u64::MAX
+                    };
+                }
+            }
+            Slot::TrackScale => {
+                if let Some(t) = &mut self.track.track {
+                    t.scale = value;
+                }
+            }
+            Slot::TrackSpan => self.track.span = value,
             _ => unreachable!("the layer refuses to set outputs"),
         }
     }
@@ -461,15 +538,35 @@ impl Model for VehicleFmu {
         }
         for k in 0..self.units.len() {
             self.units[k].spec.validate()?;
-            self.units[k].built = self.build(&self.units[k].spec);
-            self.units[k].step = None;
-            self.units[k].odd = None;
-            self.units[k].generator = None;
+            self.rebuild(k);
+        }
+        self.track.prepare()?;
+        self.track.work = 0.0;
+        if self.track.active() {
+            self.settle();
         }
         Ok(())
     }
 
+    fn setup_experiment(&mut self, start: f64) {
+        self.time = start;
+    }
+
+    fn keep_configuration(&self, restored: &mut Self) {
+        self.track.keep(&mut restored.track);
+    }
+
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        self.time = time;
+        let active = self.track.active();
+        // The profile's power F ṙ at the step's start, for its work over the step.
+        let power_before = if active { self.profile_power() } else { 0.0 };
+        let profiles: Vec<[[f64; 3]; 2]> = (0..self.offsets.len())
+            .map(|c| {
+                let x = self.position(c);
+                self.track.over_step(c + 1, x, self.speed, h)
+            })
+            .collect();
         self.outputs.valid = false;
         let (rail, rates) = (&self.rail, &self.rail_rates);
         for (k, unit) in self.units.iter_mut().enumerate() {
@@ -501,9 +598,10 @@ impl Model for VehicleFmu {
             for (j, &c) in unit.spec.contacts.iter().enumerate() {
                 let [u0, v0, _] = rail[c];
                 let [u1, u2, v1, v2] = rates[c];
+                let [[p0, p1, p2], [q0, q1, q2]] = profiles[c];
                 let w = &mut unit.inputs;
                 (w[j], w[nc + j], w[2 * nc + j], w[3 * nc + j], w[4 * nc + j], w[5 * nc + j]) =
-                    (u0, v0, u1, v1, u2, v2);
+                    (u0 + p0, v0 + q0, u1 + p1, v1 + q1, u2 + p2, v2 + q2);
             }
             if by_generator {
                 let built = &unit.built;
@@ -535,6 +633,9 @@ impl Model for VehicleFmu {
             *rates = [0.0; 4];
         }
         self.time = time + h;
+        if active {
+            self.track.work += 0.5 * h * (power_before + self.profile_power());
+        }
         Ok(())
     }
 }
@@ -557,6 +658,48 @@ impl VehicleFmu {
             slots.extend([Slot::CoachU(j), Slot::CoachA(j), Slot::CoachPitch(j)]);
         }
         slots.extend([Slot::Energy, Slot::Start]);
+        if self.track.track.is_some() {
+            slots.extend([Slot::TrackSeed, Slot::TrackScale, Slot::TrackSpan]);
+        }
         slots
+    }
+
+    /// Where contact c is, m.
+    fn position(&self, c: usize) -> f64 {
+        self.start + self.speed * self.time - self.offsets[c]
+    }
+
+    /// The power of the wheel loads on the rail's profile, W: Σ F ṙ_profile (a wheel load F, downward
+    /// on the rail, pushes the train up by as much).
+    fn profile_power(&mut self) -> f64 {
+        let o = self.outputs();
+        o.per_contact.iter().zip(&o.profile).map(|(f, p)| f[0] * p[1]).sum()
+    }
+
+    /// Each unit at rest in its static equilibrium on the rail under it (K x = K_r r), so that a
+    /// train that starts on a rough rail or a settled embankment starts without a jolt.
+    fn settle(&mut self) {
+        for k in 0..self.units.len() {
+            let contacts = self.units[k].spec.contacts.clone();
+            let r: Vec<f64> = contacts
+                .iter()
+                .map(|&c| {
+                    let x = self.position(c);
+                    self.rail[c][0] + self.track.under(c + 1, x, self.speed)[0]
+                })
+                .collect();
+            let unit = &mut self.units[k];
+            let n = unit.built.dofs();
+            if n == 0 {
+                continue;
+            }
+            let m = unit.built.matrices();
+            let load = &m.rail_stiffness * nalgebra::DVector::from_vec(r);
+            if let Some(x) = m.stiffness.clone().lu().solve(&load) {
+                unit.z[..n].copy_from_slice(x.as_slice());
+                unit.z[n..].iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
+        self.outputs.valid = false;
     }
 }

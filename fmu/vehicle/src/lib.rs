@@ -3,6 +3,7 @@
 //! inputs ([`step`]), behind the FMI glue of [`fmu`].
 
 pub mod fmu;
+pub mod rail;
 pub mod step;
 pub mod train;
 pub mod unit;

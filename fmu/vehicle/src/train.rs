@@ -17,6 +17,11 @@ pub enum Kind {
     /// A coach over two contacts: body mass, pitch inertia, half the bogie distance, then for each
     /// bogie frame mass, wheelset mass, primary stiffness and damping, secondary stiffness and damping.
     Coach,
+    /// A coach over four axles (the standard vertical coach): body mass, pitch inertia, half the
+    /// bogie distance, half the wheelbase, then for each bogie frame mass, frame pitch inertia,
+    /// wheelset mass (both axles), primary stiffness and damping (both axles), secondary stiffness
+    /// and damping.
+    CoachAxles,
     /// A constant force: force.
     Force,
 }
@@ -42,6 +47,21 @@ const BOGIE_PARAMETERS: [(&str, &str); 6] = [
     ("secondary_stiffness", "N/m"),
     ("secondary_damping", "N.s/m"),
 ];
+
+const AXLE_BOGIE_PARAMETERS: [(&str, &str); 7] = [
+    ("frame_mass", "kg"),
+    ("frame_pitch_inertia", "kg.m2"),
+    ("wheelset_mass", "kg"),
+    ("primary_stiffness", "N/m"),
+    ("primary_damping", "N.s/m"),
+    ("secondary_stiffness", "N/m"),
+    ("secondary_damping", "N.s/m"),
+];
+
+fn axle_bogie_values(b: &Bogie) -> [f64; 7] {
+    let [m, w, kp, cp, ks, cs] = bogie_values(b);
+    [m, b.frame_pitch_inertia, w, kp, cp, ks, cs]
+}
 
 fn bogie_values(b: &Bogie) -> [f64; 6] {
     [b.frame_mass, b.wheelset_mass, b.primary.stiffness, b.primary.damping, b.secondary.stiffness, b.secondary.damping]
@@ -69,6 +89,21 @@ impl UnitSpec {
                 ];
                 for b in 0..2 {
                     names.extend(BOGIE_PARAMETERS.iter().map(|(n, u)| (format!("bogie[{}].{n}", c(b)), *u)));
+                }
+                names
+            }
+            Kind::CoachAxles => {
+                let j = self.coach.expect("a coach has an index") + 1;
+                let mut names = vec![
+                    (format!("coach[{j}].mass"), "kg"),
+                    (format!("coach[{j}].pitch_inertia"), "kg.m2"),
+                    (format!("coach[{j}].half_bogie_distance"), "m"),
+                    (format!("coach[{j}].half_wheelbase"), "m"),
+                ];
+                // Bogies numbered along the train (two per coach), as the other models' contacts are.
+                for b in 0..2 {
+                    let bogie = 2 * (j - 1) + b + 1;
+                    names.extend(AXLE_BOGIE_PARAMETERS.iter().map(|(n, u)| (format!("bogie[{bogie}].{n}"), *u)));
                 }
                 names
             }
@@ -154,6 +189,7 @@ impl UnitSpec {
                 }
                 LinearUnit { masses: vec![mass, inertia, bogie(0)[0], bogie(1)[0]], links, contacts }
             }
+            Kind::CoachAxles => coach_on_axles(p, g),
             Kind::Force => LinearUnit {
                 masses: vec![],
                 links: vec![],
@@ -161,6 +197,46 @@ impl UnitSpec {
             },
         }
     }
+}
+
+/// The standard vertical coach on four axles from the parameters of [`Kind::CoachAxles`], for
+/// gravity g. Dofs: body bounce u (0) and pitch φ (1, front up), then per bogie its bounce and pitch
+/// (2, 3 front; 4, 5 rear). The front bogie's centre is at ξ = +l_h, its front axle at ξ = l_h + a.
+/// Each axle carries half the bogie's primary suspension and wheelset mass; its body point is the
+/// body above it (u + ξ φ). The same equations as STEM's and most VBI codes' vertical coach (e.g.
+/// Zhai, Vehicle–Track Coupled Dynamics, 2020, §2.2), with rigid wheel–rail contact.
+fn coach_on_axles(p: &[f64], g: f64) -> LinearUnit {
+    let (mass, inertia, lh, a) = (p[0], p[1], p[2], p[3]);
+    let bogie = |b: usize| &p[4 + 7 * b..11 + 7 * b];
+    let mut links = Vec::new();
+    let mut contacts = Vec::new();
+    let mut masses = vec![mass, inertia];
+    for (b, xi) in [(0, lh), (1, -lh)] {
+        let q = bogie(b);
+        let (frame_mass, frame_inertia, wheelsets, kp, cp, ks, cs) = (q[0], q[1], q[2], q[3], q[4], q[5], q[6]);
+        let (u, phi) = (2 + 2 * b, 3 + 2 * b);
+        masses.extend([frame_mass, frame_inertia]);
+        links.push(Link {
+            upper: vec![(0, 1.0), (1, xi)],
+            lower: Lower::Point(vec![(u, 1.0)]),
+            stiffness: ks,
+            damping: cs,
+        });
+        for (k, eta) in [(0, a), (1, -a)] {
+            links.push(Link {
+                upper: vec![(u, 1.0), (phi, eta)],
+                lower: Lower::Rail(2 * b + k),
+                stiffness: 0.5 * kp,
+                damping: 0.5 * cp,
+            });
+            contacts.push(ContactSupport {
+                static_load: (0.25 * mass + 0.5 * frame_mass + 0.5 * wheelsets) * g,
+                unsprung_mass: 0.5 * wheelsets,
+                body: Some(vec![(0, 1.0), (1, xi + eta)]),
+            });
+        }
+    }
+    LinearUnit { masses, links, contacts }
 }
 
 /// The units of a scenario's train, and the contact offsets.
@@ -218,6 +294,18 @@ pub fn units(s: &Scenario) -> Result<(Vec<UnitSpec>, Vec<f64>), String> {
                                 coach: None,
                             });
                         }
+                    }
+                    TrainModel::CoachAxles => {
+                        let lh = 0.5 * (coach.bogies[1].offset - coach.bogies[0].offset);
+                        let mut p = vec![coach.body_mass, coach.pitch_inertia, lh, 0.5 * s.wheelbase()];
+                        p.extend(axle_bogie_values(&coach.bogies[0]));
+                        p.extend(axle_bogie_values(&coach.bogies[1]));
+                        units.push(UnitSpec {
+                            kind: Kind::CoachAxles,
+                            parameters: p,
+                            contacts: (4 * j..4 * j + 4).collect(),
+                            coach: Some(j),
+                        });
                     }
                     TrainModel::Coach => {
                         let lh = 0.5 * (coach.bogies[1].offset - coach.bogies[0].offset);
