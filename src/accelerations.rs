@@ -1,5 +1,5 @@
 //! Acceleration records for the comfort analysis: columns of a results CSV (`time` first, as `vbi
-//! run` and `vbi reference` write them) or a measurement (`time;acceleration` per line with decimal
+//! run` and `vbi reference` write them; rows before t = 0, a run-in, are left out) or a measurement (`time;acceleration` per line with decimal
 //! commas, as the thesis author's in-train recordings), on an even time grid (uneven samples are
 //! resampled linearly at their median interval).
 
@@ -103,7 +103,13 @@ fn results(text: &str, origin: &str, wanted: &[String]) -> Result<Columns> {
                 .filter(|v| v.is_finite())
                 .with_context(|| format!("{origin}, row {}: `{}` is `{cell}`, not a finite number", k + 2, header[i]))
         };
-        times.push(value(0)?);
+        let time = value(0)?;
+        // A run's approach track before t = 0 (`[track] run_in`) is left out: the comfort is the
+        // passage's, as `vbi sweep` takes it.
+        if time < 0.0 {
+            continue;
+        }
+        times.push(time);
         for (column, &i) in columns.iter_mut().zip(&index) {
             column.push(value(i)?);
         }

@@ -78,7 +78,7 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Line<'_>],
 }
 
 /// Text as HTML.
-fn escaped(text: &str) -> String {
+pub fn escaped(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 

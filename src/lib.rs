@@ -4,6 +4,8 @@
 pub mod accelerations;
 pub mod comfort_report;
 pub mod reference_table;
+pub mod ride;
+pub mod ride_report;
 pub mod summary;
 pub mod table;
 

@@ -98,6 +98,46 @@ enum Command {
     /// A parameter study over speeds, suspension damping or the rail's seeds, on all cores, in shards for many
     /// machines; `vbi sweep merge DIR` joins the shards' cases.
     Sweep(SweepCli),
+    /// The model against the measured rides over the Kuilenburgse spoorbrug: the scenario's
+    /// irregularity calibrated on the ordinary-track records, the bridge trips predicted over seeds,
+    /// DIR/index.html and DIR/ride.json written.
+    Ride {
+        /// The scenario file (TOML), e.g. scenarios/kuilenburg-measured-ride.toml.
+        scenario: PathBuf,
+        /// The thesis author's measurements (default: ../shared/reference-data/komen2016/measurements
+        /// beside the source tree).
+        #[arg(long)]
+        measurements: Option<PathBuf>,
+        /// Seeds of the prediction, A:B.
+        #[arg(long, default_value = "1:20")]
+        seeds: String,
+        /// Where the page and the JSON go.
+        #[arg(long, default_value = "target/ride")]
+        out: PathBuf,
+        /// Print the JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The rail a scenario's `[track]` describes, as CSV `x,z` (m, upward positive).
+    Profile {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Another seed than the scenario's `[track] seed`.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// From x, m (default: the start of the run-in).
+        #[arg(long, allow_hyphen_values = true)]
+        from: Option<f64>,
+        /// To x, m (default: where the front is when the last contact leaves the bridge).
+        #[arg(long, allow_hyphen_values = true)]
+        to: Option<f64>,
+        /// Spacing, m (default 0.05).
+        #[arg(long)]
+        dx: Option<f64>,
+        /// The CSV (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// The bridge's lowest natural frequencies, Hz, ascending.
     Modes {
         /// The scenario file (TOML).
@@ -259,6 +299,26 @@ fn main() -> ExitCode {
         }
         Command::Sweep(cli) => sweep(cli),
         Command::Cache { action } => commands::cache::run(action),
+        Command::Ride { scenario, measurements, seeds, out, json } => {
+            let measurements = measurements.unwrap_or_else(commands::ride::default_measurements);
+            commands::ride::run(commands::ride::RideArgs {
+                scenario: &scenario,
+                measurements: &measurements,
+                seeds: &seeds,
+                out: &out,
+                json,
+            })
+        }
+        Command::Profile { scenario, seed, from, to, dx, out } => {
+            commands::profile::run(commands::profile::ProfileArgs {
+                scenario: &scenario,
+                seed,
+                from,
+                to,
+                dx,
+                out: out.as_deref(),
+            })
+        }
         Command::Modes { scenario, count, max_frequency, json } => {
             commands::modes::run(&scenario, count, max_frequency, json)
         }

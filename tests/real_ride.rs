@@ -269,3 +269,54 @@ fn a_random_rail_gives_the_spectral_wb_rms() {
     println!("Wb RMS above a bogie: spectral {:.4} m/s², co-simulated {:.4} m/s²", e.sqrt(), s.sqrt());
     assert!((s.sqrt() / e.sqrt() - 1.0).abs() < 0.15, "{} against {}", s.sqrt(), e.sqrt());
 }
+
+/// `vbi profile`: the harmonic rail as its closed form a sin(2π x / λ) at every x written (from the
+/// run-in's start to where the front is when the last wheel leaves), a random rail's bytes fixed by
+/// its seed and changed by `--seed`, and bad options refused.
+#[test]
+fn vbi_profile_writes_the_rail() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let profile = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_vbi")).arg("profile").args(args).output().unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let harmonic = write("h.toml", &sprung_mass("irregularity = \"harmonic\"\nwavelength = 20.0\namplitude = 0.002\n"));
+    let (ok, text, err) = profile(&[harmonic.to_str().unwrap(), "--dx", "0.5"]);
+    assert!(ok, "{err}");
+    let rows: Vec<(f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (x, z) = l.split_once(',').unwrap();
+            (x.parse().unwrap(), z.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(text.lines().next(), Some("x,z"));
+    assert_eq!((rows[0].0, rows.last().unwrap().0), (-1000.0, 25.0));
+    for (x, z) in &rows {
+        assert!((z - 0.002 * (2.0 * PI * x / 20.0).sin()).abs() < 1e-15, "x = {x}: {z}");
+    }
+    let random = write("r.toml", &sprung_mass("irregularity = \"german-low\"\nseed = 4\n"));
+    let r = random.to_str().unwrap();
+    let (a, b, c) = (profile(&[r]).1, profile(&[r]).1, profile(&[r, "--seed", "5"]).1);
+    assert!(a == b && a != c && a.lines().count() > 20_000);
+    for (bad, says) in [
+        (vec!["--dx", "0"], "--dx"),
+        (vec!["--from", "5", "--to", "1"], "from < to"),
+        (vec!["--out", r], "is the scenario"),
+    ] {
+        let (ok, _, err) = profile(&[&[r][..], &bad[..]].concat());
+        assert!(!ok && err.contains(says), "{bad:?}: {err}");
+    }
+    let (ok, _, err) = profile(&[concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/demo.toml")]);
+    assert!(!ok && err.contains("has no [track]"), "{err}");
+}

@@ -52,6 +52,61 @@ fn a_case_is_the_run_of_its_scenario() {
     assert!(std::fs::read_to_string(study.join("sweep.svg")).unwrap().starts_with("<svg"));
 }
 
+/// A study over the rail's seeds (a random rail, 100 m of run-in): each case is `vbi run` and `vbi
+/// comfort` of its seed's scenario bit for bit (the comfort of the passage from t = 0), the
+/// distribution in `seeds.csv` is that of the cases, and the same study as many small shards on a
+/// local Dask cluster is the same table.
+#[test]
+fn a_study_over_seeds_is_its_runs_and_their_distribution() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("rough.toml");
+    let text = std::fs::read_to_string(VIRM).unwrap() + "\n[track]\nirregularity = \"german-low\"\nrun_in = 100.0\n";
+    std::fs::write(&scenario, &text).unwrap();
+    let study = dir.path().join("seeds");
+    let (ok, out, err) =
+        vbi(&["sweep", scenario.to_str().unwrap(), "--seeds", "3:6", "--out", study.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.contains("over 4 seeds"), "{out}");
+    let with_seed = dir.path().join("seed5.toml");
+    std::fs::write(&with_seed, text.replace("run_in = 100.0", "run_in = 100.0\nseed = 5")).unwrap();
+    let csv = dir.path().join("seed5.csv");
+    let (ok, _, err) = vbi(&["run", with_seed.to_str().unwrap(), "--quiet", "--out", csv.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let (ok, json, err) = vbi(&["comfort", csv.to_str().unwrap(), "--json"]);
+    assert!(ok, "{err}");
+    let comfort: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let c = case(&study, 2);
+    assert_eq!(c["value"], 5.0);
+    let mut peaks = vec![vec![]; 12];
+    for k in 0..4 {
+        for (b, body) in case(&study, k)["bodies"].as_array().unwrap().iter().enumerate() {
+            peaks[b].push(body["peak"].as_f64().unwrap());
+        }
+    }
+    for b in c["bodies"].as_array().unwrap() {
+        let name = b["name"].as_str().unwrap();
+        assert_eq!(b["peak"], comfort[name]["peak"], "{name}");
+        assert_eq!(b["wb_rms"], comfort[name]["wb_rms"], "{name}");
+    }
+    let table = std::fs::read_to_string(study.join("seeds.csv")).unwrap();
+    let row = table.lines().find(|l| l.starts_with("vehicle.body[1].a,peak,")).unwrap();
+    let mean: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+    assert!((mean - peaks[0].iter().sum::<f64>() / 4.0).abs() <= 1e-15 * mean, "{row}");
+    let python = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    let dask = dir.path().join("dask");
+    let out = Command::new(&python)
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/sweep-dask.py"))
+        .args(["--vbi", env!("CARGO_BIN_EXE_vbi"), scenario.to_str().unwrap(), "seeds", "3:6", dask.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("4 shards done"),
+        "eight per worker thread, one per case at most"
+    );
+    assert_eq!(table, std::fs::read_to_string(dask.join("seeds.csv")).unwrap());
+}
+
 #[test]
 fn shards_merged_are_one_machine_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();

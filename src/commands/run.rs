@@ -49,7 +49,7 @@ fn resolved(p: &Path) -> Option<std::path::PathBuf> {
 }
 
 /// The same file: the same resolved path, or (for files that exist) the same device and inode.
-fn same_file(a: &Path, b: &Path) -> bool {
+pub fn same_file(a: &Path, b: &Path) -> bool {
     #[cfg(unix)]
     {
         use std::os::unix::fs::MetadataExt;

@@ -27,3 +27,13 @@ pub mod wheelsets;
 pub fn number(v: f64) -> String {
     if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
+
+/// The threads a pool of this crate takes: `RAYON_NUM_THREADS` when it is a whole number ≥ 1 (as
+/// rayon's own global pool reads it), else the machine's available parallelism.
+pub fn threads() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n >= 1)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}

@@ -184,8 +184,10 @@ impl SpaceFrame {
     /// between the last mode kept and the next one found; a mismatch is an error. Every pair's
     /// residual ‖Kφ − λMφ‖ is checked.
     pub fn modes(&self, count: usize, max_frequency: f64) -> Result<Modes, String> {
-        // A pool of its own, gone when done: no threads are left in a host that loaded the FMU.
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // A pool of its own, gone when done: no threads are left in a host that loaded the FMU. As
+        // many threads as RAYON_NUM_THREADS says (a worker of a cluster held to its share), else the
+        // machine's cores.
+        let threads = crate::threads();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()

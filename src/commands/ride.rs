@@ -1,0 +1,82 @@
+//! `vbi ride SCENARIO [--measurements DIR] [--seeds A:B] [--out DIR] [--json]`: the model against
+//! the measured rides ([`vbi::ride`]): calibrate on the ordinary track, predict the bridge trips,
+//! write the page.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use vbi::ride::{calibrate, measured, predict};
+use vbi_scenario::Scenario;
+
+/// Where the thesis author's measurements are in the source tree's workplace.
+pub fn default_measurements() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference-data/komen2016/measurements")
+}
+
+/// The options.
+pub struct RideArgs<'a> {
+    /// The scenario (its train, speed, bridge and `[track]`).
+    pub scenario: &'a Path,
+    /// The measurements' folder.
+    pub measurements: &'a Path,
+    /// Seeds of the prediction, A:B.
+    pub seeds: &'a str,
+    /// Folder of the page and the JSON.
+    pub out: &'a Path,
+    /// Print JSON instead of the summary.
+    pub json: bool,
+}
+
+/// The subcommand.
+pub fn run(args: RideArgs<'_>) -> Result<()> {
+    let scenario = Scenario::load(args.scenario)?;
+    if !args.measurements.join("bridge").is_dir() {
+        bail!(
+            "{}: no measurements there (bridge/, trip_2_alt/, trip_4_alt/ of the thesis author's records); give --measurements DIR",
+            args.measurements.display()
+        );
+    }
+    let Some(track) = &scenario.track else { bail!("{} has no [track] to calibrate", args.scenario.display()) };
+    let seeds: Vec<u64> = vbi::sweep::seeds(args.seeds)?.into_iter().map(|s| s as u64).collect();
+    let calibration = calibrate(&scenario, args.measurements)?;
+    let prediction = predict(&scenario, args.measurements, &seeds)?;
+    let records = (1..=8)
+        .map(|k| measured(&args.measurements.join(format!("bridge/trip_{k}.txt")), "").map(|(r, _)| r))
+        .collect::<Result<Vec<_>>>()?;
+    std::fs::create_dir_all(args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "scenario": args.scenario.display().to_string(),
+        "scenario_irregularity": String::from(track.irregularity),
+        "scenario_scale": track.scale,
+        "calibration": calibration,
+        "prediction": prediction,
+    }))?;
+    std::fs::write(args.out.join("ride.json"), &json)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    let page = vbi::ride_report::write(args.out, args.scenario, &calibration, &prediction, &records)?;
+    if args.json {
+        println!("{json}");
+        return Ok(());
+    }
+    println!(
+        "calibration on {}: kept {} at scale {:.4} (the scenario: {} at {:.4})",
+        vbi::ride::ORDINARY.join(", "),
+        calibration.spectrum,
+        calibration.scale,
+        String::from(track.irregularity),
+        track.scale
+    );
+    let p = &prediction;
+    println!(
+        "over the bridge, {} seeds: model Wb RMS mean {:.4} (5 % {:.4}, 95 % {:.4}) m/s², measured mean {:.4} m/s² ({:+.0} %); {} of 8 trips in the 5–95 % band",
+        p.seeds.len(),
+        p.wb_rms[0],
+        p.wb_rms[1],
+        p.wb_rms[3],
+        p.measured_wb_rms,
+        100.0 * (p.wb_rms[0] / p.measured_wb_rms - 1.0),
+        p.within_band
+    );
+    println!("wrote {} and {}", page.display(), args.out.join("ride.json").display());
+    Ok(())
+}
