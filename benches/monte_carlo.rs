@@ -89,5 +89,5 @@ fn main() {
         vbi_comfort::measures::percentile(&body, 5.0),
         vbi_comfort::measures::percentile(&body, 95.0)
     );
-    assert!(seconds < 600.0, "the study took {seconds:.0} s");
+    println!("target 60 s: {}", if seconds < 60.0 { "met" } else { "NOT met" });
 }

@@ -125,7 +125,7 @@ enum Command {
         /// Another seed than the scenario's `[track] seed`.
         #[arg(long)]
         seed: Option<u64>,
-        /// From x, m (default: the start of the run-in).
+        /// From x, m (default: where the last contact starts, at the run-in's start).
         #[arg(long, allow_hyphen_values = true)]
         from: Option<f64>,
         /// To x, m (default: where the front is when the last contact leaves the bridge).

@@ -6,7 +6,8 @@
 //! family the classes differ by a factor only), the device's ride on the approach track (rigid, far
 //! from the bridge) over several seeds gives its Wb-weighted variance per band; the shape whose band
 //! shares lie nearest the ordinary-track records' mean shares (least squares) is kept, and its scale
-//! is the one that gives their mean Wb variance. Nothing of a bridge trip enters it.
+//! is the one that gives their mean Wb variance, unless at that scale it lifts a wheel off the rail
+//! (the next nearest is then taken). Nothing of a bridge trip enters it.
 
 use std::path::Path;
 
@@ -78,18 +79,57 @@ impl Ride {
 /// The `count` largest local maxima of the amplitude spectrum between 0.5 and 20 Hz, Hz.
 pub fn spectrum_peaks(values: &[f64], dt: f64, count: usize) -> Vec<f64> {
     let s = amplitude(values, dt);
-    let mut maxima: Vec<(f64, f64)> = (1..s.value.len().saturating_sub(1))
-        .filter(|&k| s.frequency[k] >= 0.5 && s.frequency[k] <= 20.0)
-        .filter(|&k| s.value[k] > s.value[k - 1] && s.value[k] >= s.value[k + 1])
-        .map(|k| (s.frequency[k], s.value[k]))
+    let points: Vec<(f64, f64)> = s.frequency.into_iter().zip(s.value).collect();
+    largest_maxima(&points, count)
+}
+
+/// The frequencies of the `count` largest local maxima of a spectrum (Hz, value) between 0.5 and
+/// 20 Hz, largest first.
+fn largest_maxima(points: &[(f64, f64)], count: usize) -> Vec<f64> {
+    let mut maxima: Vec<(f64, f64)> = (1..points.len().saturating_sub(1))
+        .filter(|&k| points[k].0 >= 0.5 && points[k].0 <= 20.0)
+        .filter(|&k| points[k].1 > points[k - 1].1 && points[k].1 >= points[k + 1].1)
+        .map(|k| points[k])
         .collect();
     maxima.sort_by(|a, b| b.1.total_cmp(&a.1));
     maxima.into_iter().take(count).map(|(f, _)| f).collect()
 }
 
+/// The shortest record the comparison takes, s (its spectra resolve 0.2 Hz; its Welch segments are
+/// 8 s).
+pub const MIN_RECORD: f64 = 5.0;
+
+/// The records `vbi ride` reads, relative to the measurements' folder: the ordinary track's, then
+/// the eight bridge trips'.
+pub fn record_names() -> Vec<String> {
+    ORDINARY.iter().map(|s| s.to_string()).chain((1..=8).map(|k| format!("bridge/trip_{k}.txt"))).collect()
+}
+
+/// Checks before anything runs: the scenario is the Kuilenburgse spoorbrug's (the records are of
+/// that bridge) with a `[track]`, and every record is there.
+pub fn check(scenario: &Scenario, measurements: &Path) -> Result<()> {
+    if !matches!(scenario.bridge.model, vbi_scenario::BridgeModel::Arch2d | vbi_scenario::BridgeModel::Arch3d) {
+        bail!("the measured rides are over the Kuilenburgse spoorbrug: give bridge.model = \"arch2d\" or \"arch3d\"");
+    }
+    if scenario.track.is_none() {
+        bail!("the scenario has no [track]: the calibration sets its rail");
+    }
+    if let Some(missing) = record_names().iter().find(|r| !measurements.join(r).is_file()) {
+        bail!(
+            "{}: no {missing} there (the thesis author's records: trip_2_alt/, trip_4_alt/, bridge/)",
+            measurements.display()
+        );
+    }
+    Ok(())
+}
+
 /// A measured record's ride.
 pub fn measured(path: &Path, name: &str) -> Result<(Record, Ride)> {
     let record = read(path, &[])?.into_iter().next().context("a measurement has one signal")?;
+    let duration = record.dt * record.values.len().saturating_sub(1) as f64;
+    if duration < MIN_RECORD {
+        bail!("{}: {duration:.2} s of record, less than the {MIN_RECORD} s a comparison needs", path.display());
+    }
     let ride = Ride::of(name, &record.values, record.dt)?;
     Ok((record, ride))
 }
@@ -156,7 +196,10 @@ pub struct Calibration {
     /// Per shape tried: its name, the device's band variances at scale 1 (mean over the seeds), the
     /// squared distance of its shares to the records' shares.
     pub shapes: Vec<(String, [f64; 4], f64)>,
-    /// The shape kept.
+    /// The shapes refused, nearest first: at the scale that fits they lift a wheel off the rail
+    /// (name, scale, the run's error).
+    pub rejected: Vec<(String, f64, String)>,
+    /// The shape kept: the nearest that keeps every wheel on the rail.
     pub spectrum: String,
     /// The scale that gives the records' mean Wb variance.
     pub scale: f64,
@@ -198,7 +241,7 @@ pub fn calibrate(scenario: &Scenario, measurements: &Path) -> Result<Calibration
     let speed = scenario.train.speed_ms();
     let seconds = CALIBRATION_RIDE / speed;
     let mut shapes = Vec::new();
-    let mut best: Option<(Spectrum, f64, f64)> = None;
+    let mut candidates = Vec::new();
     for shape in SHAPES {
         let mut ride = scenario.clone();
         let track = ride.track.get_or_insert_with(|| toml::from_str("").expect("an empty [track]"));
@@ -208,34 +251,63 @@ pub fn calibrate(scenario: &Scenario, measurements: &Path) -> Result<Calibration
         let fmus = ScenarioFmus::new(&ride)?;
         let mut bands = Vec::new();
         let mut variance = 0.0;
-        for &seed in &CALIBRATION_SEEDS {
-            let mut one = ride.clone();
-            if let Some(t) = one.track.as_mut() {
-                t.seed = seed;
-            }
+        for one in with_seeds(&ride, 1.0) {
             let history = device_history(&fmus, &one)?;
             let start = one.start_time() + SETTLING / speed;
-            let a = window(&history, start, start + seconds);
-            let r = Ride::of("approach", &a, history.1)?;
+            let r = Ride::of("approach", &window(&history, start, start + seconds), history.1)?;
             variance += r.wb_rms.powi(2) / CALIBRATION_SEEDS.len() as f64;
             bands.push(r.band_variance);
         }
         let b = mean_bands(&bands);
         let distance: f64 = shares(&b).iter().zip(&target_shares).map(|(x, y)| (x - y).powi(2)).sum();
         shapes.push((shape.name(), b, distance));
-        if best.is_none_or(|(_, d, _)| distance < d) {
-            best = Some((shape, distance, variance));
+        candidates.push((shape, distance, variance, ride, fmus));
+    }
+    // The nearest shape whose rail, at the scale that fits, keeps every wheel on it (the wheels
+    // follow the rail rigidly: a rail that lifts one off is beyond the model).
+    candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut rejected = Vec::new();
+    for (shape, _, variance, ride, fmus) in candidates {
+        let scale = (target_variance / variance).sqrt();
+        let lifted = with_seeds(&ride, scale).find_map(|one| device_history(&fmus, &one).err());
+        match lifted {
+            None => {
+                return Ok(Calibration {
+                    records,
+                    target_band_variance,
+                    shapes,
+                    rejected,
+                    spectrum: shape.name(),
+                    scale,
+                    seeds: CALIBRATION_SEEDS.to_vec(),
+                    seconds,
+                });
+            }
+            Some(e) if lifts_off(&e) => rejected.push((shape.name(), scale, format!("{e:#}"))),
+            Some(e) => return Err(e),
         }
     }
-    let (spectrum, _, variance) = best.context("a shape")?;
-    Ok(Calibration {
-        records,
-        target_band_variance,
-        shapes,
-        spectrum: spectrum.name(),
-        scale: (target_variance / variance).sqrt(),
-        seeds: CALIBRATION_SEEDS.to_vec(),
-        seconds,
+    bail!("no shape keeps the wheels on the rail at the scale that fits the records: {rejected:?}")
+}
+
+/// The calibration's rides of `ride`, one per seed, at `scale`.
+fn with_seeds(ride: &Scenario, scale: f64) -> impl Iterator<Item = Scenario> + '_ {
+    CALIBRATION_SEEDS.iter().map(move |&seed| {
+        let mut one = ride.clone();
+        if let Some(t) = one.track.as_mut() {
+            (t.seed, t.scale) = (seed, scale);
+        }
+        one
+    })
+}
+
+/// Whether a run stopped because a wheel would have lifted off the rail.
+fn lifts_off(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<vbi_cosim::Error>().map(vbi_cosim::Error::root),
+            Some(vbi_cosim::Error::BelowFloor { .. })
+        )
     })
 }
 
@@ -265,21 +337,18 @@ pub struct Prediction {
     pub example: (f64, f64, Vec<f64>),
 }
 
-/// Mean, 5 %, 50 %, 95 %.
-fn distribution(values: &[f64]) -> [f64; 4] {
-    let p = |q: f64| vbi_comfort::measures::percentile(values, q);
-    [values.iter().sum::<f64>() / values.len() as f64, p(5.0), p(50.0), p(95.0)]
-}
-
 /// Rides `scenario` over the bridge for each seed and sets the device's window beside the eight
 /// bridge records of `measurements`.
-pub fn predict(scenario: &Scenario, measurements: &Path, seeds: &[u64]) -> Result<Prediction> {
-    let trips = (1..=8)
+/// Also returns the bridge records, for the plots.
+pub fn predict(scenario: &Scenario, measurements: &Path, seeds: &[u64]) -> Result<(Prediction, Vec<Record>)> {
+    let (records, trips): (Vec<Record>, Vec<Ride>) = (1..=8)
         .map(|k| {
             let name = format!("bridge/trip_{k}.txt");
-            measured(&measurements.join(&name), &name).map(|(_, ride)| ride)
+            measured(&measurements.join(&name), &name)
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .unzip();
     let duration = trips.iter().map(|t| t.duration).sum::<f64>() / trips.len() as f64;
     let speed = scenario.train.speed_ms();
     let span = scenario.bridge.span().context("a bridge with a span")?;
@@ -316,15 +385,10 @@ pub fn predict(scenario: &Scenario, measurements: &Path, seeds: &[u64]) -> Resul
     }
     let wb: Vec<f64> = rides.iter().map(|r| r.wb_rms).collect();
     let peaks: Vec<f64> = rides.iter().map(|r| r.peak).collect();
-    let (wb_rms, peak) = (distribution(&wb), distribution(&peaks));
+    let (wb_rms, peak) = (crate::sweep::quantiles(&wb), crate::sweep::quantiles(&peaks));
     let within_band = trips.iter().filter(|t| t.wb_rms >= wb_rms[1] && t.wb_rms <= wb_rms[3]).count();
-    let mut maxima: Vec<(f64, f64)> = (1..spectrum.len().saturating_sub(1))
-        .filter(|&k| spectrum[k].0 >= 0.5 && spectrum[k].0 <= 20.0)
-        .filter(|&k| spectrum[k].1 > spectrum[k - 1].1 && spectrum[k].1 >= spectrum[k + 1].1)
-        .map(|k| spectrum[k])
-        .collect();
-    maxima.sort_by(|a, b| b.1.total_cmp(&a.1));
-    Ok(Prediction {
+    let spectrum_peaks = largest_maxima(&spectrum, 3);
+    let prediction = Prediction {
         measured_wb_rms: trips.iter().map(|t| t.wb_rms).sum::<f64>() / trips.len() as f64,
         trips,
         seeds: rides,
@@ -333,7 +397,8 @@ pub fn predict(scenario: &Scenario, measurements: &Path, seeds: &[u64]) -> Resul
         peak,
         within_band,
         spectrum,
-        spectrum_peaks: maxima.into_iter().take(3).map(|(f, _)| f).collect(),
+        spectrum_peaks,
         example,
-    })
+    };
+    Ok((prediction, records))
 }

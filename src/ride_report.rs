@@ -44,7 +44,7 @@ pub fn calibration_html(c: &Calibration) -> Result<String> {
     }
     writeln!(
         html,
-        "</table>\n<p>Bands: {}. Each shape rides the approach track for {:.0} s per seed (seeds {:?}) at scale 1:</p>\n<table><tr><th>shape</th><th>Wb RMS at scale 1</th><th>shares</th><th>distance of the shares</th></tr>",
+        "</table>\n<p>Bands: {}. Each shape rides the approach track for {:.0} s per seed (seeds {:?}) at scale 1:</p>\n<table><tr><th>shape</th><th>RMS of the four bands at scale 1</th><th>shares</th><th>distance of the shares</th></tr>",
         band_names(),
         c.seconds,
         c.seeds
@@ -59,9 +59,17 @@ pub fn calibration_html(c: &Calibration) -> Result<String> {
             s.join(" / ")
         )?;
     }
+    html += "</table>\n";
+    for (name, scale, why) in &c.rejected {
+        writeln!(
+            html,
+            "<p>Refused: {name} at scale {scale:.4}: it lifts a wheel off the rail ({}).</p>",
+            escaped(why)
+        )?;
+    }
     writeln!(
         html,
-        "</table>\n<p>Kept: <b>{}</b> at scale <b>{:.4}</b> (its amplitudes; the variance goes with the square).</p>",
+        "<p>Kept: <b>{}</b> at scale <b>{:.4}</b> (its amplitudes; the variance goes with the square).</p>",
         c.spectrum, c.scale
     )?;
     Ok(html)

@@ -230,6 +230,7 @@ fn system_structure() -> vbi_cosim::ssp::SystemStructure {
             },
         ],
         stop_time: Some(1.0),
+        start_time: 0.0,
     }
 }
 

@@ -23,6 +23,12 @@ impl Table {
         self.rows.iter().map(|r| r[k]).collect()
     }
 
+    /// vehicle.body[1].a before t = 0 (the run-in).
+    fn passage_before(&self) -> Vec<f64> {
+        let k = self.header.iter().position(|n| n == "vehicle.body[1].a").unwrap();
+        self.rows.iter().filter(|r| r[0] < 0.0).map(|r| r[k]).collect()
+    }
+
     /// The rows at t ≥ 0 (the passage; before it, the run-in).
     fn passage(&self) -> Table {
         let rows = self.rows.iter().filter(|r| r[0] >= 0.0).cloned().collect();
@@ -270,8 +276,8 @@ fn a_random_rail_gives_the_spectral_wb_rms() {
     assert!((s.sqrt() / e.sqrt() - 1.0).abs() < 0.15, "{} against {}", s.sqrt(), e.sqrt());
 }
 
-/// `vbi profile`: the harmonic rail as its closed form a sin(2π x / λ) at every x written (from the
-/// run-in's start to where the front is when the last wheel leaves), a random rail's bytes fixed by
+/// `vbi profile`: the harmonic rail as its closed form a sin(2π x / λ) at every x written (from where
+/// the last contact starts to where the front is when the last wheel leaves), a random rail's bytes fixed by
 /// its seed and changed by `--seed`, and bad options refused.
 #[test]
 fn vbi_profile_writes_the_rail() {
@@ -301,7 +307,9 @@ fn vbi_profile_writes_the_rail() {
         })
         .collect();
     assert_eq!(text.lines().next(), Some("x,z"));
-    assert_eq!((rows[0].0, rows.last().unwrap().0), (-1000.0, 25.0));
+    // From where the last contact starts (the run-in in whole 1 ms steps) to 25 m, every 0.5 m.
+    let start = -(1000.0f64 / 27.78 / 1e-3).ceil() * 1e-3 * 27.78;
+    assert!((rows[0].0 - start).abs() < 1e-9 && (25.0 - rows.last().unwrap().0) < 0.5, "{:?}", (rows[0], rows.last()));
     for (x, z) in &rows {
         assert!((z - 0.002 * (2.0 * PI * x / 20.0).sin()).abs() < 1e-15, "x = {x}: {z}");
     }
@@ -319,4 +327,65 @@ fn vbi_profile_writes_the_rail() {
     }
     let (ok, _, err) = profile(&[concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/demo.toml")]);
     assert!(!ok && err.contains("has no [track]"), "{err}");
+}
+
+/// Where the model stops: a wheel flat (50 mm) under the first axle of the VIRM-6 on axles at
+/// 125 km/h, ridden at 0.1 ms, pulls the wheel load below zero as the wheelset drops into it (the
+/// rigid wheel–rail contact cannot lift off): the run stops with that error, not with exit 0.
+#[test]
+fn a_wheel_that_would_lift_off_stops_the_run() {
+    let text = shipped("virm6-coach-25m.toml")
+        .replace("model = \"coach\"", "model = \"coach-axles\"")
+        .replace("step = 0.001", "step = 0.0001")
+        + "\n[track]\nrun_in = 10.0\n[[track.wheel]]\ndefect = \"flat\"\nlength = 0.05\ncontacts = [1]\n";
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("flat.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--quiet", "--out"])
+        .arg(dir.path().join("flat.csv"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("lifts off the rail"), "{stderr}");
+    assert!(stderr.contains("vehicle.contact[1].force"), "{stderr}");
+}
+
+/// A run-in in the other outputs: `--every 7` keeps a row at t = 0 (the run-in is taken in whole
+/// multiples of it), and the scenario's .ssp starts where the scenario does (its DefaultExperiment's
+/// startTime), so `vbi run` of the .ssp rides the run-in too.
+#[test]
+fn the_run_in_reaches_every_output() {
+    let text = shipped("thesis-e1-single-25m.toml") + "\n[track]\nirregularity = \"german-low\"\nrun_in = 50.0\n";
+    let every = run(&text, &["--every", "7"]);
+    let t = every.column("time");
+    assert!(t.contains(&0.0) && t[0] < -1.8, "{:?}", &t[..3]);
+    let dir = tempfile::tempdir().unwrap();
+    let (scenario, ssp) = (dir.path().join("s.toml"), dir.path().join("s.ssp"));
+    std::fs::write(&scenario, &text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--quiet", "--out", "/dev/null", "--ssp"])
+        .arg(&ssp)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = dir.path().join("ssp.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .arg("run")
+        .arg(&ssp)
+        .args(["--quiet", "--variables", "vehicle.body[1].a", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = read(&csv);
+    let t = table.column("time");
+    let start = -(50.0f64 / 27.78 / 1e-3).ceil() * 1e-3;
+    assert!((t[0] - start).abs() < 1e-9 && t.contains(&0.0), "{} against {start}", t[0]);
+    // The train rode the rough approach: its body moves before t = 0.
+    assert!(peak(&table.passage_before()) > 1e-3);
 }

@@ -58,7 +58,8 @@ fn write_ssp(dir: &Path) -> PathBuf {
         link("spring", "F2", "mass2", "F"),
     ];
     let ssp = dir.join("three.ssp");
-    let structure = SystemStructure { name: "oscillator".into(), components, connections, stop_time: Some(END) };
+    let structure =
+        SystemStructure { name: "oscillator".into(), components, connections, stop_time: Some(END), start_time: 0.0 };
     let files: Vec<(&str, &Path)> = fmus.iter().map(|(r, p)| (*r, p.as_path())).collect();
     structure.write_ssp(&ssp, &files).unwrap();
     ssp

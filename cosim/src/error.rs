@@ -146,6 +146,19 @@ pub enum Error {
         /// The bound.
         bound: f64,
     },
+    /// An output fell below the least value its model holds for (a wheel load below zero: the wheel
+    /// would pull on the rail, so it has left it, which a model of rigid contact cannot follow).
+    #[error("{output} is {value:.4e}, below {floor:.4e}: {meaning}")]
+    BelowFloor {
+        /// `<instance>.<variable>` of the output.
+        output: String,
+        /// Its value.
+        value: f64,
+        /// The floor.
+        floor: f64,
+        /// What falling below it means.
+        meaning: String,
+    },
     /// The interface created or destroyed more energy than the limit allows, relative to the work
     /// exchanged: the coupling is unstable or far from converged.
     #[error(

@@ -56,6 +56,8 @@ pub struct SystemStructure {
     pub connections: Vec<SspConnection>,
     /// DefaultExperiment stopTime, s.
     pub stop_time: Option<f64>,
+    /// DefaultExperiment startTime, s (0, or before it a train's run-in).
+    pub start_time: f64,
 }
 
 fn escape(s: &str) -> String {
@@ -114,7 +116,7 @@ impl SystemStructure {
         }
         x += "    </ssd:Connections>\n  </ssd:System>\n";
         if let Some(stop) = self.stop_time {
-            x += &format!("  <ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"{stop:?}\"/>\n");
+            x += &format!("  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{stop:?}\"/>\n", self.start_time);
         }
         x += "</ssd:SystemStructureDescription>\n";
         x
@@ -173,7 +175,8 @@ impl SystemStructure {
             name: raw.name.unwrap_or_default(),
             components,
             connections,
-            stop_time: raw.experiment.and_then(|e| e.stop_time),
+            stop_time: raw.experiment.as_ref().and_then(|e| e.stop_time),
+            start_time: raw.experiment.as_ref().and_then(|e| e.start_time).unwrap_or(0.0),
         })
     }
 
@@ -313,6 +316,8 @@ mod raw {
     pub struct Experiment {
         #[serde(rename = "@stopTime")]
         pub stop_time: Option<f64>,
+        #[serde(rename = "@startTime")]
+        pub start_time: Option<f64>,
     }
     #[derive(Deserialize)]
     pub struct System {
@@ -436,6 +441,7 @@ mod tests {
                 },
             ],
             stop_time: Some(1.8),
+            start_time: 0.0,
         }
     }
 

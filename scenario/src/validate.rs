@@ -7,6 +7,10 @@ type Check = Result<(), (String, String)>;
 /// The most macro steps a run may take (about 10 minutes at 5 µs per step).
 pub const MAX_STEPS: f64 = 1e8;
 
+/// The fewest steps a scenario's train takes over the shortest length of its rail's shapes and its
+/// wheels' defects (a wavelength, a dip, a flat).
+pub const STEPS_PER_WAVELENGTH: f64 = 4.0;
+
 /// The most beam modes a scenario may keep (the modal beam's expansion and the FMUs' memory are sized
 /// by it).
 pub const MAX_MODES: usize = 2000;
@@ -105,6 +109,7 @@ impl Scenario {
         self.validate_run()?;
         if let Some(track) = &self.track {
             track.validate()?;
+            self.validate_track(track)?;
         }
         self.validate_size()
     }
@@ -157,7 +162,9 @@ impl Scenario {
         }
         let steps = end / self.run.step + self.lead_in_steps() as f64;
         if !end.is_finite() || steps.is_nan() || steps > MAX_STEPS {
-            let until = if self.run.end.is_some() {
+            let until = if self.lead_in_steps() as f64 > 0.5 * steps {
+                format!("after {} steps of run-in (track.run_in)", self.lead_in_steps())
+            } else if self.run.end.is_some() {
                 "run.end".to_string()
             } else {
                 format!("when the last wheel leaves the bridge at train.speed {:e} m/s", self.train.speed_ms())
@@ -169,6 +176,65 @@ impl Scenario {
                     self.run.step
                 ),
             );
+        }
+        Ok(())
+    }
+
+    /// What of `[track]` depends on the train and the run: the shortest length of the rail's shapes
+    /// and of the wheels' defects against the distance the train covers in a step (the Vehicle FMU
+    /// takes the profile as a parabola through three points of each step: at least
+    /// [`STEPS_PER_WAVELENGTH`] steps per shortest length), and the wheels' contacts.
+    fn validate_track(&self, t: &vbi_track::Track) -> Check {
+        use vbi_track::spec::Irregularity;
+        let mut lengths: Vec<(String, f64)> = Vec::new();
+        if let Irregularity::Random(_) = t.irregularity {
+            lengths.push(("track.wavelengths".into(), t.wavelengths[0]));
+        }
+        if let Some(w) = t.wavelength {
+            lengths.push(("track.wavelength".into(), w));
+        }
+        lengths.extend(
+            t.harmonic.iter().enumerate().map(|(k, h)| (format!("track.harmonic[{}].wavelength", k + 1), h.wavelength)),
+        );
+        lengths.extend(
+            t.transition.iter().enumerate().map(|(k, s)| (format!("track.transition[{}].length", k + 1), s.length)),
+        );
+        let contacts = self.contact_count();
+        for (k, w) in t.wheel.iter().enumerate() {
+            let key = |s: &str| format!("track.wheel[{}].{s}", k + 1);
+            let length = match w.defect {
+                vbi_track::wheel::DefectKind::Eccentric => 2.0 * std::f64::consts::PI * w.radius,
+                vbi_track::wheel::DefectKind::Oval => std::f64::consts::PI * w.radius,
+                vbi_track::wheel::DefectKind::Flat => w.length.unwrap_or(0.0),
+            };
+            lengths.push((
+                if w.defect == vbi_track::wheel::DefectKind::Flat { key("length") } else { key("radius") },
+                length,
+            ));
+            if let Some(c) = &w.contacts {
+                if c.is_empty() {
+                    return fail(key("contacts"), "names no contact: leave it out for every contact");
+                }
+                if let Some(bad) = c.iter().find(|&&i| i > contacts) {
+                    return fail(key("contacts"), format!("names contact {bad}, but the train has {contacts}"));
+                }
+            }
+        }
+        let travel = self.train.speed_ms() * self.run.step;
+        for (key, length) in lengths {
+            if length < STEPS_PER_WAVELENGTH * travel {
+                return fail(
+                    key,
+                    format!(
+                        "{} m is covered in {} steps of run.step = {} s at {} m/s: give at least {STEPS_PER_WAVELENGTH} steps (run.step ≤ {} s) or a longer length",
+                        number(length),
+                        number(length / travel),
+                        number(self.run.step),
+                        number(self.train.speed_ms()),
+                        number(length / (STEPS_PER_WAVELENGTH * self.train.speed_ms()))
+                    ),
+                );
+            }
         }
         Ok(())
     }

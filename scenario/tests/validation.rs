@@ -184,3 +184,51 @@ fn integrator_keys() {
     assert_refused(&GOOD.replace("[train]", "hht_alpha = -0.1\n\n[train]"), "bridge.hht_alpha", "hht");
     assert_refused(&arch.replace("\"hht\"", "\"newmark\""), "integrator", "unknown variant");
 }
+
+/// `[track]`'s refusals, each naming its key: a rail too rough, too steep, deeper flats than their
+/// sagitta, shapes shorter than four steps of the train's travel, defects on contacts the train does
+/// not have, a band given with three values, a run-in past the random rail's period; a good track
+/// and its default run-in pass.
+#[test]
+fn bad_tracks_are_refused_by_key() {
+    let track = |t: &str| format!("{GOOD}\n[track]\n{t}\n");
+    let s = Scenario::parse(&track("irregularity = \"german-low\""), "t").unwrap();
+    assert_eq!((s.lead_in_steps(), s.start_time()), (7200, -7.2), "200 m at 27.78 m/s in whole 1 ms steps");
+    let cases = [
+        ("irregularity = \"iso8608-h\"", "track.scale", "no rail is that rough"),
+        ("irregularity = \"german-high\"\nscale = 100.0", "track.scale", "no rail is that rough"),
+        ("irregularity = \"harmonic\"\nwavelength = 0.5\namplitude = 0.01", "track.amplitude", "steeper than 1 in 20"),
+        (
+            "[[track.transition]]\nshape = \"cosine-dip\"\ndepth = 0.05\nlength = 1.0",
+            "track.transition[1].depth",
+            "steeper",
+        ),
+        (
+            "[[track.wheel]]\ndefect = \"flat\"\nlength = 0.1\ndepth = 0.009",
+            "track.wheel[1].depth",
+            "deeper than a flat",
+        ),
+        ("[[track.wheel]]\ndefect = \"flat\"\nlength = 0.05", "track.wheel[1].length", "give at least 4 steps"),
+        (
+            "[[track.wheel]]\ndefect = \"oval\"\ndepth = 1e-4\ncontacts = [2]",
+            "track.wheel[1].contacts",
+            "the train has 1",
+        ),
+        (
+            "[[track.wheel]]\ndefect = \"oval\"\ndepth = 1e-4\ncontacts = []",
+            "track.wheel[1].contacts",
+            "names no contact",
+        ),
+        ("irregularity = \"german-low\"\nwavelengths = [1.0, 2.0, 3.0]", "wavelengths", "takes two wavelengths"),
+        ("run_in = 6000.0", "track.run_in", "5000"),
+        ("irregularity = \"harmonic\"\nwavelength = 20.0\namplitude = -0.5", "track.amplitude", "got -0.5"),
+    ];
+    for (t, key, why) in cases {
+        assert_refused(&track(t), key, why);
+    }
+    // Faster, the same shortest wavelength needs a smaller step.
+    let fast = track("irregularity = \"german-low\"\nwavelengths = [0.25, 120.0]")
+        .replace("[train]\nspeed = 27.78", "[train]\nspeed = 80.0");
+    assert_refused(&fast, "track.wavelengths", "run.step ≤ 0.00078125 s");
+    assert!(Scenario::parse(&fast.replace("[track]", "[run]\nstep = 0.0005\n[track]"), "t").is_ok());
+}

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use vbi_scenario::{BridgeModel, Scenario};
 use vbi_structure::arch::Arch;
 use vbi_verification::scenario_reference::reference_problem;
@@ -48,7 +48,11 @@ pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: 
                     "--max-frequency is for the finite-element bridges (arch2d, arch3d); the beam's modes are closed forms"
                 );
             }
-            let (crossing, _) = reference_problem(&scenario)?;
+            // The beam's modes do not depend on the train or the rail.
+            let mut beam_only = scenario.clone();
+            (beam_only.track, beam_only.train.model) = (None, vbi_scenario::TrainModel::OneDof);
+            beam_only.train.wheelbase = None;
+            let (crossing, _) = reference_problem(&beam_only).with_context(|| path.display().to_string())?;
             let total = crossing.beam.mass_per_length * crossing.beam.length;
             let effective =
                 |n: usize| if n % 2 == 1 { 8.0 * total / (n as f64 * std::f64::consts::PI).powi(2) } else { 0.0 };

@@ -18,7 +18,7 @@ pub struct ProfileArgs<'a> {
     pub scenario: &'a Path,
     /// Another seed than the scenario's.
     pub seed: Option<u64>,
-    /// From x, m (default: where the run-in starts, the front's position at the start).
+    /// From x, m (default: where the last contact starts, at the run-in's start).
     pub from: Option<f64>,
     /// To x, m (default: where the front is when the last contact leaves the bridge).
     pub to: Option<f64>,
@@ -39,10 +39,13 @@ pub fn run(args: ProfileArgs<'_>) -> Result<()> {
         track.seed = seed;
     }
     let track = track.clone();
-    scenario.check(&format!("{origin} with --seed"))?;
+    if args.seed.is_some() {
+        scenario.check(&format!("{origin} with --seed"))?;
+    }
     let span = scenario.bridge.span().unwrap_or(0.0);
     let last = scenario.contact_offsets().into_iter().fold(0.0, f64::max);
-    let from = args.from.unwrap_or(-track.run_in());
+    // The front starts a whole number of steps before x = 0; the last contact `last` behind it.
+    let from = args.from.unwrap_or(scenario.start_time() * scenario.train.speed_ms() - last);
     let to = args.to.unwrap_or(span + last);
     let dx = args.dx.unwrap_or(0.05);
     if !(from.is_finite() && to.is_finite() && from < to) {

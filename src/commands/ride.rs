@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use vbi::ride::{calibrate, measured, predict};
+use vbi::ride::{calibrate, predict};
 use vbi_scenario::Scenario;
 
 /// Where the thesis author's measurements are in the source tree's workplace.
@@ -30,19 +30,11 @@ pub struct RideArgs<'a> {
 /// The subcommand.
 pub fn run(args: RideArgs<'_>) -> Result<()> {
     let scenario = Scenario::load(args.scenario)?;
-    if !args.measurements.join("bridge").is_dir() {
-        bail!(
-            "{}: no measurements there (bridge/, trip_2_alt/, trip_4_alt/ of the thesis author's records); give --measurements DIR",
-            args.measurements.display()
-        );
-    }
+    vbi::ride::check(&scenario, args.measurements).with_context(|| args.scenario.display().to_string())?;
     let Some(track) = &scenario.track else { bail!("{} has no [track] to calibrate", args.scenario.display()) };
     let seeds: Vec<u64> = vbi::sweep::seeds(args.seeds)?.into_iter().map(|s| s as u64).collect();
     let calibration = calibrate(&scenario, args.measurements)?;
-    let prediction = predict(&scenario, args.measurements, &seeds)?;
-    let records = (1..=8)
-        .map(|k| measured(&args.measurements.join(format!("bridge/trip_{k}.txt")), "").map(|(r, _)| r))
-        .collect::<Result<Vec<_>>>()?;
+    let (prediction, records) = predict(&scenario, args.measurements, &seeds)?;
     std::fs::create_dir_all(args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let json = serde_json::to_string_pretty(&serde_json::json!({
         "scenario": args.scenario.display().to_string(),

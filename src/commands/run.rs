@@ -253,7 +253,21 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let columns = ScenarioFmus::columns(&sim, &names)?;
     let scheme = scheme_of(&run, sim.names())?;
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let report = run_system(&mut sim, &run, scheme, (0, end), &mut recorder, None, None, args.quiet)?;
+    // A startTime before 0 (a scenario's run-in) is a whole number of steps before t = 0.
+    let start = system.structure.start_time;
+    let lead = (-start / run.step).round();
+    if !(start.is_finite() && start <= 0.0 && (lead * run.step + start).abs() <= 1e-9 * run.step.max(start.abs()))
+        || lead > vbi_scenario::MAX_STEPS
+    {
+        bail!(
+            "{}: the DefaultExperiment's startTime {} s is not 0 or a whole number of {} s steps before it",
+            args.scenario.display(),
+            vbi_scenario::number(start),
+            vbi_scenario::number(run.step)
+        );
+    }
+    let lead = (lead as usize).div_ceil(args.every.max(1)) * args.every.max(1);
+    let report = run_system(&mut sim, &run, scheme, (lead, end), &mut recorder, None, None, args.quiet)?;
     print_summary(args, summary(&report, run.step, &recorder, None));
     Ok(())
 }
@@ -293,7 +307,8 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         &mut sim,
         &scenario.run,
         scheme,
-        (scenario.lead_in_steps(), end),
+        // The run-in in whole multiples of --every, so that t = 0 is a row of the CSV.
+        (scenario.lead_in_steps().div_ceil(args.every.max(1)) * args.every.max(1), end),
         &mut recorder,
         Some(&mut energy),
         Some(&mut range),

@@ -51,6 +51,16 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
         Some(s) => shard(s)?,
         None => (1, 1),
     };
+    let inside = |dir: &Path| {
+        let (Ok(dir), Ok(file)) = (dir.canonicalize(), args.scenario.canonicalize()) else { return false };
+        file.starts_with(dir)
+    };
+    if inside(args.out) {
+        bail!(
+            "{origin} is inside --out {}, where the study writes its files: choose another --out",
+            args.out.display()
+        );
+    }
     std::fs::create_dir_all(args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let record = StudyFile { scenario: text, parameter: study.parameter, values: study.values.clone() };
     let study_path = args.out.join("study.json");
@@ -166,8 +176,10 @@ fn resonances(scenario: &Scenario, cases: &[CaseResult]) -> Vec<(f64, String)> {
     for w in offsets.windows(2) {
         add(w[1] - w[0], "contact spacing");
     }
-    if offsets.len() >= 3 {
-        add(offsets[2] - offsets[0], "coach length");
+    // A coach's first contact and the next coach's: two bogies on, of one or two contacts each.
+    let per_coach = 2 * scenario.axles_per_bogie();
+    if offsets.len() > per_coach {
+        add(offsets[per_coach] - offsets[0], "coach length");
     }
     let (low, high) = (cases[0].value, cases[cases.len() - 1].value);
     resonance_speeds(&frequencies, &distances, low, high)

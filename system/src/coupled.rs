@@ -302,7 +302,8 @@ impl ScenarioFmus {
         Ok(EnergyMonitor::new(sim, bonds)?.with_limit(ENERGY_LIMIT))
     }
 
-    /// The plausibility guard of the wheel–rail contacts: the rail under a wheel accelerating faster
+    /// The plausibility guard of the wheel–rail contacts: a wheel load below zero (the wheel would
+    /// leave the rail), the rail under a wheel accelerating faster
     /// than [`RAIL_ACCELERATION_LIMIT`] ([`HHT_RAIL_ACCELERATION_LIMIT`] with HHT-α) or moving faster than [`RAIL_VELOCITY_LIMIT`] means the
     /// coupling became unstable (a real deck stays far below: EN 1990 A2.4.4.2.1 limits its
     /// acceleration to 3.5 m/s² on ballasted track).
@@ -313,7 +314,20 @@ impl ScenarioFmus {
                 sim.connection_into(&format!("vehicle.contact[{i}].{variable}")).map(|c| (c, limit))
             })
             .collect();
-        Ok(RangeGuard::new(sim, bounds)?)
+        // A wheel load below zero pulls the wheel onto the rail: the wheel has lifted off, which the
+        // rigid wheel–rail contact of these models cannot follow (a rough rail, a flat, a step).
+        // Only under vehicles (a bare moving force may pull up), and only with gravity (without it, as
+        // in a run for superposition, the loads are only their changes).
+        let vehicles = self
+            .origin
+            .as_ref()
+            .filter(|(s, _)| s.run.gravity > 0.0)
+            .map_or(0, |(s, _)| s.contact_count() - if s.consist().is_some() { 0 } else { s.train.force.len() });
+        let floors = (1..=vehicles)
+            .filter_map(|i| sim.connection_into(&format!("bridge.contact[{i}].force")))
+            .map(|c| (c, 0.0, "the wheel load is negative: the wheel lifts off the rail, which the rigid wheel–rail contact of this model cannot follow (a rail too rough, a flat or a step too sharp for the speed)".to_string()))
+            .collect();
+        Ok(RangeGuard::new(sim, bounds)?.with_floors(sim, floors)?)
     }
 
     /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
@@ -363,7 +377,9 @@ impl ScenarioFmus {
                 parameters: vec![],
             })
             .collect();
-        SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time) }
+        // A scenario's run-in starts the experiment before t = 0.
+        let start_time = self.origin.as_ref().map_or(0.0, |(s, _)| s.start_time());
+        SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time), start_time }
     }
 
     /// Writes the system as a .ssp with both FMUs inside.

@@ -348,12 +348,18 @@ pub fn distribution(cases: &[CaseResult]) -> String {
         for (measure, of) in [("peak", 0), ("wb_rms", 1)] {
             let v: Vec<f64> =
                 cases.iter().map(|c| if of == 0 { c.bodies[k].peak } else { c.bodies[k].wb_rms }).collect();
-            let mean = v.iter().sum::<f64>() / v.len() as f64;
-            let p = |q: f64| vbi_comfort::measures::percentile(&v, q);
-            s += &format!("{},{measure},{mean:?},{:?},{:?},{:?}\n", cases[0].bodies[k].name, p(5.0), p(50.0), p(95.0));
+            let [mean, p5, p50, p95] = quantiles(&v);
+            s += &format!("{},{measure},{mean:?},{p5:?},{p50:?},{p95:?}\n", cases[0].bodies[k].name);
         }
     }
     s
+}
+
+/// Mean, 5 %, 50 % and 95 % of values (percentiles by linear interpolation between order
+/// statistics, [`vbi_comfort::measures::percentile`]).
+pub fn quantiles(values: &[f64]) -> [f64; 4] {
+    let p = |q: f64| vbi_comfort::measures::percentile(values, q);
+    [values.iter().sum::<f64>() / values.len().max(1) as f64, p(5.0), p(50.0), p(95.0)]
 }
 
 /// The speeds at which a train's loads repeat at a bridge frequency, v = f d / i (km/h) for the

@@ -28,6 +28,22 @@ step = 0.001
 end = 1.8
 """
 
+ROUGH_MASS = BEAM + """
+[train]
+speed = 27.78
+[[train.vehicle]]
+mass = 5750.0
+stiffness = 1.595e6
+damping = 19152.0
+[run]
+step = 0.001
+[track]
+irregularity = "harmonic"
+wavelength = 20.0
+amplitude = 0.002
+run_in = 1000.0
+"""
+
 VIRM6 = BEAM + """
 [train]
 speed_kmh = 125.0
@@ -63,4 +79,6 @@ def fmus(tmp_path_factory):
         "1dof": package(tmp, "1dof", VIRM6.format(damping=0.0, model="1dof")),
         "2dof": package(tmp, "2dof", VIRM6.format(damping=0.0, model="2dof")),
         "coach": package(tmp, "coach", VIRM6.format(damping=0.0, model="coach")),
+        "axles": package(tmp, "axles", VIRM6.format(damping=0.0, model="coach-axles")),
+        "rough": package(tmp, "rough", ROUGH_MASS.format(damping=0.0)),
     }

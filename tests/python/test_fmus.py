@@ -66,6 +66,24 @@ def test_simulate_with_input_signals_every_call_ok(fmus):
     assert np.max(np.abs(result["body[1].u"])) > 0.0
 
 
+def test_a_vehicle_on_its_rail_alone_in_fmpy(fmus):
+    """The Vehicle FMU of a scenario with a harmonic rail (20 m, 2 mm, at 27.78 m/s) and 1 km of
+    run-in, simulated by fmpy alone from its DefaultExperiment's start (before t = 0, on the approach
+    track; no bridge inputs): in the steady state the sprung mass (10 % of critical) moves by its
+    transmissibility times the rail's amplitude, to 1e-4."""
+    md = read_model_description(fmus["rough"]["Vehicle"])
+    assert float(md.defaultExperiment.startTime) == pytest.approx(-1000.0 / 27.78, abs=2e-3)
+    names = {v.name for v in md.modelVariables}
+    assert {"track.seed", "track.scale", "track.span"} <= names
+    result = simulate_fmu(fmus["rough"]["Vehicle"], stop_time=0.0, step_size=1e-3, output_interval=1e-3, output=["body[1].u"])
+    t, u = result["time"], result["body[1].u"]
+    m, k, c = 5750.0, 1.595e6, 19152.0
+    w = 2 * np.pi * 27.78 / 20.0
+    expected = 0.002 * np.sqrt((k * k + (c * w) ** 2) / ((k - m * w * w) ** 2 + (c * w) ** 2))
+    steady = u[(t > -12.0) & (t < -1.0)]
+    assert abs(np.max(np.abs(steady)) / expected - 1.0) < 1e-4, (np.max(np.abs(steady)), expected)
+
+
 def test_input_derivatives_make_a_ramp_exact(fmus):
     """The rail under a sprung mass rises as a ramp r = s t. Given as values at the communication points
     only, the FMU holds them over each step (error O(h)); given with fmi2SetRealInputDerivatives, the

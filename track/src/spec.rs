@@ -62,8 +62,8 @@ pub struct Track {
     /// `irregularity` (default none).
     #[serde(default)]
     pub irregularity: Irregularity,
-    /// `wavelengths = [λ₀, λ₁]`: the band of a random rail, m (default 1 to 120).
-    #[serde(default = "default_band")]
+    /// `wavelengths = [λ₀, λ₁]`: the band of a random rail, m (default 1 to 120). Exactly two values.
+    #[serde(default = "default_band", deserialize_with = "two_lengths")]
     pub wavelengths: [f64; 2],
     /// `seed` of a random rail (default 1).
     #[serde(default = "default_seed")]
@@ -86,6 +86,15 @@ pub struct Track {
     /// `[[track.wheel]]`: wheel defects.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wheel: Vec<WheelDefect>,
+}
+
+/// `[a, b]` and nothing else (a third value would otherwise be dropped without a word).
+fn two_lengths<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    match v[..] {
+        [a, b] => Ok([a, b]),
+        _ => Err(serde::de::Error::custom(format!("takes two wavelengths [shortest, longest] in m, got {}", v.len()))),
+    }
 }
 
 fn default_band() -> [f64; 2] {
@@ -114,6 +123,38 @@ fn length(key: &str, value: f64, low: f64, high: f64) -> Check {
     }
 }
 
+/// |value| at most `high`, m (a height of either sign); the message shows the value given.
+fn height(key: &str, value: f64, high: f64) -> Check {
+    if value.is_finite() && value.abs() <= high {
+        Ok(())
+    } else {
+        fail(key, format!("must lie in [-{high}, {high}] m, got {value}"))
+    }
+}
+
+/// The largest standard deviation of a random rail, m: some three times the roughest class of track
+/// the FRA tabulates (class 1 over 1–120 m has 23 mm; class 6, 3.8 mm).
+pub const MAX_RANDOM_RMS: f64 = 0.08;
+
+/// The steepest slope a rail's shape may have (1 in 20: a vertical model of a rail steeper than
+/// that, with its contact points moving along it, is no longer small-angle).
+pub const MAX_SLOPE: f64 = 0.05;
+
+fn slope(key: &str, value: f64) -> Check {
+    if value.abs() <= MAX_SLOPE {
+        Ok(())
+    } else {
+        fail(
+            key,
+            format!(
+                "makes the rail's slope {:.3}, steeper than 1 in {}: a smaller height or a longer length",
+                value.abs(),
+                1.0 / MAX_SLOPE
+            ),
+        )
+    }
+}
+
 impl Track {
     /// The run-in length, m.
     pub fn run_in(&self) -> f64 {
@@ -132,6 +173,20 @@ impl Track {
             }
             grid_for(self.wavelengths).map_err(|e| ("track.wavelengths".to_string(), e))?;
         }
+        if let Irregularity::Random(spectrum) = self.irregularity {
+            let [a, b] = self.wavelengths;
+            let pi2 = 2.0 * std::f64::consts::PI;
+            let rms = spectrum.variance(pi2 / b, pi2 / a).sqrt() * self.scale;
+            if rms.is_nan() || rms > MAX_RANDOM_RMS {
+                return fail(
+                    "track.scale",
+                    format!(
+                        "makes the {} rail's standard deviation {rms:.3e} m over [{a}, {b}] m, more than {MAX_RANDOM_RMS} m: no rail is that rough (a class or a scale too large)",
+                        spectrum.name()
+                    ),
+                );
+            }
+        }
         if self.seed > MAX_SEED {
             return fail("track.seed", format!("must be at most 2^53 = {MAX_SEED}, got {}", self.seed));
         }
@@ -141,7 +196,8 @@ impl Track {
         match (self.irregularity, self.wavelength, self.amplitude) {
             (Irregularity::Harmonic, Some(w), Some(a)) => {
                 length("track.wavelength", w, 0.01, 1e4)?;
-                length("track.amplitude", a.abs(), 0.0, 0.1)?;
+                height("track.amplitude", a, 0.1)?;
+                slope("track.amplitude", 2.0 * std::f64::consts::PI * a / w)?;
             }
             (Irregularity::Harmonic, w, _) => {
                 let key = if w.is_none() { "track.wavelength" } else { "track.amplitude" };
@@ -154,13 +210,14 @@ impl Track {
         for (k, h) in self.harmonic.iter().enumerate() {
             let key = |s: &str| format!("track.harmonic[{}].{s}", k + 1);
             length(&key("wavelength"), h.wavelength, 0.01, 1e4)?;
-            length(&key("amplitude"), h.amplitude.abs(), 0.0, 0.1)?;
+            height(&key("amplitude"), h.amplitude, 0.1)?;
+            slope(&key("amplitude"), 2.0 * std::f64::consts::PI * h.amplitude / h.wavelength)?;
             if !h.phase.is_finite() {
                 return fail(key("phase"), format!("must be a finite angle, got {}", h.phase));
             }
             for (name, v) in [("from", h.from), ("to", h.to)] {
                 if let Some(v) = v {
-                    length(&key(name), v.abs(), 0.0, 1e5)?;
+                    height(&key(name), v, 1e5)?;
                 }
             }
             if let (Some(a), Some(b)) = (h.from, h.to) {
@@ -169,11 +226,14 @@ impl Track {
                 }
             }
         }
-        length("track.run_in", self.run_in(), 0.0, 1e4)?;
+        // Shorter than a random rail's period (8192 m), so that the train's approach does not ride
+        // the same rail twice.
+        length("track.run_in", self.run_in(), 0.0, 5000.0)?;
         for (k, t) in self.transition.iter().enumerate() {
             let key = |s: &str| format!("track.transition[{}].{s}", k + 1);
-            length(&key("depth"), t.depth.abs(), 0.0, 0.1)?;
+            height(&key("depth"), t.depth, 0.1)?;
             length(&key("length"), t.length, 0.1, 1000.0)?;
+            slope(&key("depth"), std::f64::consts::PI * t.depth / t.length)?;
         }
         for (k, w) in self.wheel.iter().enumerate() {
             let key = |s: &str| format!("track.wheel[{}].{s}", k + 1);
@@ -191,7 +251,21 @@ impl Track {
                     }
                 }
             }
-            length(&key("depth"), w.depth().abs(), 0.0, 0.01)?;
+            height(&key("depth"), w.depth(), 0.01)?;
+            if let (DefectKind::Flat, Some(l)) = (w.defect, w.length) {
+                // No deeper than the sagitta of a fresh flat of that length.
+                let sagitta = l * l / (8.0 * w.radius);
+                if w.depth() > sagitta {
+                    return fail(
+                        key("depth"),
+                        format!(
+                            "{} m is deeper than a flat of {l} m on a wheel of {} m can be ({sagitta:.3e} m)",
+                            w.depth(),
+                            w.radius
+                        ),
+                    );
+                }
+            }
             if let Some(c) = &w.contacts {
                 if c.contains(&0) {
                     return fail(key("contacts"), "count from 1");

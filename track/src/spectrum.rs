@@ -27,7 +27,7 @@ pub const ISO_N0: f64 = 0.1;
 /// The FRA classes' A_v, cm² rad/m, class 1 first.
 pub const FRA_AV: [f64; 6] = [1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339];
 
-/// The FRA spectrum's Ω_c, rad/m, and its factor k.
+/// The FRA spectrum's Ω_c, rad/m.
 pub const FRA_OMEGA_C: f64 = 0.8245;
 /// The FRA spectrum's factor k.
 pub const FRA_K: f64 = 0.25;
@@ -44,13 +44,13 @@ impl Spectrum {
     pub fn density(self, omega: f64) -> f64 {
         let w2 = omega * omega;
         match self {
-            Spectrum::Iso8608(class) => {
+            Spectrum::Iso8608(class) if class < 8 => {
                 // G_d(n) in m²/(cycles/m) at n = Ω / 2π; S(Ω) = G_d(n) / 2π.
                 let g0 = 16e-6 * 4f64.powi(class as i32);
                 let n = omega / (2.0 * PI);
                 g0 * (n / ISO_N0).powi(-2) / (2.0 * PI)
             }
-            Spectrum::Fra(class) => {
+            Spectrum::Fra(class @ 1..=6) => {
                 let av = FRA_AV[(class - 1) as usize] * 1e-4;
                 let wc2 = FRA_OMEGA_C * FRA_OMEGA_C;
                 FRA_K * av * wc2 / (w2 * (w2 + wc2))
@@ -60,12 +60,18 @@ impl Spectrum {
                 let (wc2, wr2) = (GERMAN_OMEGA_C * GERMAN_OMEGA_C, GERMAN_OMEGA_R * GERMAN_OMEGA_R);
                 av * wc2 / ((w2 + wr2) * (w2 + wc2))
             }
+            // A class outside ISO 8608's A..H or the FRA's 1..6 (`named` makes none).
+            _ => f64::NAN,
         }
     }
 
-    /// ∫ S(Ω) dΩ from Ω₀ to Ω₁, m² (composite Simpson on ln Ω, 256 panels per decade and at least 16:
-    /// the densities are smooth power laws there, so the rule is exact to about 1e-11).
+    /// ∫ S(Ω) dΩ from Ω₀ to Ω₁, m² (composite Simpson on ln Ω, 512 panels per decade and at least 16:
+    /// the densities are smooth power laws there, so the rule is exact to about 1e-11); NaN for a band
+    /// that is not 0 < Ω₀ ≤ Ω₁ < ∞.
     pub fn variance(self, omega0: f64, omega1: f64) -> f64 {
+        if !(omega0 > 0.0 && omega1 >= omega0 && omega1.is_finite()) {
+            return f64::NAN;
+        }
         let (a, b) = (omega0.ln(), omega1.ln());
         let panels = (((b - a) / std::f64::consts::LN_10 * 256.0).ceil() as usize).max(8) * 2;
         let h = (b - a) / panels as f64;
@@ -80,7 +86,7 @@ impl Spectrum {
     /// The name a scenario gives it (`iso8608-a`, `fra-6`, `german-low`).
     pub fn name(self) -> String {
         match self {
-            Spectrum::Iso8608(class) => format!("iso8608-{}", (b'a' + class) as char),
+            Spectrum::Iso8608(class) => format!("iso8608-{}", (b'a'.saturating_add(class)) as char),
             Spectrum::Fra(class) => format!("fra-{class}"),
             Spectrum::GermanLow => "german-low".into(),
             Spectrum::GermanHigh => "german-high".into(),

@@ -17,7 +17,8 @@ pub enum DefectKind {
     /// Eq. D.55 with n = 2: an elliptical wheel.
     Oval,
     /// A flat of length ℓ: once per revolution 2πR the axle drops by d over ℓ along
-    /// −d/2 (1 − cos 2π s/ℓ) (d = ℓ² / 16 R, the flat's chord depth, unless given).
+    /// −d/2 (1 − cos 2π s/ℓ), d = ℓ² / 16 R unless given: the depth of a rounded (worn) flat, half
+    /// the sagitta ℓ² / 8 R of a fresh one (the usual rounded-flat model).
     Flat,
 }
 
@@ -27,7 +28,7 @@ pub enum DefectKind {
 pub struct WheelDefect {
     /// `defect`: eccentric | oval | flat.
     pub defect: DefectKind,
-    /// `depth`: dR of eq. D.55, or the flat's depth, m (a flat's default ℓ² / 16 R).
+    /// `depth`: dR of eq. D.55, or the flat's depth, m (a flat's default ℓ² / 16 R, a rounded flat).
     pub depth: Option<f64>,
     /// `length` of a flat, m.
     pub length: Option<f64>,
@@ -71,12 +72,7 @@ impl WheelDefect {
                 let l = self.length.unwrap_or(0.0);
                 let circumference = 2.0 * PI * r;
                 let s = (x - self.phase * r).rem_euclid(circumference);
-                if s >= l {
-                    return [0.0; 4];
-                }
-                let k = 2.0 * PI / l;
-                let (sn, cs) = (k * s).sin_cos();
-                [-0.5 * d * (1.0 - cs), -0.5 * d * k * sn, -0.5 * d * k * k * cs, 0.5 * d * k * k * k * sn]
+                crate::shapes::cosine_dip(s, l, d)
             }
         }
     }

@@ -67,8 +67,8 @@ fn variance_is_the_band_integral() {
     }
 }
 
-/// The same seed gives the same bytes; another seed another rail (uncorrelated: their correlation
-/// over a period is within 4/√(cells) of 0).
+/// The same seed gives the same bytes; another seed another rail, uncorrelated (their correlation
+/// over a period below 0.2: with the band's long waves it scatters by some 0.05 from seed to seed).
 #[test]
 fn a_seed_fixes_the_rail() {
     let a = samples(&RandomRail::generate(Spectrum::GermanLow, BAND, 1.0, 42).unwrap());

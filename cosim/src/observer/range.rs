@@ -10,6 +10,8 @@ use crate::{Error, Result};
 #[derive(Clone, Debug, Default)]
 pub struct RangeGuard {
     bounds: Vec<(usize, f64)>,
+    /// (connection, least value, what falling below it means).
+    floors: Vec<(usize, f64, String)>,
 }
 
 impl RangeGuard {
@@ -21,7 +23,17 @@ impl RangeGuard {
                 "range bound {b:?} does not name one of the {m} connections with a positive bound"
             )));
         }
-        Ok(RangeGuard { bounds })
+        Ok(RangeGuard { bounds, floors: vec![] })
+    }
+
+    /// Also stops a run when a connection's value falls below its floor, saying what that means.
+    pub fn with_floors(mut self, sim: &System, floors: Vec<(usize, f64, String)>) -> Result<Self> {
+        let m = sim.connections().len();
+        if let Some((c, f, _)) = floors.iter().find(|(c, f, _)| *c >= m || f.is_nan()) {
+            return Err(Error::Invalid(format!("floor {f} does not name one of the {m} connections (connection {c})")));
+        }
+        self.floors = floors;
+        Ok(self)
     }
 }
 
@@ -35,6 +47,13 @@ impl Observer for RangeGuard {
             let value = sim.latest(c);
             if value.abs() > bound {
                 return Err(Error::OutOfRange { output: sim.connections()[c].from.name.clone(), value, bound });
+            }
+        }
+        for (c, floor, meaning) in &self.floors {
+            let value = sim.latest(*c);
+            if value < *floor {
+                let output = sim.connections()[*c].from.name.clone();
+                return Err(Error::BelowFloor { output, value, floor: *floor, meaning: meaning.clone() });
             }
         }
         Ok(())

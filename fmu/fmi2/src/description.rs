@@ -73,7 +73,9 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
             escape(&v.description)
         );
         let start = v.start.map(|s| format!(r#" start="{}""#, number(s))).unwrap_or_default();
-        let _ = writeln!(x, r#"      <Real unit="{}"{start}/>"#, escape(v.unit));
+        // A dimensionless variable (a seed, a factor) has no unit attribute: a unit must be defined.
+        let unit = if v.unit.is_empty() { String::new() } else { format!(r#" unit="{}""#, escape(v.unit)) };
+        let _ = writeln!(x, r#"      <Real{unit}{start}/>"#);
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");

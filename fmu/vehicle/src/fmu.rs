@@ -19,7 +19,6 @@ struct Unit {
     built: LinearUnit,
     /// The unsprung mass at each of its contacts, kg, also where the Bridge FMU carries it: the
     /// profile's part of the rail acceleration moves it in every partition.
-    #[serde(default)]
     unsprung: Vec<f64>,
     /// (x, ẋ).
     z: Vec<f64>,
@@ -106,7 +105,6 @@ pub struct VehicleFmu {
     #[serde(skip)]
     outputs: Outputs,
     /// What the contacts ride on besides the bridge ([`crate::rail`]).
-    #[serde(default)]
     track: crate::rail::TrackState,
 }
 
@@ -207,6 +205,8 @@ impl VehicleFmu {
 
 impl Model for VehicleFmu {
     const IDENTIFIER: &'static str = "Vehicle";
+    // Unchanged since before the rail's profile and the coaches on axles, so that the FMUs of earlier
+    // scenarios keep their bytes; the variables' descriptions say what a track adds.
     const DESCRIPTION: &'static str = "Railway vehicle: 1-DOF sprung masses, 2-DOF bogies or full coaches (Komen 2016, App. C.3), exact steps for polynomial rail inputs";
 
     fn structure_of(config: &str) -> String {
@@ -370,12 +370,12 @@ impl Model for VehicleFmu {
             ));
         }
         let rails: Vec<usize> = (0..self.offsets.len()).flat_map(|c| [index(c, 0), index(c, 1)]).collect();
-        v.push(Variable::output(
-            "energy",
-            "J",
-            "mechanical energy: kinetic and suspension strain energy from static equilibrium on rigid track, the wheelsets' kinetic energy where this FMU carries them, and the potential of the static wheel loads on the rails",
-            rails,
-        ));
+        let energy = if self.track.track.is_some() {
+            "mechanical energy: kinetic and suspension strain energy from static equilibrium on rigid track, the wheelsets' kinetic energy where this FMU carries them, and the potential of the static wheel loads on the rails, the track's profile included, less the work the profile has done on the train"
+        } else {
+            "mechanical energy: kinetic and suspension strain energy from static equilibrium on rigid track, the wheelsets' kinetic energy where this FMU carries them, and the potential of the static wheel loads on the rails"
+        };
+        v.push(Variable::output("energy", "J", energy, rails));
         v.push(Variable::parameter("start", self.start, "m", "position of the front (offset 0) at t = 0"));
         if let Some(track) = &self.track.track {
             v.push(Variable::parameter(
@@ -416,7 +416,7 @@ impl Model for VehicleFmu {
             Slot::CoachPitch(j) => self.outputs().per_coach[j][2],
             Slot::Energy => self.energy(),
             Slot::Start => self.start,
-            Slot::TrackSeed => self.track.track.as_ref().map_or(0.0, |t| t.seed as f64),
+            Slot::TrackSeed => self.track.seed_parameter(),
             Slot::TrackScale => self.track.track.as_ref().map_or(0.0, |t| t.scale),
             Slot::TrackSpan => self.track.span,
         }
@@ -441,17 +441,8 @@ impl Model for VehicleFmu {
             Slot::RailV(c) => self.rail[c][1] = value,
             Slot::RailA(c) => self.rail[c][2] = value,
             // An integer seed is taken as it is; another value is refused at initialization.
-            Slot::TrackSeed => {
-                if let Some(t) = &mut self.track.track {
-                    t.seed = if value.fract() == 0.0
-                        && (0.0..=vbi_scenario::track::spec::MAX_SEED as f64).contains(&value)
-                    {
-                        value as u64
-                    } else {
-                        u64::MAX
-                    };
-                }
-            }
+            // Checked when the rail is built (at initialization at the latest).
+            Slot::TrackSeed => self.track.set_seed(value),
             Slot::TrackScale => {
                 if let Some(t) = &mut self.track.track {
                     t.scale = value;
@@ -512,6 +503,11 @@ impl Model for VehicleFmu {
             if theirs.built != saved.build(&theirs.spec) {
                 return Err(format!("unit {}'s equations are not those of its parameters", k + 1));
             }
+            let unsprung: Vec<f64> =
+                theirs.spec.build(saved.gravity).contacts.iter().map(|c| c.unsprung_mass).collect();
+            if theirs.unsprung != unsprung {
+                return Err(format!("unit {}'s unsprung masses are not those of its parameters", k + 1));
+            }
         }
         let values = saved.offsets.iter().chain(saved.rail.iter().flatten()).chain(saved.rail_rates.iter().flatten());
         let values =
@@ -522,7 +518,7 @@ impl Model for VehicleFmu {
         if saved.speed < 0.0 || saved.gravity < 0.0 {
             return Err("its speed or gravity is negative".into());
         }
-        Ok(())
+        self.track.fits(&saved.track)
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -533,8 +529,11 @@ impl Model for VehicleFmu {
         if self.gravity < 0.0 {
             return Err(format!("parameter `gravity` must be >= 0, got {}", self.gravity));
         }
-        if !self.start.is_finite() {
-            return Err(format!("parameter `start` must be a finite position, got {}", self.start));
+        if !(self.start.is_finite() && self.start.abs() <= 1e7) {
+            return Err(format!(
+                "parameter `start` must be a position within 10 000 km of the bridge, got {}",
+                self.start
+            ));
         }
         for k in 0..self.units.len() {
             self.units[k].spec.validate()?;
@@ -542,6 +541,7 @@ impl Model for VehicleFmu {
         }
         self.track.prepare()?;
         self.track.work = 0.0;
+        self.check_geometry()?;
         if self.track.active() {
             self.settle();
         }
@@ -559,6 +559,9 @@ impl Model for VehicleFmu {
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
         self.time = time;
         let active = self.track.active();
+        if active {
+            self.track.ensure()?;
+        }
         // The profile's power F ṙ at the step's start, for its work over the step.
         let power_before = if active { self.profile_power() } else { 0.0 };
         let profiles: Vec<[[f64; 3]; 2]> = (0..self.offsets.len())
@@ -662,6 +665,31 @@ impl VehicleFmu {
             slots.extend([Slot::TrackSeed, Slot::TrackScale, Slot::TrackSpan]);
         }
         slots
+    }
+
+    /// The geometry of the coaches' parameters against the contacts' offsets, which the structure
+    /// fixes: twice `half_bogie_distance` (and `half_wheelbase`) must be the distance between the
+    /// contacts it stands for.
+    fn check_geometry(&self) -> Result<(), String> {
+        for unit in &self.units {
+            let (p, c) = (&unit.spec.parameters, &unit.spec.contacts);
+            let gap = |a: usize, b: usize| self.offsets[c[b]] - self.offsets[c[a]];
+            let lengths: Vec<(usize, f64)> = match unit.spec.kind {
+                crate::train::Kind::Coach => vec![(2, gap(0, 1))],
+                crate::train::Kind::CoachAxles => vec![(2, gap(0, 2)), (3, gap(0, 1))],
+                _ => vec![],
+            };
+            for (k, length) in lengths {
+                if (2.0 * p[k] - length).abs() > 1e-9 * length.abs().max(1.0) {
+                    let (name, _) = &unit.spec.parameter_names()[k];
+                    return Err(format!(
+                        "parameter `{name}` is {}, but the contacts it stands for are {length} m apart (twice it): the distances between contacts are the FMU's structure; make another FMU for another geometry",
+                        p[k]
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Where contact c is, m.

@@ -18,8 +18,10 @@ pub struct TrackState {
     /// The work the profile has done on the train since the start, J: ∫ Σ F ṙ_profile dt by the
     /// trapezoidal rule over each step (the rail's profile is driven by the train's motion, not by
     /// the bridge: the energy output leaves its work out, so that the master's balance of the power
-    /// through the interface still closes).
+    /// through the interface closes, to the rule's O(h²), when the vehicle carries the wheelsets).
     pub work: f64,
+    /// The value the master set for `track.seed`, as it was given (checked at initialization).
+    seed: Option<f64>,
     /// The rail built for (seed, scale, span).
     #[serde(skip)]
     built: Option<(Key, Arc<Rail>)>,
@@ -30,7 +32,7 @@ type Key = (u64, u64, u64);
 impl TrackState {
     /// For a configuration's track and span.
     pub fn new(track: Option<Track>, span: f64) -> Self {
-        TrackState { track, span, work: 0.0, built: None }
+        TrackState { track, span, work: 0.0, seed: None, built: None }
     }
 
     /// Whether the contacts ride on more than the bridge.
@@ -42,17 +44,55 @@ impl TrackState {
         self.track.as_ref().map(|t| (t.seed, t.scale.to_bits(), self.span.to_bits()))
     }
 
-    /// Builds the rail for the current parameters (checked first); an error names the parameter.
+    /// `track.seed` as the master set it (or the configuration's).
+    pub fn seed_parameter(&self) -> f64 {
+        self.seed.unwrap_or_else(|| self.track.as_ref().map_or(0.0, |t| t.seed as f64))
+    }
+
+    /// Sets `track.seed`: a whole number from 0 to 2⁵³, checked when the rail is built.
+    pub fn set_seed(&mut self, value: f64) {
+        self.seed = Some(value);
+    }
+
+    /// Builds the rail for the current parameters (checked first); an error names the key.
     pub fn prepare(&mut self) -> Result<(), String> {
-        let Some(track) = &self.track else { return Ok(()) };
-        track.validate().map_err(|(key, reason)| format!("parameter `{key}`: {reason}"))?;
+        let seed = self.seed;
+        let Some(track) = &mut self.track else { return Ok(()) };
+        if let Some(v) = seed {
+            if !(v.fract() == 0.0 && (0.0..=vbi_scenario::track::spec::MAX_SEED as f64).contains(&v)) {
+                return Err(format!("parameter `track.seed` must be a whole number from 0 to 2^53, got {v}"));
+            }
+            track.seed = v as u64;
+        }
+        track.validate().map_err(|(key, reason)| format!("`{key}`: {reason}"))?;
         if !(self.span.is_finite() && self.span > 0.0) {
             return Err(format!("parameter `track.span` must be a length > 0, got {}", self.span));
         }
-        let key = self.key();
-        if self.built.as_ref().map(|(k, _)| *k) != key {
+        let key = (track.seed, track.scale.to_bits(), self.span.to_bits());
+        if self.built.as_ref().map(|(k, _)| *k) != Some(key) {
             let rail = Rail::new(track, self.span)?;
-            self.built = key.map(|k| (k, Arc::new(rail)));
+            self.built = Some((key, Arc::new(rail)));
+        }
+        Ok(())
+    }
+
+    /// Whether a saved state's track is this configuration's (the same `[track]` but for the seed and
+    /// the scale, which are parameters) with valid parameters and finite numbers.
+    pub fn fits(&self, saved: &TrackState) -> Result<(), String> {
+        let structure = |t: &Option<Track>| {
+            t.clone().map(|mut t| {
+                (t.seed, t.scale) = (0, 0.0);
+                t
+            })
+        };
+        if structure(&self.track) != structure(&saved.track) {
+            return Err("its [track] is not this configuration's".into());
+        }
+        if !(saved.work.is_finite() && saved.span.is_finite()) || saved.seed.is_some_and(|v| !v.is_finite()) {
+            return Err("a value of its track is not a finite number".into());
+        }
+        if let Some(t) = &saved.track {
+            t.validate().map_err(|(key, reason)| format!("its `{key}`: {reason}"))?;
         }
         Ok(())
     }
@@ -65,12 +105,19 @@ impl TrackState {
         }
     }
 
-    fn rail(&mut self) -> Option<&Rail> {
-        if self.built.as_ref().map(|(k, _)| *k) != self.key() {
-            // Before initialization (outputs read in initialization mode), or a state restored from
-            // bytes without its rail: built here.
-            self.prepare().ok()?;
+    /// The rail, built first if its parameters changed (before initialization, when outputs are read
+    /// in initialization mode, or in a state restored from bytes); an error names the parameter.
+    pub fn ensure(&mut self) -> Result<(), String> {
+        if self.built.as_ref().map(|(k, _)| *k) != self.key()
+            || self.seed.is_some_and(|v| Some(v) != self.track.as_ref().map(|t| t.seed as f64))
+        {
+            self.prepare()?;
         }
+        Ok(())
+    }
+
+    fn rail(&mut self) -> Option<&Rail> {
+        self.ensure().ok()?;
         self.built.as_ref().map(|(_, r)| r.as_ref())
     }
 
