@@ -104,8 +104,8 @@ enum Command {
     Ride {
         /// The scenario file (TOML), e.g. scenarios/kuilenburg-measured-ride.toml.
         scenario: PathBuf,
-        /// The thesis author's measurements (default: ../shared/reference-data/komen2016/measurements
-        /// beside the source tree).
+        /// The thesis author's measurements (default: measurements/ of $VBI_SHARED/reference-data/komen2016,
+        /// else of ../shared/reference-data/komen2016 beside the source tree).
         #[arg(long)]
         measurements: Option<PathBuf>,
         /// Seeds of the prediction, A:B.

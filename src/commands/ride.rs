@@ -8,9 +8,14 @@ use anyhow::{Context, Result, bail};
 use vbi::ride::{calibrate, predict};
 use vbi_scenario::Scenario;
 
-/// Where the thesis author's measurements are in the source tree's workplace.
+/// Where the thesis author's measurements are: `measurements/` of the reference data
+/// (`$VBI_SHARED/reference-data/komen2016`, else `shared/` beside the source tree), as the
+/// verification report finds them.
 pub fn default_measurements() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference-data/komen2016/measurements")
+    match vbi_verification::komen2016::data_folder() {
+        Ok(folder) => folder.join("measurements"),
+        Err(_) => Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference-data/komen2016/measurements"),
+    }
 }
 
 /// The options.
