@@ -155,7 +155,7 @@ pub fn write(dir: &Path, sources: &[PathBuf], records: &[(Record, Assessment)]) 
         html += &section(record, verdict)?;
     }
     html += "</body></html>\n";
-    std::fs::write(&path, html).with_context(|| format!("cannot write {}", path.display()))?;
+    crate::outputs::write_whole(&path, html.as_bytes())?;
     Ok(path)
 }
 

@@ -3,6 +3,7 @@
 
 pub mod accelerations;
 pub mod comfort_report;
+pub mod outputs;
 pub mod reference_table;
 pub mod ride;
 pub mod ride_report;

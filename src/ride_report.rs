@@ -181,6 +181,6 @@ pub fn write(
     html += &calibration_html(calibration)?;
     html += &prediction_html(prediction, records)?;
     html += "</body></html>\n";
-    std::fs::write(&path, html).with_context(|| format!("cannot write {}", path.display()))?;
+    crate::outputs::write_whole(&path, html.as_bytes())?;
     Ok(path)
 }

@@ -114,7 +114,7 @@ fn the_report_has_a_plot_per_record_and_never_overwrites_an_input() {
     std::fs::copy(&csv, &inside).unwrap();
     let before = std::fs::read(&inside).unwrap();
     let (ok, _, err) = vbi(&["comfort", inside.to_str().unwrap(), "--report", report.to_str().unwrap()]);
-    assert!(!ok && err.contains("overwrite"), "{err}");
+    assert!(!ok && err.contains("is an input of this command"), "{err}");
     assert_eq!(std::fs::read(&inside).unwrap(), before);
 }
 

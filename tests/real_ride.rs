@@ -320,7 +320,7 @@ fn vbi_profile_writes_the_rail() {
     for (bad, says) in [
         (vec!["--dx", "0"], "--dx"),
         (vec!["--from", "5", "--to", "1"], "from < to"),
-        (vec!["--out", r], "is the scenario"),
+        (vec!["--out", r], "is an input of this command"),
     ] {
         let (ok, _, err) = profile(&[&[r][..], &bad[..]].concat());
         assert!(!ok && err.contains(says), "{bad:?}: {err}");

@@ -11,10 +11,8 @@ use vbi_comfort::Assessment;
 /// The subcommand.
 pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Path>) -> Result<()> {
     if let Some(dir) = report {
-        let page = dir.join("index.html").canonicalize().ok();
-        if let Some(p) = paths.iter().find(|p| page.is_some() && p.canonicalize().ok() == page) {
-            bail!("--report {} would overwrite the input {}", dir.display(), p.display());
-        }
+        let inputs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+        vbi::outputs::Outputs::new(&inputs).check_folder("--report", dir, &["index.html"])?;
     }
     let mut records: Vec<(Record, Assessment)> = vec![];
     for path in paths {

@@ -8,6 +8,7 @@ use vbi_scenario::Scenario;
 
 /// The subcommand.
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<()> {
+    vbi::outputs::Outputs::new(&[scenario]).check_folder("--out-dir", out_dir, &["Vehicle.fmu", "Bridge.fmu"])?;
     let text = std::fs::read_to_string(scenario).with_context(|| format!("cannot read {}", scenario.display()))?;
     Scenario::parse(&text, &scenario.display().to_string())?;
     for (identifier, library) in fmu_libraries()? {

@@ -30,6 +30,9 @@ pub struct ProfileArgs<'a> {
 
 /// The subcommand.
 pub fn run(args: ProfileArgs<'_>) -> Result<()> {
+    if let Some(out) = args.out {
+        vbi::outputs::Outputs::new(&[args.scenario]).check("--out", out)?;
+    }
     let mut scenario = Scenario::load(args.scenario)?;
     let origin = args.scenario.display();
     let Some(track) = scenario.track.as_mut() else {
@@ -58,11 +61,6 @@ pub fn run(args: ProfileArgs<'_>) -> Result<()> {
     if rows > MAX_ROWS {
         bail!("{rows:e} rows from {from} m to {to} m every {dx} m: at most {MAX_ROWS:e}; give a larger --dx");
     }
-    if let Some(out) = args.out
-        && super::run::same_file(out, args.scenario)
-    {
-        bail!("--out {} is the scenario; choose another file", out.display());
-    }
     let rail = Rail::new(&track, span).map_err(anyhow::Error::msg)?;
     let mut text = String::with_capacity(rows as usize * 32);
     text.push_str("x,z\n");
@@ -71,7 +69,7 @@ pub fn run(args: ProfileArgs<'_>) -> Result<()> {
         text.push_str(&format!("{x:?},{:?}\n", rail.at(x)[0]));
     }
     match args.out {
-        Some(out) => std::fs::write(out, text).with_context(|| format!("cannot write {}", out.display())),
+        Some(out) => vbi::outputs::write_whole(out, text.as_bytes()),
         None => {
             let mut stdout = std::io::stdout().lock();
             stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()).context("cannot write to standard output")

@@ -1,7 +1,5 @@
 //! `vbi reference SCENARIO [--out FILE.csv]`.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -23,8 +21,9 @@ pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
     let table = reference_table(solution);
     match out {
         Some(path) => {
-            let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-            table.write_csv(BufWriter::new(file)).with_context(|| format!("cannot write {}", path.display()))
+            let mut bytes = Vec::new();
+            table.write_csv(&mut bytes).context("cannot write the CSV")?;
+            vbi::outputs::write_whole(path, &bytes)
         }
         None => table.write_csv(std::io::stdout().lock()).context("cannot write the CSV to standard output"),
     }
@@ -32,6 +31,9 @@ pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
 
 /// The subcommand.
 pub fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<()> {
+    if let Some(out) = out {
+        vbi::outputs::Outputs::new(&[path]).check("--out", out)?;
+    }
     let scenario = Scenario::load(path)?;
     let started = std::time::Instant::now();
     let solution = solve_scenario(&scenario, &path.display().to_string())?;

@@ -34,6 +34,7 @@ pub struct RideArgs<'a> {
 
 /// The subcommand.
 pub fn run(args: RideArgs<'_>) -> Result<()> {
+    vbi::outputs::Outputs::new(&[args.scenario]).check_folder("--out", args.out, &["index.html", "ride.json"])?;
     let scenario = Scenario::load(args.scenario)?;
     vbi::ride::check(&scenario, args.measurements).with_context(|| args.scenario.display().to_string())?;
     let Some(track) = &scenario.track else { bail!("{} has no [track] to calibrate", args.scenario.display()) };

@@ -37,43 +37,17 @@ pub struct RunArgs<'a> {
 }
 
 /// A path made absolute with its folder resolved (the file itself need not exist yet).
-fn resolved(p: &Path) -> Option<std::path::PathBuf> {
-    if let Ok(c) = p.canonicalize() {
-        return Some(c);
-    }
-    let folder = match p.parent() {
-        Some(f) if !f.as_os_str().is_empty() => f.canonicalize().ok()?,
-        _ => std::env::current_dir().ok()?,
-    };
-    Some(folder.join(p.file_name()?))
-}
-
-/// The same file: the same resolved path, or (for files that exist) the same device and inode.
-pub fn same_file(a: &Path, b: &Path) -> bool {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
-            if x.dev() == y.dev() && x.ino() == y.ino() {
-                return true;
-            }
-        }
-    }
-    matches!((resolved(a), resolved(b)), (Some(x), Some(y)) if x == y)
-}
-
 /// Refuses outputs that would overwrite an input or each other.
 fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
     let inputs: Vec<&Path> = [Some(args.scenario), args.settings].into_iter().flatten().collect();
     let outputs: Vec<(&str, &Path)> =
         [("--out", args.out), ("--ssp", args.ssp)].into_iter().filter_map(|(n, p)| p.map(|p| (n, p))).collect();
+    let policy = vbi::outputs::Outputs::new(&inputs);
     for (name, out) in &outputs {
-        if let Some(input) = inputs.iter().find(|i| same_file(i, out)) {
-            bail!("{name} {} is an input of this run ({}); choose another file", out.display(), input.display());
-        }
+        policy.check(name, out)?;
     }
     if let [(_, a), (_, b)] = outputs[..] {
-        if a == b || same_file(a, b) {
+        if a == b || vbi::outputs::same_file(a, b) {
             bail!("--out and --ssp name the same file {}", a.display());
         }
     }

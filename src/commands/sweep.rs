@@ -51,16 +51,8 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
         Some(s) => shard(s)?,
         None => (1, 1),
     };
-    let inside = |dir: &Path| {
-        let (Ok(dir), Ok(file)) = (dir.canonicalize(), args.scenario.canonicalize()) else { return false };
-        file.starts_with(dir)
-    };
-    if inside(args.out) {
-        bail!(
-            "{origin} is inside --out {}, where the study writes its files: choose another --out",
-            args.out.display()
-        );
-    }
+    // The study writes case files, study.json, sweep.csv, sweep.svg and seeds.csv: no input inside.
+    vbi::outputs::Outputs::new(&[args.scenario]).check_folder("--out", args.out, &[])?;
     std::fs::create_dir_all(args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let record = StudyFile { scenario: text, parameter: study.parameter, values: study.values.clone() };
     let study_path = args.out.join("study.json");

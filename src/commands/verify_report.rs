@@ -28,6 +28,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
             out.display()
         );
     }
+    vbi::outputs::Outputs::new(&[]).check_folder("--out", out, &["report.md", "report.json"])?;
     std::fs::create_dir_all(out).with_context(|| format!("--out {}: cannot create it", out.display()))?;
     let bar = indicatif::ProgressBar::new(runs(quick)? as u64);
     bar.set_style(
