@@ -62,8 +62,13 @@ pub struct Assessment {
     pub dt: f64,
 }
 
+/// The largest acceleration a record may hold, m/s² (100 g: far beyond any vehicle body's, so a
+/// record beyond it is of another quantity, or in other units).
+pub const MAX_ACCELERATION: f64 = 1e3;
+
 /// All measures of the acceleration samples `a` at interval `dt`. Refused: fewer than two samples,
-/// an interval that is not a positive number, a sample that is not finite.
+/// an interval that is not a positive number, a sample that is not finite or beyond
+/// [`MAX_ACCELERATION`].
 pub fn assess(a: &[f64], dt: f64) -> Result<Assessment, String> {
     if a.len() < 2 {
         return Err(format!("{} samples: need two or more", a.len()));
@@ -79,6 +84,13 @@ pub fn assess(a: &[f64], dt: f64) -> Result<Assessment, String> {
     }
     if let Some(k) = a.iter().position(|v| !v.is_finite()) {
         return Err(format!("sample {} is {}, not a finite number", k + 1, a[k]));
+    }
+    if let Some(k) = a.iter().position(|v| v.abs() > MAX_ACCELERATION) {
+        return Err(format!(
+            "sample {} is {:e} m/s², beyond {MAX_ACCELERATION} m/s² (100 g): not a vehicle's acceleration (another quantity, or other units?)",
+            k + 1,
+            a[k]
+        ));
     }
     let wb = weighting::WB_ISO.apply(a, dt);
     let wk = weighting::WK.apply(a, dt);

@@ -15,8 +15,26 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
         vbi::outputs::Outputs::new(&inputs).check_folder("--report", dir, &["index.html"])?;
     }
     let mut records: Vec<(Record, Assessment)> = vec![];
+    // What is not an acceleration is not rated: the time, and the displacements, velocities, positions,
+    // forces, pitch and energy of vbi's FMUs.
+    const NOT_ACCELERATIONS: [&str; 6] = [".u", ".v", ".x", ".force", ".pitch", "energy"];
+    if let Some(c) = columns.iter().find(|c| *c == "time" || NOT_ACCELERATIONS.iter().any(|s| c.ends_with(s))) {
+        bail!("--column {c} is not an acceleration (those end in `.a`): comfort rates accelerations, m/s²");
+    }
     for path in paths {
         for mut record in read(path, columns)? {
+            // A bare moving force has no body: its body column is zero throughout, and rating it would
+            // say "very good" of nothing.
+            if columns.is_empty() && record.values.iter().all(|v| *v == 0.0) {
+                if !json {
+                    eprintln!(
+                        "note: {}: `{}` is zero throughout (a bare force has no body): left out",
+                        path.display(),
+                        record.name
+                    );
+                }
+                continue;
+            }
             if paths.len() > 1 {
                 let stem = path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
                 if record.name != stem {
@@ -34,6 +52,9 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
             }
             records.push((record, verdict));
         }
+    }
+    if records.is_empty() {
+        bail!("nothing to rate: every body column is zero throughout (a train of bare forces has no bodies)");
     }
     let mut seen = std::collections::HashSet::new();
     if let Some((r, _)) = records.iter().find(|(r, _)| !seen.insert(r.name.as_str())) {

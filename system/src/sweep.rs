@@ -294,6 +294,9 @@ pub fn read_cases(dir: &Path, values: &[f64]) -> Result<Vec<CaseResult>> {
             cases.push(case);
         }
     }
+    for c in &cases {
+        consistent(c).with_context(|| format!("{}: case {} is not a result vbi writes", dir.display(), c.index))?;
+    }
     cases.sort_by_key(|c| c.index);
     let Some(first) = cases.first() else { bail!("{} holds no case files (case-*.json)", dir.display()) };
     let (total, parameter) = (values.len(), first.parameter);
@@ -319,6 +322,31 @@ pub fn read_cases(dir: &Path, values: &[f64]) -> Result<Vec<CaseResult>> {
         );
     }
     Ok(cases)
+}
+
+/// A case's own consistency: every measure finite and not negative, the midspan within 100 m (any
+/// bridge's deflection is far below), and the top-level peak, its governing body point and the Wb
+/// RMS those of the body points.
+fn consistent(c: &CaseResult) -> Result<()> {
+    let bodies = c.bodies.iter().flat_map(|b| [("peak", b.peak), ("wb_rms", b.wb_rms)]);
+    let top = [("peak", c.peak), ("wb_rms", c.wb_rms), ("midspan_peak", c.midspan_peak)];
+    if let Some((name, v)) = bodies.chain(top).find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+        bail!("its {name} is {v}, not a finite number ≥ 0");
+    }
+    if c.midspan_peak > 100.0 {
+        bail!("its midspan deflection is {} m", c.midspan_peak);
+    }
+    let top = c.bodies.iter().max_by(|a, b| a.peak.total_cmp(&b.peak));
+    let wb = c.bodies.iter().map(|b| b.wb_rms).fold(0.0, f64::max);
+    if top.map(|b| (b.peak, b.name.as_str())) != Some((c.peak, c.governing.as_str())) || wb != c.wb_rms {
+        bail!(
+            "its peak {}, governing point `{}` and Wb RMS {} are not those of its body points",
+            c.peak,
+            c.governing,
+            c.wb_rms
+        );
+    }
+    Ok(())
 }
 
 /// The table of a study: one row per case, `value,peak,wb_rms,governing,midspan_peak` and each body
