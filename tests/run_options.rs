@@ -106,3 +106,34 @@ fn an_ssp_run_takes_its_options_or_refuses_them() {
         assert!(!ok && err.contains("stopTime"), "stopTime {stop}: {err}");
     }
 }
+
+/// Command-line options are checked with the file's values by the same code (issue 26, class 5): a
+/// creeping train with no `end` in its file runs with `--end 1` (on 4c10fa7 it was refused, though
+/// the same end written in the file runs, to the same bytes), and is still refused without it or with
+/// a bad one.
+#[test]
+fn an_end_on_the_command_line_is_as_good_as_one_in_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(SCENARIO).unwrap().replace("speed = 27.78", "speed = 1e-6");
+    let text = match text.find("end = ") {
+        Some(k) => {
+            let line_end = text[k..].find('\n').map_or(text.len(), |e| k + e + 1);
+            format!("{}{}", &text[..k], &text[line_end..])
+        }
+        None => text,
+    };
+    let creeping = dir.path().join("creeping.toml");
+    std::fs::write(&creeping, &text).unwrap();
+    let in_file = dir.path().join("in_file.toml");
+    std::fs::write(&in_file, text.replace("[run]\n", "[run]\nend = 1.0\n")).unwrap();
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let (ok, err) = vbi(&["run", creeping.to_str().unwrap(), "--quiet", "--out", a.to_str().unwrap()]);
+    assert!(!ok && err.contains("run.step"), "{err}");
+    let (ok, err) = vbi(&["run", creeping.to_str().unwrap(), "--quiet", "--end", "-1", "--out", a.to_str().unwrap()]);
+    assert!(!ok && err.contains("run.end"), "{err}");
+    let (ok, err) = vbi(&["run", creeping.to_str().unwrap(), "--quiet", "--end", "1", "--out", a.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let (ok, err) = vbi(&["run", in_file.to_str().unwrap(), "--quiet", "--out", b.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}

@@ -72,6 +72,38 @@ fn overridden(run: &Run, overrides: &toml::Table) -> Result<Run> {
     Ok(run)
 }
 
+/// The scenario with the command line's `[run]` settings, checked with the file's values by the
+/// same code: a file that fails only for want of them (a creeping train's `end`) runs with them.
+fn with_overrides(path: &Path, overrides: &toml::Table) -> Result<Scenario> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {origin}"))?;
+    let merged = || -> Option<String> {
+        let mut table: toml::Table = toml::from_str(&text).ok()?;
+        let run = table.entry("run").or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let run = run.as_table_mut()?;
+        for (k, v) in overrides {
+            run.insert(k.clone(), v.clone());
+        }
+        toml::to_string(&table).ok()
+    };
+    match Scenario::parse(&text, &origin) {
+        Ok(mut scenario) => {
+            scenario.run = overridden(&scenario.run, overrides)
+                .with_context(|| format!("{origin}: the command line's run settings"))?;
+            scenario.check(&format!("{origin} with the command line's run settings"))?;
+            Ok(scenario)
+        }
+        Err(e) if overrides.is_empty() => Err(e.into()),
+        Err(e) => {
+            match merged().map(|m| Scenario::parse(&m, &format!("{origin} with the command line's run settings"))) {
+                Some(Ok(scenario)) => Ok(scenario),
+                Some(Err(with)) if matches!(e, vbi_scenario::ScenarioError::Invalid { .. }) => Err(with.into()),
+                _ => Err(e.into()),
+            }
+        }
+    }
+}
+
 /// The CSV destination: the file, or standard output.
 fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
     Ok(match out {
@@ -258,10 +290,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     if args.allow_outside_fmus {
         bail!("--allow-outside-fmus is for a .ssp; a scenario's FMUs are made for it");
     }
-    let mut scenario = Scenario::load(args.scenario)?;
-    scenario.run = overridden(&scenario.run, &args.overrides)
-        .with_context(|| format!("{}: the command line's run settings", args.scenario.display()))?;
-    scenario.check(&format!("{} with the command line's run settings", args.scenario.display()))?;
+    let scenario = with_overrides(args.scenario, &args.overrides)?;
     let fmus = ScenarioFmus::new(&scenario)?;
     let end = scenario.end_time();
     if let Some(path) = args.ssp {
