@@ -8,6 +8,19 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use vbi_comfort::spectrum::resample;
 
+/// The largest file `vbi comfort` reads, bytes (256 MiB: some 60 bytes a row for the most samples a
+/// record may have, [`vbi_comfort::MAX_SAMPLES`]).
+pub const MAX_RECORD_BYTES: u64 = 256 << 20;
+
+/// A line as an error message shows it: at most 80 characters.
+fn shown(line: &str) -> String {
+    if line.chars().count() <= 80 {
+        line.to_string()
+    } else {
+        format!("{}…", line.chars().take(80).collect::<String>())
+    }
+}
+
 /// One acceleration signal on an even grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Record {
@@ -33,6 +46,11 @@ impl Record {
 /// The records of `path`: the named columns (the `vehicle.body[i].a` columns if none is named) of a
 /// results CSV, or the one signal of a measurement file.
 pub fn read(path: &Path, columns: &[String]) -> Result<Vec<Record>> {
+    // Checked before it is read: a record of the most samples a measure takes is far smaller.
+    let size = std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?.len();
+    if size > MAX_RECORD_BYTES {
+        bail!("{}: {size} bytes, more than the {MAX_RECORD_BYTES} a record may have", path.display());
+    }
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let origin = path.display().to_string();
     let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or_default();
@@ -61,7 +79,7 @@ fn measurement(text: &str, origin: &str) -> Result<(Vec<f64>, Vec<f64>)> {
                 t.push(x);
                 a.push(y);
             }
-            None => bail!("{origin}, line {}: `{line}` is not `time;acceleration` (decimal commas)", k + 1),
+            None => bail!("{origin}, line {}: `{}` is not `time;acceleration` (decimal commas)", k + 1, shown(line)),
         }
     }
     Ok((t, a))
@@ -98,10 +116,9 @@ fn results(text: &str, origin: &str, wanted: &[String]) -> Result<Columns> {
         let row = row.with_context(|| format!("{origin}, row {}", k + 2))?;
         let value = |i: usize| -> Result<f64> {
             let cell = row.get(i).unwrap_or_default();
-            cell.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .with_context(|| format!("{origin}, row {}: `{}` is `{cell}`, not a finite number", k + 2, header[i]))
+            cell.parse::<f64>().ok().filter(|v| v.is_finite()).with_context(|| {
+                format!("{origin}, row {}: `{}` is `{}`, not a finite number", k + 2, header[i], shown(cell))
+            })
         };
         let time = value(0)?;
         // A run's approach track before t = 0 (`[track] run_in`) is left out: the comfort is the

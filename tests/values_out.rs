@@ -2,7 +2,7 @@
 //! no vehicle acceleration (a sample of 1e300 or 1e6 m/s², the time column, a displacement), leaves
 //! out the zero body column of a bare moving force, and `vbi sweep merge` refuses case files whose
 //! numbers are not a result (a negative or absurd peak, a 1000 m midspan, a top-level peak its body
-//! points contradict). On 4c10fa7 each of these exited 0.
+//! points contradict). On 4c10fa7 each of these exited 0. And sizes are checked before the work.
 
 use std::path::Path;
 use std::process::Command;
@@ -87,4 +87,31 @@ fn merge_refuses_case_files_that_are_no_result() {
     std::fs::write(&file, original).unwrap();
     let (ok, _, err) = vbi(&["sweep", "merge", study.to_str().unwrap()]);
     assert!(ok, "{err}");
+}
+
+/// Sizes checked before the work starts (issue 26, class 3): a train of more vehicles than a scenario
+/// may have is refused by the parser (10⁶ light vehicles aborted on a 5.9 GB allocation on
+/// 4c10fa7), a record file beyond 256 MiB is refused before it is read, and a bad line is quoted to
+/// 80 characters, not whole.
+#[test]
+fn sizes_are_refused_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(SINGLE).unwrap();
+    let many: String =
+        (0..2001).map(|k| format!("[[train.vehicle]]\noffset = {k}.0\nmass = 1.0\nstiffness = 1.0\n")).collect();
+    let start = text.find("[[train.vehicle]]").unwrap();
+    let end = text[start..].find("\n[").map_or(text.len(), |k| start + k);
+    let scenario = dir.path().join("many.toml");
+    std::fs::write(&scenario, format!("{}{many}{}", &text[..start], &text[end..])).unwrap();
+    let (ok, _, err) = vbi(&["run", scenario.to_str().unwrap(), "--quiet", "--out", "/dev/null"]);
+    assert!(!ok && err.contains("more than the 2000 contacts"), "{err}");
+    let big = dir.path().join("big.txt");
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len((256 << 20) + 1).unwrap();
+    let (ok, _, err) = vbi(&["comfort", big.to_str().unwrap()]);
+    assert!(!ok && err.contains("more than the 268435456"), "{err}");
+    let long = dir.path().join("long.txt");
+    std::fs::write(&long, format!("0,0;0,1\n{}\n", "x;".repeat(100_000))).unwrap();
+    let (ok, _, err) = vbi(&["comfort", long.to_str().unwrap()]);
+    assert!(!ok && err.contains("…") && err.len() < 1000, "{}", err.len());
 }

@@ -8,7 +8,7 @@ mod file;
 mod structure;
 mod validate;
 
-pub use validate::{MAX_MODES, MAX_STEPS, number};
+pub use validate::{MAX_CONTACTS, MAX_MODES, MAX_STEPS, number};
 /// The `[track]` table's types and the rail they build.
 pub use vbi_track as track;
 

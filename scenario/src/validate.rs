@@ -7,6 +7,10 @@ type Check = Result<(), (String, String)>;
 /// The most macro steps a run may take (about 10 minutes at 5 µs per step).
 pub const MAX_STEPS: f64 = 1e8;
 
+/// The most wheel–rail contacts a scenario's train may have (a 750 m freight train has some 200
+/// axles): the FMUs' variables, the interface and its Jacobian grow with them.
+pub const MAX_CONTACTS: usize = 2000;
+
 /// The fewest steps a scenario's train takes over the shortest length of its rail's shapes and its
 /// wheels' defects (a wavelength, a dip, a flat).
 pub const STEPS_PER_WAVELENGTH: f64 = 4.0;
@@ -393,6 +397,15 @@ impl Scenario {
             return fail(
                 "train.model",
                 "[[train.vehicle]] entries are 1-DOF sprung masses; the 2dof, coach and coach-axles models need a preset (e.g. preset = \"virm6\")",
+            );
+        }
+        if t.vehicle.len() + t.force.len() > MAX_CONTACTS {
+            return fail(
+                "train",
+                format!(
+                    "has {} vehicles and forces, more than the {MAX_CONTACTS} contacts a scenario may have",
+                    t.vehicle.len() + t.force.len()
+                ),
             );
         }
         if t.vehicle.is_empty() && t.force.is_empty() {
