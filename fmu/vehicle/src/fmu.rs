@@ -182,8 +182,9 @@ impl VehicleFmu {
     /// The train's mechanical energy at the current state and rail inputs, J: per unit
     /// [`LinearUnit::energy`] (x from static equilibrium, so gravity on the sprung dofs cancels with
     /// the springs' preload), and per contact the potential W r of its static load W on the rail
-    /// (r upward, the profile included), less the work the rail's profile has done on the train. Coupled to a bridge that outputs its own energy, the sum changes only by the work
-    /// of the coupling's interface residual and of what keeps the train at its speed.
+    /// (r upward, the profile included), less the work the rail's profile has done on the train.
+    /// Coupled to a bridge that outputs its own energy, the sum changes only by the work of the
+    /// coupling's interface residual and of what keeps the train at its speed.
     fn energy(&mut self) -> f64 {
         let profile: Vec<[f64; 3]> = self.outputs().profile.clone();
         let mut total = -self.track.work;
@@ -440,7 +441,6 @@ impl Model for VehicleFmu {
             Slot::RailU(c) => self.rail[c][0] = value,
             Slot::RailV(c) => self.rail[c][1] = value,
             Slot::RailA(c) => self.rail[c][2] = value,
-            // An integer seed is taken as it is; another value is refused at initialization.
             // Checked when the rail is built (at initialization at the latest).
             Slot::TrackSeed => self.track.set_seed(value),
             Slot::TrackScale => {
