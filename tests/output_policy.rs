@@ -73,3 +73,39 @@ fn no_command_writes_over_its_input_or_the_cache() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+/// Cache entries are checked by their hash when opened (issue 26, class 1): a library copy
+/// overwritten with other bytes of the same size, or a modelDescription changed, is made again and
+/// the run gives the same bytes as before. On 4c10fa7 only a missing part was made again, and a
+/// damaged library was loaded.
+#[test]
+fn a_damaged_cache_entry_is_made_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let (ok, err) = vbi(&["run", DEMO, "--quiet", "--out", a.to_str().unwrap()], &cache);
+    assert!(ok, "{err}");
+    let mut damaged = 0;
+    for entry in std::fs::read_dir(&cache).unwrap().filter_map(|e| e.ok()) {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with("lib-") {
+            for file in std::fs::read_dir(&path).unwrap().filter_map(|e| e.ok()) {
+                if file.file_name().to_string_lossy().ends_with(std::env::consts::DLL_SUFFIX) {
+                    let size = std::fs::metadata(file.path()).unwrap().len() as usize;
+                    std::fs::write(file.path(), vec![0x5a; size]).unwrap();
+                    damaged += 1;
+                }
+            }
+        } else if name.starts_with("Bridge-") {
+            let md = path.join("modelDescription.xml");
+            let text = std::fs::read_to_string(&md).unwrap();
+            std::fs::write(&md, text.replace("causality=\"output\"", "causality=\"input\"")).unwrap();
+            damaged += 1;
+        }
+    }
+    assert!(damaged >= 3, "{damaged} files damaged");
+    let (ok, err) = vbi(&["run", DEMO, "--quiet", "--out", b.to_str().unwrap()], &cache);
+    assert!(ok, "{err}");
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}

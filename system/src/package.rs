@@ -299,13 +299,52 @@ fn put_in_place(
     Ok(())
 }
 
-/// The cache's one copy of `library` (made now if missing): `<cache>/lib-<key>/<identifier>.so`.
+/// The name of a cache folder's manifest: the SHA-256 of each file it holds, written when the folder
+/// is made and checked whenever it is opened, so that a damaged file (overwritten, truncated) is made
+/// again, not loaded.
+const MANIFEST: &str = "SHA256SUMS";
+
+/// SHA-256 of a file, in hex.
+fn file_hash(path: &Path) -> Option<String> {
+    use sha2::{Digest, Sha256};
+    let mut file = std::fs::File::open(path).ok()?;
+    let mut h = Sha256::new();
+    std::io::copy(&mut file, &mut h).ok()?;
+    Some(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
+/// Writes the manifest of `files` in `dir`.
+fn write_manifest(dir: &Path, files: &[&str]) -> Result<()> {
+    let mut text = String::new();
+    for f in files {
+        let hash = file_hash(&dir.join(f)).with_context(|| format!("cannot read {}", dir.join(f).display()))?;
+        text += &format!("{hash}  {f}\n");
+    }
+    std::fs::write(dir.join(MANIFEST), text).with_context(|| format!("cannot write the manifest in {}", dir.display()))
+}
+
+/// Whether every file of `dir`'s manifest is there with its hash (following a link to the library).
+fn manifest_holds(dir: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join(MANIFEST)) else { return false };
+    let mut any = false;
+    for line in text.lines() {
+        let Some((hash, file)) = line.split_once("  ") else { return false };
+        if file_hash(&dir.join(file)).as_deref() != Some(hash) {
+            return false;
+        }
+        any = true;
+    }
+    any
+}
+
+/// The cache's one copy of `library` (made now if missing or damaged): `<cache>/lib-<key>/<identifier>.so`.
 fn library_copy(root: &Path, identifier: &str, library: &Path) -> Result<PathBuf> {
     let file = format!("{identifier}{}", std::env::consts::DLL_SUFFIX);
     let entry = root.join(format!("lib-{}", library_key(identifier, library)?));
     let copy = entry.join(&file);
     let size = std::fs::metadata(library).map(|m| m.len()).ok();
-    let complete_at = |dir: &Path| std::fs::metadata(dir.join(&file)).ok().map(|m| m.len()) == size;
+    let complete_at =
+        |dir: &Path| std::fs::metadata(dir.join(&file)).ok().map(|m| m.len()) == size && manifest_holds(dir);
     put_in_place(
         root,
         &entry,
@@ -313,7 +352,7 @@ fn library_copy(root: &Path, identifier: &str, library: &Path) -> Result<PathBuf
         complete_at,
         |dir| {
             std::fs::copy(library, dir.join(&file)).with_context(|| format!("cannot copy {}", library.display()))?;
-            Ok(())
+            write_manifest(dir, &[&file])
         },
     )?;
     Ok(copy)
@@ -332,6 +371,7 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
         dir.join("modelDescription.xml").is_file()
             && dir.join("resources/config.toml").is_file()
             && dir.join(binary_entry(identifier)).is_file()
+            && manifest_holds(dir)
     };
     put_in_place(
         &root,
@@ -350,7 +390,9 @@ pub fn prepared(identifier: &str, library: &Path, config: &str) -> Result<Prepar
             write("documentation/index.html", html.as_bytes())?;
             let link = dir.join(binary_entry(identifier));
             std::fs::create_dir_all(link.parent().unwrap_or(dir))?;
-            link_library(&copy, &link)
+            link_library(&copy, &link)?;
+            // The binary is the library copy's, checked there.
+            write_manifest(dir, &["modelDescription.xml", "resources/config.toml", "documentation/index.html"])
         },
     )?;
     Ok(Prepared { dir: entry, library: copy })
