@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 /// The path made absolute without following a last component that does not exist yet.
 fn resolved(p: &Path) -> Option<PathBuf> {
@@ -95,13 +95,6 @@ fn in_cache(p: &Path) -> bool {
     }
 }
 
-/// Writes `bytes` to `path` whole: to a temporary name beside it (a dot file), then renamed.
-pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
-    let temporary = path.with_file_name(format!(".{name}.{}.part", std::process::id()));
-    std::fs::write(&temporary, bytes).with_context(|| format!("cannot write {}", temporary.display()))?;
-    std::fs::rename(&temporary, path).map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        anyhow::anyhow!("cannot rename {} to {}: {e}", temporary.display(), path.display())
-    })
-}
+/// Writes a file whole: to a temporary name beside it (a dot file), then renamed (the studies' own
+/// [`vbi_system::sweep::write_whole`]).
+pub use vbi_system::sweep::write_whole;

@@ -263,14 +263,17 @@ pub fn case_file(dir: &Path, index: usize) -> PathBuf {
     dir.join(format!("case-{index:06}.json"))
 }
 
-/// Writes `text` to `path` by way of a temporary name beside it (a dot file, which no reader takes
-/// for a case), so that a writer killed midway leaves no half file.
-pub fn write_whole(path: &Path, text: &str) -> Result<()> {
+/// Writes `bytes` to `path` by way of a temporary name beside it (a dot file, which no reader takes
+/// for a case), so that a writer killed midway leaves no half file; the temporary file is removed if
+/// the rename fails.
+pub fn write_whole(path: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
     let name = path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
-    let temporary = path.with_file_name(format!(".{name}.{}", std::process::id()));
-    std::fs::write(&temporary, text).with_context(|| format!("cannot write {}", temporary.display()))?;
-    std::fs::rename(&temporary, path)
-        .with_context(|| format!("cannot rename {} to {}", temporary.display(), path.display()))
+    let temporary = path.with_file_name(format!(".{name}.{}.part", std::process::id()));
+    std::fs::write(&temporary, bytes).with_context(|| format!("cannot write {}", temporary.display()))?;
+    std::fs::rename(&temporary, path).map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        anyhow::anyhow!("cannot rename {} to {}: {e}", temporary.display(), path.display())
+    })
 }
 
 /// Writes a case's JSON file whole ([`write_whole`]).
