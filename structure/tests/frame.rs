@@ -97,6 +97,7 @@ fn a_hanger_stretches_by_pl_over_ea_and_the_modes_are_mass_normalised() {
         nodes: vec![[0.0, 10.0], [0.0, 0.0]],
         members: vec![Member { nodes: [0, 1], section: steel, link: true }],
         fixed: vec![(0, 0), (0, 1), (1, 0)],
+        masses: vec![],
     };
     let mut f = vec![0.0; 6];
     f[4] = -2.0e5;
@@ -143,7 +144,7 @@ fn inclined_members_are_rotated_correctly() {
         let nodes: Vec<[f64; 2]> =
             (0..=n).map(|k| [l * k as f64 / n as f64 * c, l * k as f64 / n as f64 * sn]).collect();
         let members = (0..n).map(|k| Member { nodes: [k, k + 1], section: s, link: false }).collect();
-        let frame = Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (0, 2)] };
+        let frame = Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (0, 2)], masses: vec![] };
         let mut across = vec![0.0; frame.dofs()];
         (across[3 * n], across[3 * n + 1]) = (-p * sn, p * c);
         let u = frame.static_solution(&across).unwrap();

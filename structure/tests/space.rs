@@ -23,7 +23,7 @@ fn cantilever(axis: [f64; 3], length: f64, parts: usize, depth: [f64; 3]) -> Spa
     let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
     let nodes = (0..=parts).map(|k| axis.map(|a| a / norm * length * k as f64 / parts as f64)).collect();
     let members = (0..parts).map(|k| SpaceMember { nodes: [k, k + 1], section: SECTION, depth, link: false }).collect();
-    SpaceFrame { nodes, members, fixed: (0..6).map(|d| (0, d)).collect() }
+    SpaceFrame { nodes, members, fixed: (0..6).map(|d| (0, d)).collect(), masses: vec![] }
 }
 
 fn unit(v: [f64; 3]) -> [f64; 3] {
@@ -130,7 +130,7 @@ fn the_sparse_eigensolver_agrees_with_the_dense_one_on_the_2d_arch() {
     for n in 0..plane.nodes.len() {
         fixed.extend([(n, 2), (n, 3), (n, 4)]);
     }
-    let space = SpaceFrame { nodes, members, fixed };
+    let space = SpaceFrame { nodes, members, fixed, masses: vec![] };
     let dense = plane.modes(200).unwrap().frequencies();
     let sparse = space.modes(20, f64::INFINITY).unwrap().frequencies();
     for (a, b) in sparse.iter().zip(&dense) {

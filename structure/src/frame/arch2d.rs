@@ -74,5 +74,5 @@ pub fn kuilenburg(girder_elements: usize, arch_elements: usize, hanger_elements:
         arch_node = top;
     }
     run(&mut nodes, arch_node, [SPAN, 0.0], Some(girder_nodes - 1), arch_elements, arch);
-    Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (girder_nodes - 1, 1)] }
+    Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (girder_nodes - 1, 1)], masses: vec![] }
 }

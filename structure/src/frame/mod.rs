@@ -33,6 +33,8 @@ pub struct Frame {
     pub members: Vec<Member>,
     /// Supports: (node, degree of freedom) held at zero.
     pub fixed: Vec<(usize, usize)>,
+    /// Lumped masses (node, kg), in both translations.
+    pub masses: Vec<(usize, f64)>,
 }
 
 impl Frame {
@@ -66,12 +68,18 @@ impl Frame {
         if let Some((node, dof)) = self.fixed.iter().find(|(node, dof)| *node >= n || *dof > 2) {
             return Err(format!("support on node {node}, degree of freedom {dof}, which does not exist"));
         }
+        if let Some((node, mass)) =
+            self.masses.iter().find(|(node, mass)| *node >= n || !(*mass > 0.0 && mass.is_finite()))
+        {
+            return Err(format!("a lumped mass of {mass} kg on node {node} of {n}"));
+        }
         Ok(())
     }
 
-    /// The total mass, kg (Σ mass per length × length).
+    /// The total mass, kg (Σ mass per length × length, and the lumped masses).
     pub fn mass(&self) -> f64 {
-        self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum()
+        let members: f64 = self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum();
+        members + self.masses.iter().map(|(_, m)| m).sum::<f64>()
     }
 
     /// A member's length, m.
@@ -114,6 +122,11 @@ impl Frame {
                     k[(index(i), index(j))] += ke[(i, j)];
                     m[(index(i), index(j))] += me[(i, j)];
                 }
+            }
+        }
+        for &(node, mass) in &self.masses {
+            for d in 0..2 {
+                m[(3 * node + d, 3 * node + d)] += mass;
             }
         }
         (k, m)
@@ -219,7 +232,7 @@ impl Frame {
 pub fn simply_supported_beam(length: f64, section: Section, elements: usize) -> Frame {
     let nodes: Vec<[f64; 2]> = (0..=elements).map(|k| [length * k as f64 / elements as f64, 0.0]).collect();
     let members = (0..elements).map(|k| Member { nodes: [k, k + 1], section, link: false }).collect();
-    Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (elements, 1)] }
+    Frame { nodes, members, fixed: vec![(0, 0), (0, 1), (elements, 1)], masses: vec![] }
 }
 
 /// The non-zero entries (row, column, value) of a dense matrix on the degrees of freedom `dofs`,

@@ -42,6 +42,8 @@ pub struct SpaceFrame {
     pub members: Vec<SpaceMember>,
     /// Supports.
     pub fixed: Vec<(usize, usize)>,
+    /// Lumped masses (node, kg), in the three translations.
+    pub masses: Vec<(usize, f64)>,
 }
 
 /// Matrix entries (row, column, value), duplicates to be summed.
@@ -59,9 +61,10 @@ impl SpaceFrame {
         ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
     }
 
-    /// The total mass, kg.
+    /// The total mass, kg (the members' and the lumped masses).
     pub fn mass(&self) -> f64 {
-        self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum()
+        let members: f64 = self.members.iter().map(|m| m.section.mass_per_length * self.length(m)).sum();
+        members + self.masses.iter().map(|(_, m)| m).sum::<f64>()
     }
 
     /// Checks the model: members between distinct existing nodes, of positive length and section,
@@ -87,6 +90,11 @@ impl SpaceFrame {
         }
         if let Some((node, dof)) = self.fixed.iter().find(|(node, dof)| *node >= n || *dof > 5) {
             return Err(format!("support on node {node}, degree of freedom {dof}, which does not exist"));
+        }
+        if let Some((node, mass)) =
+            self.masses.iter().find(|(node, mass)| *node >= n || !(*mass > 0.0 && mass.is_finite()))
+        {
+            return Err(format!("a lumped mass of {mass} kg on node {node} of {n}"));
         }
         Ok(())
     }
@@ -114,6 +122,9 @@ impl SpaceFrame {
                     }
                 }
             }
+        }
+        for &(node, mass) in &self.masses {
+            m.extend((0..3).map(|d| (6 * node + d, 6 * node + d, mass)));
         }
         Ok((k, m))
     }
