@@ -9,5 +9,6 @@ pub mod ride;
 pub mod ride_report;
 pub mod summary;
 pub mod table;
+pub mod vtk;
 
 pub use vbi_system::{coupled, package, standing, sweep};

@@ -146,12 +146,23 @@ enum Command {
         /// most 2000 (the most modes a scenario keeps).
         #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=vbi_scenario::MAX_MODES as u64))]
         count: Option<usize>,
-        /// All modes up to this frequency, Hz (finite-element bridges).
+        /// All modes up to this frequency, Hz (finite-element bridges and imported modes).
         #[arg(long)]
         max_frequency: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
+        /// Write the modes the Bridge FMU keeps to this file, in the modes-file format (JSON), for
+        /// `model = "modes"`.
+        #[arg(long, value_name = "FILE.json")]
+        export: Option<PathBuf>,
+        /// Write the mesh and its mode shapes to DIR/modes.vtk (VTK legacy, for ParaView or PyVista).
+        #[arg(long, value_name = "DIR")]
+        vtk: Option<PathBuf>,
+        /// Write a finite-element bridge (arch2d, arch3d, frame) as a frame file (TOML, or JSON by
+        /// the extension), to start one's own bridge from.
+        #[arg(long, value_name = "FILE.toml")]
+        frame: Option<PathBuf>,
     },
     /// The FMU cache (`$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus` or `~/.cache/vbi/fmus`): one entry per FMU structure,
     /// one copy of each library; bounded by `$VBI_CACHE_MAX_MB` (default 1024).
@@ -319,8 +330,16 @@ fn main() -> ExitCode {
                 out: out.as_deref(),
             })
         }
-        Command::Modes { scenario, count, max_frequency, json } => {
-            commands::modes::run(&scenario, count, max_frequency, json)
+        Command::Modes { scenario, count, max_frequency, json, export, vtk, frame } => {
+            commands::modes::run(commands::modes::ModesArgs {
+                scenario: &scenario,
+                count,
+                max_frequency,
+                json,
+                export: export.as_deref(),
+                vtk: vtk.as_deref(),
+                frame: frame.as_deref(),
+            })
         }
         Command::Verify { study: None, quick, out, .. } => commands::verify_report::run(quick, &out),
         Command::Verify { study: Some(Study::Cosim), scenario, .. } => commands::verify::cosim_report(&scenario),

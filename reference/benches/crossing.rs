@@ -13,7 +13,14 @@ use vbi_reference::{Beam, Crossing, GRAVITY, SolveOptions, SprungMass, Tolerance
 
 fn case(modes: usize) -> Crossing {
     Crossing::of_masses(
-        Beam { length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio: 0.0, modes },
+        Beam {
+            table: None,
+            length: 25.0,
+            bending_stiffness: 2.87e9 * 2.90,
+            mass_per_length: 2303.0,
+            damping_ratio: 0.0,
+            modes,
+        },
         27.78,
         GRAVITY,
         vec![SprungMass::new(0.0, 5750.0, 1.595e6, 0.0)],

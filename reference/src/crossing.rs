@@ -88,13 +88,20 @@ impl Crossing {
     }
 
     /// Entry and exit times of all contacts inside (0, end), ascending, without repeats: the right-hand
-    /// side of the equations of motion jumps there, so integration stops at each.
+    /// side of the equations of motion jumps there, so integration stops at each; on tabulated modes
+    /// also each time a contact passes a station (where the Hermite cubics' curvature may jump).
     pub fn event_times(&self, end: f64) -> Vec<f64> {
         let mut events: Vec<f64> = self
             .offsets()
             .flat_map(|d| [d / self.speed, (d + self.beam.length) / self.speed])
             .filter(|&t| t > 0.0 && t < end)
             .collect();
+        if let Some(table) = &self.beam.table {
+            let offsets: Vec<f64> = self.offsets().collect();
+            for d in offsets {
+                events.extend(table.crossings(-d, self.speed).filter(|&t| t > 0.0 && t < end));
+            }
+        }
         events.sort_by(f64::total_cmp);
         events.dedup();
         events

@@ -34,10 +34,11 @@ fn update_modes(
     qd: &[f64],
     omegas: &[f64],
     force: &[f64],
-    zeta: f64,
+    zetas: &[f64],
     inverse_mass: f64,
 ) {
-    for (((((dq, dqd), q), qd), w), f) in dq.iter_mut().zip(dqd.iter_mut()).zip(q).zip(qd).zip(omegas).zip(force) {
+    let modes = dq.iter_mut().zip(dqd.iter_mut()).zip(q).zip(qd).zip(omegas).zip(force).zip(zetas);
+    for ((((((dq, dqd), q), qd), w), f), zeta) in modes {
         *dq = *qd;
         *dqd = f * inverse_mass - 2.0 * zeta * w * qd - w * w * q;
     }
@@ -182,13 +183,17 @@ pub struct CrossingOde<'a> {
     force_on_span: Vec<bool>,
     betas: Vec<f64>,
     omegas: Vec<f64>,
+    /// Each mode's damping ratio.
+    zetas: Vec<f64>,
     modal_mass: f64,
     /// Whether an unsprung mass is on the span (the modal mass matrix is then full).
     unsprung_on_span: bool,
     /// sin(β_n x) of the contact being evaluated (scratch).
     shape: Vec<f64>,
-    /// cos(β_n x) of the contact being evaluated (scratch).
-    shape_cos: Vec<f64>,
+    /// φ_n'(x) of the contact being evaluated (scratch).
+    slope: Vec<f64>,
+    /// φ_n''(x) of the contact being evaluated (scratch).
+    curvature: Vec<f64>,
     /// sin(β_n x_r) of every vehicle contact, contact-major (scratch).
     contact_shapes: Vec<f64>,
     /// Generalised forces (scratch).
@@ -228,10 +233,12 @@ impl<'a> CrossingOde<'a> {
             force_on_span: crossing.forces.iter().map(|f| on_span(f.offset)).collect(),
             betas: (1..=m).map(|n| beam.wavenumber(n)).collect(),
             omegas: (1..=m).map(|n| beam.circular_frequency(n)).collect(),
+            zetas: (1..=m).map(|n| beam.damping(n)).collect(),
             modal_mass: beam.modal_mass(),
             unsprung_on_span,
             shape: vec![0.0; m],
-            shape_cos: vec![0.0; m],
+            slope: vec![0.0; m],
+            curvature: vec![0.0; m],
             contact_shapes: vec![0.0; m * contacts.len()],
             modal_force: vec![0.0; m],
             mass_matrix: vec![0.0; m * m],
@@ -289,14 +296,21 @@ impl<'a> CrossingOde<'a> {
         e
     }
 
-    /// Fills the mode shapes at x by the rotation sin((n+1)θ) = sin nθ cos θ + cos nθ sin θ.
+    /// Fills the mode shapes and their first two derivatives at x: a table's, or the sines' by the
+    /// rotation sin((n+1)θ) = sin nθ cos θ + cos nθ sin θ.
     fn load_shapes(&mut self, x: f64) {
+        if let Some(table) = &self.crossing.beam.table {
+            for n in 0..self.shape.len() {
+                [self.shape[n], self.slope[n], self.curvature[n]] = table.shape(n + 1, x);
+            }
+            return;
+        }
         let theta = self.betas[0] * x;
         let (s1, c1) = theta.sin_cos();
         let (mut s, mut c) = (s1, c1);
-        for (shape, shape_cos) in self.shape.iter_mut().zip(self.shape_cos.iter_mut()) {
-            *shape = s;
-            *shape_cos = c;
+        for n in 0..self.shape.len() {
+            let b = self.betas[n];
+            (self.shape[n], self.slope[n], self.curvature[n]) = (s, b * c, -b * b * s);
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
     }
@@ -308,11 +322,11 @@ impl<'a> CrossingOde<'a> {
         let q = &y[l.q()..l.q() + l.modes];
         let qd = &y[l.q_rate()..l.q_rate() + l.modes];
         let mut rail = RailState::default();
-        for ((((q, qd), s), c), b) in q.iter().zip(qd).zip(&self.shape).zip(&self.shape_cos).zip(&self.betas) {
+        for ((((q, qd), s), d), dd) in q.iter().zip(qd).zip(&self.shape).zip(&self.slope).zip(&self.curvature) {
             rail.deflection += q * s;
             rail.rate += qd * s;
-            rail.slope += q * b * c;
-            rail.convective_acceleration += 2.0 * v * b * c * qd - v * v * b * b * s * q;
+            rail.slope += q * d;
+            rail.convective_acceleration += 2.0 * v * d * qd + v * v * dd * q;
         }
         rail
     }
@@ -411,7 +425,6 @@ impl OdeSystem for CrossingOde<'_> {
             );
             vehicle_loss += p.rider.internal_dissipation(x, xd);
         }
-        let zeta = self.crossing.beam.damping_ratio;
         let (q, rest) = y.split_at(m);
         let qd = &rest[..m];
         let (dq, rest) = dydt.split_at_mut(m);
@@ -421,11 +434,11 @@ impl OdeSystem for CrossingOde<'_> {
             dq.copy_from_slice(qd);
             for n in 0..m {
                 let w = self.omegas[n];
-                dqd[n] = self.modal_force[n] - self.modal_mass * (2.0 * zeta * w * qd[n] + w * w * q[n]);
+                dqd[n] = self.modal_force[n] - self.modal_mass * (2.0 * self.zetas[n] * w * qd[n] + w * w * q[n]);
             }
             solve_symmetric_positive(&mut self.mass_matrix, dqd, m);
         } else {
-            update_modes(dq, dqd, q, qd, &self.omegas, &self.modal_force, zeta, 1.0 / self.modal_mass);
+            update_modes(dq, dqd, q, qd, &self.omegas, &self.modal_force, &self.zetas, 1.0 / self.modal_mass);
         }
         for (r, s) in self.states.iter_mut().enumerate() {
             if !s.on_span {
@@ -438,7 +451,8 @@ impl OdeSystem for CrossingOde<'_> {
             drive_power -= s.force_on_track * speed * s.rail.slope;
         }
         let beam_loss: f64 =
-            self.omegas.iter().zip(qd).map(|(w, qd)| 2.0 * zeta * w * qd * qd).sum::<f64>() * self.modal_mass;
+            self.omegas.iter().zip(qd).zip(&self.zetas).map(|((w, qd), z)| 2.0 * z * w * qd * qd).sum::<f64>()
+                * self.modal_mass;
         dydt[l.drive_work()] = drive_power;
         dydt[l.vehicle_loss()] = vehicle_loss;
         dydt[l.beam_loss()] = beam_loss;

@@ -99,7 +99,14 @@ mod tests {
     use super::*;
 
     fn beam(zeta: f64) -> Beam {
-        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes: 1 }
+        Beam {
+            table: None,
+            length: 25.0,
+            bending_stiffness: 8.323e9,
+            mass_per_length: 2303.0,
+            damping_ratio: zeta,
+            modes: 1,
+        }
     }
 
     /// At resonance the undamped formula reaches the textbook limit A/(2ω²)(sin ωτ − ωτ cos ωτ).

@@ -20,6 +20,7 @@ pub mod error;
 pub mod fryba;
 pub mod solution;
 pub mod solve;
+pub mod table;
 pub mod vehicle;
 
 pub use beam::Beam;
@@ -28,4 +29,5 @@ pub use dop853::Tolerances;
 pub use error::{ParameterError, SolveError};
 pub use solution::{BodyHistory, EnergyHistory, Solution, peak};
 pub use solve::{SolveOptions, solve};
+pub use table::ModeTable;
 pub use vehicle::{CoachBogie, Contact, FullCoach, MovingForce, Rider, SprungMass, Suspension, TwoDofBogie};

@@ -9,6 +9,7 @@ use vbi_reference::{Beam, Crossing, MovingForce, Solution, SolveOptions, SprungM
 fn beam() -> impl Strategy<Value = Beam> {
     (10.0..60.0f64, 1e9..5e10f64, 1000.0..10000.0f64, 0.0..0.05f64, 1..5usize).prop_map(
         |(length, ei, m, zeta, modes)| Beam {
+            table: None,
             length,
             bending_stiffness: ei,
             mass_per_length: m,

@@ -36,15 +36,38 @@ pub enum BridgeModel {
     Arch2d,
     /// The 3D tied-arch model (thesis App. N).
     Arch3d,
+    /// The user's own bridge as imported modes (`modes_file`).
+    Modes,
+    /// The user's own bridge as a plane or space frame (`frame_file`).
+    Frame,
 }
 
 /// `[bridge]`.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bridge {
-    /// `model`: beam | arch2d | arch3d.
+    /// `model`: beam | arch2d | arch3d | modes | frame.
     #[serde(default)]
     pub model: BridgeModel,
+    /// `modes_file` (`model = "modes"`): the modes file, relative to the scenario's folder. Read
+    /// when the scenario is loaded into [`Bridge::modes_data`]; never written back (the data is).
+    #[serde(default, skip_serializing)]
+    pub modes_file: Option<String>,
+    /// `frame_file` (`model = "frame"`): the frame file, relative to the scenario's folder, TOML or
+    /// JSON. Read into [`Bridge::frame_data`]; never written back.
+    #[serde(default, skip_serializing)]
+    pub frame_file: Option<String>,
+    /// `[bridge.modes_data]`: the modes file's contents, read from `modes_file` or given inline (an
+    /// FMU's configuration carries them so).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes_data: Option<vbi_bridge_files::ModesFile>,
+    /// `[bridge.frame_data]`: the frame file's contents, read from `frame_file` or given inline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_data: Option<vbi_bridge_files::FrameFile>,
+    /// `points`: positions along the track, m, where the Bridge FMU outputs `point[k].u` and
+    /// `point[k].a` (k from 1).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<f64>,
     /// `length`, m (beam).
     pub length: Option<f64>,
     /// `EI`, N m² (beam); or give `E` and `I`.
@@ -114,12 +137,24 @@ fn default_modes() -> usize {
 }
 
 impl Bridge {
-    /// The length of track on the bridge, m: the beam's `length`, or the arch's span.
+    /// The length of track on the bridge, m: the beam's `length`, the arch's span, the modes file's
+    /// length or the frame file's track (once read).
     pub fn span(&self) -> Option<f64> {
         match self.model {
             BridgeModel::Beam => self.length,
             BridgeModel::Arch2d | BridgeModel::Arch3d => Some(KUILENBURG_SPAN),
+            BridgeModel::Modes => self.modes_data.as_ref().map(|m| m.length),
+            BridgeModel::Frame => self.frame_data.as_ref().and_then(|f| {
+                let (first, last) = (f.track.first()?, f.track.last()?);
+                Some(f.nodes.get(*last)?.first()? - f.nodes.get(*first)?.first()?)
+            }),
         }
+    }
+
+    /// Whether the bridge is a finite-element model (arches and frame files): its modes come from
+    /// an eigensolution, and HHT-α can integrate its full system.
+    pub fn is_finite_element(&self) -> bool {
+        matches!(self.model, BridgeModel::Arch2d | BridgeModel::Arch3d | BridgeModel::Frame)
     }
 
     /// EI, from `EI` or from `E` · `I`.

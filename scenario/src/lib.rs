@@ -8,7 +8,9 @@ mod file;
 mod structure;
 mod validate;
 
-pub use validate::{MAX_CONTACTS, MAX_MODES, MAX_STEPS, number};
+pub use validate::{MAX_CONTACTS, MAX_MODES, MAX_POINTS, MAX_STEPS, number};
+/// The files a user's own bridge comes in.
+pub use vbi_bridge_files as bridge_files;
 /// The `[track]` table's types and the rail they build.
 pub use vbi_track as track;
 
@@ -52,12 +54,32 @@ pub enum ScenarioError {
 }
 
 impl Scenario {
-    /// Parses and validates a scenario from TOML text; `origin` names it in error messages.
+    /// Parses and validates a scenario from TOML text; `origin` names it in error messages, and
+    /// a `modes_file` or `frame_file` is read relative to the working directory.
     pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::parse_in(text, origin, Path::new("."))
+    }
+
+    /// [`Scenario::parse`] with the bridge's files read relative to `folder` (the scenario's).
+    pub fn parse_in(text: &str, origin: &str, folder: &Path) -> Result<Scenario, ScenarioError> {
         let mut scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             origin: origin.to_string(),
             message: e.to_string().trim_end().to_string(),
         })?;
+        let invalid =
+            |key: &str, reason: String| ScenarioError::Invalid { origin: origin.to_string(), key: key.into(), reason };
+        scenario.read_bridge_files(folder).map_err(|(key, reason)| invalid(&key, reason))?;
+        // Imported modes: all of the file's unless `modes` says otherwise.
+        let modes_given = || {
+            let table: Option<toml::Table> = toml::from_str(text).ok();
+            table.and_then(|t| t.get("bridge").and_then(|r| r.get("modes")).map(|_| ())).is_some()
+        };
+        if let Some(data) = &scenario.bridge.modes_data
+            && scenario.bridge.model == BridgeModel::Modes
+            && !modes_given()
+        {
+            scenario.bridge.modes = data.modes.len();
+        }
         // HHT-α's full system has no place for the wheelsets: unless `[run] unsprung` says
         // otherwise, the vehicle carries them.
         let unsprung_given = || {
@@ -81,11 +103,66 @@ impl Scenario {
         self.validate().map_err(|(key, reason)| ScenarioError::Invalid { origin: origin.to_string(), key, reason })
     }
 
-    /// Reads, parses and validates a scenario file.
+    /// Reads, parses and validates a scenario file (its bridge's files relative to its folder).
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
         let text =
             std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: origin.clone(), source })?;
-        Scenario::parse(&text, &origin)
+        Scenario::parse_in(&text, &origin, Scenario::folder_of(path))
+    }
+
+    /// The folder a scenario file's bridge files are read from: the file's own.
+    pub fn folder_of(path: &Path) -> &Path {
+        path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+    }
+
+    /// A text that configures the same scenario anywhere: `original` itself (its comments kept)
+    /// unless the bridge comes from a file, else the scenario written out with the file's data
+    /// inline.
+    pub fn self_contained_text(&self, original: &str) -> String {
+        if self.bridge.modes_file.is_none() && self.bridge.frame_file.is_none() {
+            return original.to_string();
+        }
+        toml::to_string(self).unwrap_or_else(|e| format!("# unwritable scenario: {e}"))
+    }
+
+    /// The files reading the scenario file `path` reads: itself, and the modes or frame file its
+    /// `[bridge]` names (from the file's keys, before any check, so that a command can keep its
+    /// outputs off them first).
+    pub fn files_read_by(path: &Path) -> Vec<std::path::PathBuf> {
+        let mut files = vec![path.to_path_buf()];
+        let table: Option<toml::Table> = std::fs::read_to_string(path).ok().and_then(|t| toml::from_str(&t).ok());
+        if let Some(bridge) = table.as_ref().and_then(|t| t.get("bridge")).and_then(|b| b.as_table()) {
+            for key in ["modes_file", "frame_file"] {
+                if let Some(name) = bridge.get(key).and_then(|v| v.as_str()) {
+                    files.push(Scenario::folder_of(path).join(name));
+                }
+            }
+        }
+        files
+    }
+
+    /// Reads `modes_file` and `frame_file` (relative to `folder`) into the bridge's data; a file
+    /// given beside the same data inline is refused, and a bad file names the key, the mode, the
+    /// station or the member.
+    fn read_bridge_files(&mut self, folder: &Path) -> Result<(), (String, String)> {
+        let b = &mut self.bridge;
+        if let Some(name) = b.modes_file.clone() {
+            if b.modes_data.is_some() {
+                return Err(("bridge.modes_file".into(), "give modes_file or [bridge.modes_data], not both".into()));
+            }
+            let file = vbi_bridge_files::ModesFile::read(&folder.join(&name))
+                .map_err(|e| ("bridge.modes_file".to_string(), e))?;
+            b.modes_data = Some(file);
+        }
+        if let Some(name) = b.frame_file.clone() {
+            if b.frame_data.is_some() {
+                return Err(("bridge.frame_file".into(), "give frame_file or [bridge.frame_data], not both".into()));
+            }
+            let file = vbi_bridge_files::FrameFile::read(&folder.join(&name))
+                .map_err(|e| ("bridge.frame_file".to_string(), e))?;
+            b.frame_data = Some(file);
+        }
+        Ok(())
     }
 }

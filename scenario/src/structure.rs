@@ -39,6 +39,8 @@ impl Scenario {
             b.mass_per_length = Some(canonical::MASS_PER_LENGTH);
         }
         b.damping_ratio = 0.0;
+        // A bridge file's data travels inline: its path is not structure.
+        (b.modes_file, b.frame_file) = (None, None);
         let t = &mut s.train;
         (t.speed, t.speed_kmh) = (Some(canonical::SPEED), None);
         for v in &mut t.vehicle {

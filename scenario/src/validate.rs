@@ -19,6 +19,9 @@ pub const STEPS_PER_WAVELENGTH: f64 = 4.0;
 /// by it).
 pub const MAX_MODES: usize = 2000;
 
+/// The most output points (`[bridge] points`) a scenario may have.
+pub const MAX_POINTS: usize = 100;
+
 /// A number as a message shows it: positional where that is short, else with an exponent (1e-300,
 /// not three hundred zeros).
 pub fn number(v: f64) -> String {
@@ -276,12 +279,22 @@ impl Scenario {
                 ("bridge.mass_per_length", b.mass_per_length),
             ];
             if let Some((key, _)) = given.iter().find(|(_, v)| v.is_some()) {
-                return fail(
-                    *key,
-                    "the tied-arch models are the Kuilenburgse spoorbrug from the thesis's data (App. M, N): they take no beam properties; remove it",
-                );
+                let why = match b.model {
+                    BridgeModel::Modes => {
+                        "imported modes carry their own length and frequencies: they take no beam properties; remove it"
+                    }
+                    BridgeModel::Frame => {
+                        "a frame file's sections and nodes give the bridge: it takes no beam properties; remove it"
+                    }
+                    _ => {
+                        "the tied-arch models are the Kuilenburgse spoorbrug from the thesis's data (App. M, N): they take no beam properties; remove it"
+                    }
+                };
+                return fail(*key, why);
             }
         }
+        self.validate_bridge_files()?;
+        self.validate_points()?;
         if let Some(f) = b.max_frequency {
             if b.model == BridgeModel::Beam {
                 return fail(
@@ -321,6 +334,59 @@ impl Scenario {
         self.validate_integrator()
     }
 
+    /// `modes_file` with `model = "modes"`, `frame_file` with `model = "frame"`, each file checked.
+    fn validate_bridge_files(&self) -> Check {
+        let b = &self.bridge;
+        let (modes, frame) =
+            (b.modes_data.is_some() || b.modes_file.is_some(), b.frame_data.is_some() || b.frame_file.is_some());
+        match b.model {
+            BridgeModel::Modes => {
+                let Some(data) = &b.modes_data else {
+                    return fail(
+                        "bridge.modes_file",
+                        "is required for model = \"modes\" (a JSON modes file, relative to the scenario)",
+                    );
+                };
+                data.check().map_err(|f| ("bridge.modes_data".to_string(), f.to_string()))?;
+                if frame {
+                    return fail("bridge.frame_file", "belongs to model = \"frame\"");
+                }
+            }
+            BridgeModel::Frame => {
+                let Some(data) = &b.frame_data else {
+                    return fail(
+                        "bridge.frame_file",
+                        "is required for model = \"frame\" (a TOML or JSON frame file, relative to the scenario)",
+                    );
+                };
+                data.check().map_err(|f| ("bridge.frame_data".to_string(), f.to_string()))?;
+                if modes {
+                    return fail("bridge.modes_file", "belongs to model = \"modes\"");
+                }
+            }
+            _ if modes => return fail("bridge.modes_file", "belongs to model = \"modes\""),
+            _ if frame => return fail("bridge.frame_file", "belongs to model = \"frame\""),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// `points`: at most [`MAX_POINTS`], each on the track of the bridge.
+    fn validate_points(&self) -> Check {
+        let points = &self.bridge.points;
+        if points.len() > MAX_POINTS {
+            return fail("bridge.points", format!("at most {MAX_POINTS} points, got {}", points.len()));
+        }
+        let span = self.bridge.span().unwrap_or(f64::INFINITY);
+        if let Some((k, x)) = points.iter().enumerate().find(|(_, x)| !(x.is_finite() && (0.0..=span).contains(*x))) {
+            return fail(
+                "bridge.points",
+                format!("point {} at {} m is not on the bridge's track (0 to {} m)", k + 1, number(*x), number(span)),
+            );
+        }
+        Ok(())
+    }
+
     /// `integrator` and `hht_alpha`: HHT-α works on a finite-element bridge's full system, with
     /// Rayleigh damping (a modal ratio has no full-system matrix), the wheelsets in the vehicle.
     fn validate_integrator(&self) -> Check {
@@ -331,10 +397,10 @@ impl Scenario {
             }
             return Ok(());
         }
-        if b.model == BridgeModel::Beam {
+        if !b.is_finite_element() {
             return fail(
                 "bridge.integrator",
-                "\"hht\" integrates a finite-element model's full system (arch2d, arch3d); the beam is modal",
+                "\"hht\" integrates a finite-element model's full system (arch2d, arch3d, frame); the beam and imported modes are modal",
             );
         }
         if b.damping_ratio != 0.0 {

@@ -8,9 +8,13 @@ use vbi_scenario::Scenario;
 
 /// The subcommand.
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<()> {
-    vbi::outputs::Outputs::new(&[scenario]).check_folder("--out-dir", out_dir, &["Vehicle.fmu", "Bridge.fmu"])?;
     let text = std::fs::read_to_string(scenario).with_context(|| format!("cannot read {}", scenario.display()))?;
-    Scenario::parse(&text, &scenario.display().to_string())?;
+    let parsed = Scenario::parse_in(&text, &scenario.display().to_string(), Scenario::folder_of(scenario))?;
+    let inputs = Scenario::files_read_by(scenario);
+    let inputs: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
+    vbi::outputs::Outputs::new(&inputs).check_folder("--out-dir", out_dir, &["Vehicle.fmu", "Bridge.fmu"])?;
+    // An FMU carries its bridge's file inside its configuration.
+    let text = parsed.self_contained_text(&text);
     for (identifier, library) in fmu_libraries()? {
         let path = package(&identifier, &library, &text, out_dir)?;
         println!("wrote {}", path.display());

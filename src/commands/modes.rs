@@ -1,35 +1,74 @@
-//! `vbi modes SCENARIO [--count K] [--max-frequency F] [--json]`.
+//! `vbi modes SCENARIO [--count K] [--max-frequency F] [--json] [--export FILE.json] [--vtk DIR]`.
 
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
+use vbi::outputs::{Outputs, write_whole};
+use vbi::vtk::Mesh;
 use vbi_scenario::{BridgeModel, Scenario};
 use vbi_structure::arch::Arch;
+use vbi_structure::fe::Model;
 use vbi_verification::scenario_reference::reference_problem;
+
+/// The subcommand's options.
+pub struct ModesArgs<'a> {
+    /// The scenario.
+    pub scenario: &'a Path,
+    /// `--count`.
+    pub count: Option<usize>,
+    /// `--max-frequency`, Hz.
+    pub max_frequency: Option<f64>,
+    /// `--json`.
+    pub json: bool,
+    /// `--export FILE.json`.
+    pub export: Option<&'a Path>,
+    /// `--vtk DIR`.
+    pub vtk: Option<&'a Path>,
+    /// `--frame FILE.toml`.
+    pub frame: Option<&'a Path>,
+}
 
 /// The subcommand: the natural frequencies (Hz, ascending) with each mode's kind and effective
 /// vertical mass (Γ² for mass-normalised modes, Chopra §13.2.5). The beam's f_n = (nπ/L)² √(EI/m) / 2π
 /// (thesis eq. D.11) bend it vertically with effective mass 8 m L / (nπ)² for odd n and 0 for even
 /// n; a finite-element bridge's come from its frame (the Bridge FMU's mesh): the lowest `count`, or
-/// with `max_frequency` all up to it (refused if more than `count`).
-pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: bool) -> Result<()> {
+/// with `max_frequency` all up to it (refused if more than `count`); imported modes are the file's
+/// the cut-off keeps (their mass distribution unknown: no kind or effective mass). `--export`
+/// writes the modes the Bridge FMU keeps in the modes-file format, `--vtk` the mesh and its modes.
+pub fn run(args: ModesArgs) -> Result<()> {
+    let ModesArgs { scenario: path, count, max_frequency, json, export, vtk, frame } = args;
     // Without --count: the lowest 10, or with --max-frequency every mode up to it (at most the
     // model's degrees of freedom and the most modes a scenario keeps).
     let given = count;
     let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
-    if count == 0 {
-        bail!("--count must be at least 1");
-    }
     if let Some(f) = max_frequency
         && !(f > 0.0 && f <= 1000.0)
     {
         bail!("--max-frequency {f}: give a frequency between 0 and 1000 Hz");
     }
-    let scenario = Scenario::load(path)?;
-    let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<f64>) = match scenario.bridge.model {
-        BridgeModel::Arch2d | BridgeModel::Arch3d => {
-            let arch = if scenario.bridge.model == BridgeModel::Arch2d { Arch::Plane } else { Arch::Space };
-            let (frame, _) = vbi_structure::arch::frame_of(arch);
+    let mut scenario = Scenario::load(path)?;
+    let outputs = Outputs::new(&Scenario::files_read_by(path).iter().map(|p| p.as_path()).collect::<Vec<_>>());
+    if let Some(file) = export {
+        outputs.check("--export", file)?;
+    }
+    if let Some(dir) = vtk {
+        outputs.check_folder("--vtk", dir, &["modes.vtk"])?;
+    }
+    if let Some(file) = frame {
+        outputs.check("--frame", file)?;
+        return write_frame(&scenario, path, file);
+    }
+    if export.is_some() || vtk.is_some() {
+        // The modes the Bridge FMU keeps, with --count or --max-frequency in place of the scenario's.
+        if given.is_some() || max_frequency.is_some() {
+            (scenario.bridge.modes, scenario.bridge.max_frequency) = (count, max_frequency);
+            scenario.check(&path.display().to_string())?;
+        }
+        return write_modes(&scenario, path, export, vtk);
+    }
+    let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<Option<f64>>) = match scenario.bridge.model {
+        BridgeModel::Arch2d | BridgeModel::Arch3d | BridgeModel::Frame => {
+            let (frame, _) = frame_of(&scenario)?;
             if given.is_some_and(|c| c > frame.dofs()) {
                 bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
             }
@@ -39,13 +78,19 @@ pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: 
             (
                 modes.frequencies(),
                 info.iter().map(|i| i.kind.as_str()).collect(),
-                info.iter().map(|i| i.vertical_mass).collect(),
+                info.iter().map(|i| Some(i.vertical_mass)).collect(),
             )
+        }
+        BridgeModel::Modes => {
+            let data = scenario.bridge.modes_data.as_ref().context("no modes file")?;
+            let track = vbi_structure::imported::track_modes(data, count, max_frequency).map_err(anyhow::Error::msg)?;
+            let n = track.modes();
+            ((0..n).map(|k| track.omega(k) / std::f64::consts::TAU).collect(), vec!["imported"; n], vec![None; n])
         }
         BridgeModel::Beam => {
             if max_frequency.is_some() {
                 bail!(
-                    "--max-frequency is for the finite-element bridges (arch2d, arch3d); the beam's modes are closed forms"
+                    "--max-frequency is for the finite-element bridges and imported modes; the beam's modes are closed forms"
                 );
             }
             // The beam's modes do not depend on the train or the rail.
@@ -59,7 +104,7 @@ pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: 
             (
                 (1..=count).map(|n| crossing.beam.natural_frequency(n)).collect(),
                 vec!["vertical"; count],
-                (1..=count).map(effective).collect(),
+                (1..=count).map(|n| Some(effective(n))).collect(),
             )
         }
     };
@@ -71,8 +116,161 @@ pub fn run(path: &Path, count: Option<usize>, max_frequency: Option<f64>, json: 
     } else {
         println!("  n  frequency   kind          effective vertical mass");
         for (n, f) in frequencies.iter().enumerate() {
-            println!("{:>3}  {f:>8.4} Hz  {:<12}  {:.4e} kg", n + 1, kinds[n], masses[n]);
+            let mass = masses[n].map_or("-".to_string(), |m| format!("{m:.4e} kg"));
+            println!("{:>3}  {f:>8.4} Hz  {:<12}  {mass}", n + 1, kinds[n]);
         }
     }
     Ok(())
+}
+
+/// A finite-element bridge's frame and track nodes: the built-in arches' or the frame file's.
+fn frame_of(scenario: &Scenario) -> Result<(Model, Vec<usize>)> {
+    match scenario.bridge.model {
+        BridgeModel::Arch2d => Ok(vbi_structure::arch::frame_of(Arch::Plane)),
+        BridgeModel::Arch3d => Ok(vbi_structure::arch::frame_of(Arch::Space)),
+        BridgeModel::Frame => {
+            let file = scenario.bridge.frame_data.as_ref().context("no frame file")?;
+            vbi_structure::frame_file::model_of(file).map_err(|f| anyhow::anyhow!("frame_file: {f}"))
+        }
+        _ => bail!("the bridge has no frame"),
+    }
+}
+
+/// `--frame`: a finite-element bridge as a frame file, its sections named after the built-in
+/// arches' members where they are theirs.
+fn write_frame(scenario: &Scenario, path: &Path, file: &Path) -> Result<()> {
+    let (model, track) = frame_of(scenario)?;
+    let known: Vec<(&str, [f64; 7])> = match scenario.bridge.model {
+        BridgeModel::Arch2d => {
+            let (arch, girder, hanger) = vbi_structure::frame::arch2d::sections();
+            let v = |s: vbi_structure::frame::element::Section| {
+                [s.youngs_modulus, 0.0, s.area, s.second_moment, 0.0, 0.0, s.mass_per_length]
+            };
+            vec![("arch", v(arch)), ("girder", v(girder)), ("hanger", v(hanger))]
+        }
+        BridgeModel::Arch3d => {
+            let s = vbi_structure::space::arch3d::sections();
+            let v = |s: vbi_structure::space::element::SpaceSection| {
+                [s.youngs_modulus, s.shear_modulus, s.area, s.iy, s.iz, s.torsion, s.mass_per_length]
+            };
+            vec![
+                ("arch", v(s.arch)),
+                ("main-girder", v(s.main_girder)),
+                ("hanger", v(s.hanger)),
+                ("longitudinal-girder", v(s.longitudinal_girder)),
+                ("end-girder", v(s.end_girder)),
+                ("girder-a", v(s.girder_a)),
+                ("transverse-girder", v(s.transverse_girder)),
+                ("portal", v(s.portal)),
+                ("arch-bracing", v(s.arch_bracing)),
+                ("bottom-bracing", v(s.bottom_bracing)),
+            ]
+        }
+        _ => vec![],
+    };
+    let name = |_: usize, values: &[f64; 7]| {
+        known.iter().find(|(_, v)| v.map(f64::to_bits) == values.map(f64::to_bits)).map(|(n, _)| n.to_string())
+    };
+    let description = match scenario.bridge.model {
+        BridgeModel::Arch2d => "The 2D model of the Kuilenburgse spoorbrug (Komen 2016, App. M), as vbi's Bridge FMU meshes it: girder elements of 1.103 m, 3 elements per arch segment and per hanger".to_string(),
+        BridgeModel::Arch3d => "The 3D model of the Kuilenburgse spoorbrug (Komen 2016, App. N), as vbi's Bridge FMU meshes it: longitudinal girders in 1.103 m elements, other members in elements of at most 3 m; the track on the longitudinal girder at z = 7.15 m".to_string(),
+        _ => format!("the frame of {}", path.display()),
+    };
+    let frame = vbi_structure::frame_file::frame_file_of(&model, &track, description, name);
+    let text = if file.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        serde_json::to_string(&frame)?
+    } else {
+        frame.to_toml().map_err(anyhow::Error::msg)?
+    };
+    write_whole(file, text.as_bytes())?;
+    eprintln!("{} nodes, {} member groups written to {}", frame.nodes.len(), frame.members.len(), file.display());
+    Ok(())
+}
+
+/// Stations a beam's modes are exported at: 16 a half-wave of the highest mode, at least 100.
+fn beam_elements(modes: usize) -> usize {
+    (16 * modes).max(100)
+}
+
+/// `--export` and `--vtk`: the modes the Bridge FMU keeps.
+fn write_modes(scenario: &Scenario, path: &Path, export: Option<&Path>, vtk: Option<&Path>) -> Result<()> {
+    let bridge = vbi_bridge_model::BridgeFmu::modal_bridge(scenario).map_err(anyhow::Error::msg)?;
+    let track = bridge.as_track_modes(beam_elements(bridge.modes())).map_err(anyhow::Error::msg)?;
+    if let Some(file) = export {
+        let description = format!(
+            "the modes of {} as vbi's Bridge FMU keeps them ({} bridge, {} modes)",
+            path.display(),
+            format!("{:?}", scenario.bridge.model).to_lowercase(),
+            track.modes()
+        );
+        let damping = |n: usize| Some(bridge.damping(n + 1)).filter(|z| *z > 0.0);
+        let modes = vbi_structure::imported::modes_file_of(&track, description, damping);
+        write_whole(file, modes.to_json().as_bytes())?;
+        eprintln!(
+            "{} modes, {:.4} to {:.4} Hz, written to {}",
+            modes.modes.len(),
+            modes.modes[0].frequency_hz,
+            modes.modes[modes.modes.len() - 1].frequency_hz,
+            file.display()
+        );
+    }
+    if let Some(dir) = vtk {
+        let frequencies: Vec<f64> = (0..track.modes()).map(|n| track.omega(n) / std::f64::consts::TAU).collect();
+        let mesh = match scenario.bridge.model {
+            BridgeModel::Beam | BridgeModel::Modes => {
+                let points: Vec<[f64; 3]> = track.stations().iter().map(|&x| [x, 0.0, 0.0]).collect();
+                let lines = (1..points.len()).map(|k| [k - 1, k]).collect();
+                let modes = frequencies
+                    .iter()
+                    .enumerate()
+                    .map(|(n, &f)| (f, (0..points.len()).map(|k| [0.0, track.nodal(k, n)[0], 0.0]).collect()))
+                    .collect();
+                Mesh { points, lines, modes }
+            }
+            _ => frame_mesh(scenario, &track)?,
+        };
+        std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
+        let file = dir.join("modes.vtk");
+        write_whole(&file, mesh.to_vtk(&format!("vbi modes of {}", path.display())).as_bytes())?;
+        eprintln!(
+            "{} points, {} lines, {} modes written to {}",
+            mesh.points.len(),
+            mesh.lines.len(),
+            mesh.modes.len(),
+            file.display()
+        );
+    }
+    Ok(())
+}
+
+/// A frame's nodes and members with the kept modes' translations at every node (the kept modes
+/// are those of the frame's eigensolution whose frequencies the track's keep).
+fn frame_mesh(scenario: &Scenario, track: &vbi_structure::track::TrackModes) -> Result<Mesh> {
+    let (frame, _) = frame_of(scenario)?;
+    let b = &scenario.bridge;
+    let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
+    let all = frame.modes(count.min(frame.dofs()), b.max_frequency).map_err(anyhow::Error::msg)?;
+    let (points, lines, per_node, translations): (Vec<[f64; 3]>, Vec<[usize; 2]>, usize, usize) = match &frame {
+        Model::Plane(f) => {
+            (f.nodes.iter().map(|p| [p[0], p[1], 0.0]).collect(), f.members.iter().map(|m| m.nodes).collect(), 3, 2)
+        }
+        Model::Space(f) => (f.nodes.clone(), f.members.iter().map(|m| m.nodes).collect(), 6, 3),
+    };
+    let mut modes = Vec::new();
+    let mut from = 0;
+    for n in 0..track.modes() {
+        let omega = track.omega(n);
+        // The frame's mode of this frequency (the track keeps a subset, in order; a repeated
+        // frequency's next mode after the last one taken).
+        let Some(col) = all.omega[from..].iter().position(|w| (w - omega).abs() <= 1e-12 * omega).map(|c| c + from)
+        else {
+            continue;
+        };
+        from = col + 1;
+        let shape = (0..points.len())
+            .map(|k| std::array::from_fn(|d| if d < translations { all.shapes[(per_node * k + d, col)] } else { 0.0 }))
+            .collect();
+        modes.push((omega / std::f64::consts::TAU, shape));
+    }
+    Ok(Mesh { points, lines, modes })
 }

@@ -31,7 +31,8 @@ pub struct ProfileArgs<'a> {
 /// The subcommand.
 pub fn run(args: ProfileArgs<'_>) -> Result<()> {
     if let Some(out) = args.out {
-        vbi::outputs::Outputs::new(&[args.scenario]).check("--out", out)?;
+        let read = Scenario::files_read_by(args.scenario);
+        vbi::outputs::Outputs::new(&read.iter().map(|p| p.as_path()).collect::<Vec<_>>()).check("--out", out)?;
     }
     let mut scenario = Scenario::load(args.scenario)?;
     let origin = args.scenario.display();

@@ -32,7 +32,8 @@ pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
 /// The subcommand.
 pub fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<()> {
     if let Some(out) = out {
-        vbi::outputs::Outputs::new(&[path]).check("--out", out)?;
+        let read = Scenario::files_read_by(path);
+        vbi::outputs::Outputs::new(&read.iter().map(|p| p.as_path()).collect::<Vec<_>>()).check("--out", out)?;
     }
     let scenario = Scenario::load(path)?;
     let started = std::time::Instant::now();

@@ -34,7 +34,9 @@ pub struct RideArgs<'a> {
 
 /// The subcommand.
 pub fn run(args: RideArgs<'_>) -> Result<()> {
-    vbi::outputs::Outputs::new(&[args.scenario]).check_folder("--out", args.out, &["index.html", "ride.json"])?;
+    let read = Scenario::files_read_by(args.scenario);
+    let read: Vec<&std::path::Path> = read.iter().map(|p| p.as_path()).collect();
+    vbi::outputs::Outputs::new(&read).check_folder("--out", args.out, &["index.html", "ride.json"])?;
     let scenario = Scenario::load(args.scenario)?;
     vbi::ride::check(&scenario, args.measurements).with_context(|| args.scenario.display().to_string())?;
     let Some(track) = &scenario.track else { bail!("{} has no [track] to calibrate", args.scenario.display()) };

@@ -39,7 +39,8 @@ pub struct RunArgs<'a> {
 /// A path made absolute with its folder resolved (the file itself need not exist yet).
 /// Refuses outputs that would overwrite an input or each other.
 fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
-    let inputs: Vec<&Path> = [Some(args.scenario), args.settings].into_iter().flatten().collect();
+    let read = Scenario::files_read_by(args.scenario);
+    let inputs: Vec<&Path> = read.iter().map(|p| p.as_path()).chain(args.settings).collect();
     let outputs: Vec<(&str, &Path)> =
         [("--out", args.out), ("--ssp", args.ssp)].into_iter().filter_map(|(n, p)| p.map(|p| (n, p))).collect();
     let policy = vbi::outputs::Outputs::new(&inputs);
@@ -86,7 +87,8 @@ fn with_overrides(path: &Path, overrides: &toml::Table) -> Result<Scenario> {
         }
         toml::to_string(&table).ok()
     };
-    match Scenario::parse(&text, &origin) {
+    let folder = Scenario::folder_of(path);
+    match Scenario::parse_in(&text, &origin, folder) {
         Ok(mut scenario) => {
             scenario.run = overridden(&scenario.run, overrides)
                 .with_context(|| format!("{origin}: the command line's run settings"))?;
@@ -95,7 +97,9 @@ fn with_overrides(path: &Path, overrides: &toml::Table) -> Result<Scenario> {
         }
         Err(e) if overrides.is_empty() => Err(e.into()),
         Err(e) => {
-            match merged().map(|m| Scenario::parse(&m, &format!("{origin} with the command line's run settings"))) {
+            match merged()
+                .map(|m| Scenario::parse_in(&m, &format!("{origin} with the command line's run settings"), folder))
+            {
                 Some(Ok(scenario)) => Ok(scenario),
                 Some(Err(with)) if matches!(e, vbi_scenario::ScenarioError::Invalid { .. }) => Err(with.into()),
                 _ => Err(e.into()),

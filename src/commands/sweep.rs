@@ -43,7 +43,9 @@ struct StudyFile {
 pub fn run(args: SweepArgs<'_>) -> Result<()> {
     let origin = args.scenario.display().to_string();
     let text = std::fs::read_to_string(args.scenario).with_context(|| format!("cannot read {origin}"))?;
-    let scenario = Scenario::parse(&text, &origin)?;
+    let scenario = Scenario::parse_in(&text, &origin, Scenario::folder_of(args.scenario))?;
+    // The study's record configures the same scenario from any folder.
+    let text = scenario.self_contained_text(&text);
     let values = if args.parameter == Parameter::Seed { seeds(args.range)? } else { range(args.range)? };
     let study = Study { scenario, parameter: args.parameter, values };
     study.check(&origin)?;
@@ -52,7 +54,12 @@ pub fn run(args: SweepArgs<'_>) -> Result<()> {
         None => (1, 1),
     };
     // The study writes case files, study.json, sweep.csv, sweep.svg and seeds.csv: no input inside.
-    vbi::outputs::Outputs::new(&[args.scenario]).check_folder("--out", args.out, &[])?;
+    let inputs = Scenario::files_read_by(args.scenario);
+    vbi::outputs::Outputs::new(&inputs.iter().map(|p| p.as_path()).collect::<Vec<_>>()).check_folder(
+        "--out",
+        args.out,
+        &[],
+    )?;
     std::fs::create_dir_all(args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let record = StudyFile { scenario: text, parameter: study.parameter, values: study.values.clone() };
     let study_path = args.out.join("study.json");

@@ -97,6 +97,11 @@ pub fn build(arch: Arch, kept: Kept) -> Result<Arc<FeBridge>, String> {
 /// Builds the bridge with the modes `kept`; an error names the cut-off as `max_frequency`.
 fn built(arch: Arch, kept: Kept) -> Result<Arc<FeBridge>, String> {
     let (frame, track_nodes) = frame_of(arch);
+    built_from(frame, &track_nodes, kept)
+}
+
+/// Builds the bridge of a frame with the modes `kept`.
+fn built_from(frame: Model, track_nodes: &[usize], kept: Kept) -> Result<Arc<FeBridge>, String> {
     let modes = frame.modes(kept.count, kept.max_frequency).map_err(|e| format!("max_frequency: {e}"))?;
     if modes.omega.is_empty() {
         let first = frame.modes(1, None)?.frequencies().first().copied().unwrap_or(f64::NAN);
@@ -105,7 +110,7 @@ fn built(arch: Arch, kept: Kept) -> Result<Arc<FeBridge>, String> {
             kept.max_frequency.unwrap_or_default()
         ));
     }
-    let track = Arc::new(frame.track_modes(&modes, &track_nodes)?.moving_the_track(TRACK_SHARE)?);
+    let track = Arc::new(frame.track_modes(&modes, track_nodes)?.moving_the_track(TRACK_SHARE)?);
     Ok(Arc::new(FeBridge { mass: frame.mass(), frame, modes, track }))
 }
 
@@ -138,4 +143,37 @@ pub fn full_system(arch: Arch) -> Result<Arc<crate::hht::FullSystem>, String> {
         frame.full_system(&track).map(Arc::new)
     })
     .clone()
+}
+
+/// Slots of the frame files' bridges, by the file's text and the modes kept.
+type FrameCache = Mutex<Vec<((String, Option<u64>, usize), Arc<OnceLock<Result<Arc<FeBridge>, String>>>)>>;
+
+/// The bridge of a frame file with the modes `kept`, built or from this process's cache (one slot
+/// per file and modes kept).
+pub fn build_frame(file: &vbi_bridge_files::FrameFile, kept: Kept) -> Result<Arc<FeBridge>, String> {
+    static CACHE: OnceLock<FrameCache> = OnceLock::new();
+    let text = file.to_toml()?;
+    let key = (text, kept.max_frequency.map(f64::to_bits), kept.count);
+    let slot = {
+        let mut slots = CACHE.get_or_init(Default::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        match slots.iter().find(|(k, _)| *k == key) {
+            Some((_, slot)) => slot.clone(),
+            None => {
+                let slot = Arc::new(OnceLock::new());
+                slots.push((key, slot.clone()));
+                slot
+            }
+        }
+    };
+    slot.get_or_init(|| {
+        let (frame, track) = crate::frame_file::model_of(file).map_err(|f| format!("frame_file: {f}"))?;
+        built_from(frame, &track, kept)
+    })
+    .clone()
+}
+
+/// The full system of a frame file's model with its track (for HHT-α).
+pub fn frame_full_system(file: &vbi_bridge_files::FrameFile) -> Result<Arc<crate::hht::FullSystem>, String> {
+    let (frame, track) = crate::frame_file::model_of(file).map_err(|f| format!("frame_file: {f}"))?;
+    frame.full_system(&track).map(Arc::new)
 }

@@ -234,8 +234,11 @@ impl ModalBeam {
         [self.length, self.bending_stiffness, self.mass_per_length, self.damping_ratio, a_m, a_k]
     }
 
-    /// Mode n's (from 1) damping ratio: the one ratio, or Rayleigh's.
+    /// Mode n's (from 1) damping ratio: an imported mode's own, else the one ratio, or Rayleigh's.
     pub fn damping(&self, n: usize) -> f64 {
+        if let Some(own) = self.track.as_ref().and_then(|t| t.damping(n - 1)) {
+            return own;
+        }
         match self.rayleigh {
             Some([a_m, a_k]) => {
                 let w = self.circular_frequency(n);
@@ -540,5 +543,26 @@ impl ModalBeam {
             Rail { u: w, v: w_t + v * w_x, a: w_tt + 2.0 * v * w_xt + v * v * w_xx }
         }));
         at_x
+    }
+}
+
+impl ModalBeam {
+    /// Its kept modes as mass-normalised track modes: a finite-element or imported track's own;
+    /// the beam's sines φ_n = sin(nπx/L) / √(m L / 2) (eq. D.12 over the modal mass, eq. D.20) and
+    /// their slopes at `elements` + 1 equal stations, each with its damping ratio.
+    pub fn as_track_modes(&self, elements: usize) -> Result<TrackModes, String> {
+        if let Some(track) = &self.track {
+            return Ok(TrackModes::clone(track));
+        }
+        let elements = elements.max(1);
+        let nodes: Vec<f64> = (0..=elements).map(|k| self.length * k as f64 / elements as f64).collect();
+        let scale = self.modal_mass().sqrt().recip();
+        let mut values = Vec::with_capacity(2 * nodes.len() * self.modes());
+        for &x in &nodes {
+            self.for_each_mode(x, |_, s, d, _| values.extend([scale * s, scale * d]));
+        }
+        let omega = (1..=self.modes()).map(|n| self.circular_frequency(n)).collect();
+        let track = TrackModes::new(nodes, values, omega)?;
+        Ok(track.with_damping((1..=self.modes()).map(|n| Some(self.damping(n))).collect()))
     }
 }

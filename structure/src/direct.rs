@@ -281,8 +281,9 @@ impl DirectBridge {
     }
 
     /// The outputs' free part and gain for contacts at their positions and speeds (loads ignored)
-    /// and the points `midspan`, `quarter`; computed once per point and positions.
-    pub fn response(&mut self, contacts: &[ContactLoad], midspan: f64, quarter: f64) -> Result<&Response, String> {
+    /// and the section outputs `sections` (place, and 0 for the displacement or 2 for the
+    /// acceleration); computed once per point and positions.
+    pub fn response(&mut self, contacts: &[ContactLoad], sections: &[(f64, usize)]) -> Result<&Response, String> {
         if self.work.response.is_none() {
             self.predict()?;
             let factor = self.factor()?;
@@ -316,7 +317,7 @@ impl DirectBridge {
                     })
                     .collect()
             };
-            let rows = 3 * count + 3;
+            let rows = 3 * count + sections.len();
             let mut response =
                 Response { contacts: count, free: Vec::with_capacity(rows), gain: Vec::with_capacity(rows * count) };
             for contact in contacts {
@@ -327,7 +328,7 @@ impl DirectBridge {
                     response.gain.extend(g.iter().map(|g| g[r]));
                 }
             }
-            for (x, r) in [(midspan, 0), (quarter, 0), (midspan, 2)] {
+            for &(x, r) in sections {
                 response.free.push(s.rail(x, 0.0, [&free_u, &free_v, free_a])[r]);
                 response.gain.extend(gains(x, 0.0).iter().map(|g| g[r]));
             }

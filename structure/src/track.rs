@@ -27,6 +27,8 @@ pub struct TrackModes {
     products: Vec<f64>,
     /// The values again, per node: every mode's v, then every mode's θ.
     split: Vec<f64>,
+    /// Each mode's own damping ratio, where it has one (imported modes).
+    damping: Vec<Option<f64>>,
 }
 
 /// Gauss–Legendre points on [−1, 1] and weights, 6 points (exact to degree 11).
@@ -115,7 +117,7 @@ impl TrackModes {
             .flat_map(|k| (0..2).flat_map(move |s| (0..modes).map(move |n| (k, s, n))))
             .map(|(k, s, n)| values[2 * (k * modes + n) + s])
             .collect();
-        Ok(TrackModes { nodes, values, omega, wavenumber, products, split })
+        Ok(TrackModes { damping: vec![None; modes], nodes, values, omega, wavenumber, products, split })
     }
 
     /// The element under x and its Hermite rows N, N', N'' over (v_a, θ_a, v_b, θ_b).
@@ -191,7 +193,32 @@ impl TrackModes {
             .flat_map(|k| kept.iter().flat_map(move |&n| [2 * (k * modes + n), 2 * (k * modes + n) + 1]))
             .map(|i| self.values[i])
             .collect();
-        TrackModes::new(self.nodes.clone(), values, kept.iter().map(|&n| self.omega[n]).collect())
+        let track = TrackModes::new(self.nodes.clone(), values, kept.iter().map(|&n| self.omega[n]).collect())?;
+        Ok(track.with_damping(kept.iter().map(|&n| self.damping[n]).collect()))
+    }
+
+    /// The same modes with their own damping ratios (one entry per mode; none: the bridge's).
+    pub fn with_damping(mut self, damping: Vec<Option<f64>>) -> Self {
+        if damping.len() == self.omega.len() {
+            self.damping = damping;
+        }
+        self
+    }
+
+    /// Mode n's (from 0) own damping ratio, if it has one.
+    pub fn damping(&self, n: usize) -> Option<f64> {
+        self.damping[n]
+    }
+
+    /// The track's nodes, m from x = 0.
+    pub fn stations(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    /// Mode n's (from 0) displacement and slope at node k.
+    pub fn nodal(&self, k: usize, n: usize) -> [f64; 2] {
+        let i = 2 * (k * self.modes() + n);
+        [self.values[i], self.values[i + 1]]
     }
 
     /// The shapes of `modes` along the track's nodes `track` (ascending x, the first at x = 0): at

@@ -10,8 +10,14 @@ fn run(alpha: f64, zeta: f64, h: f64) -> f64 {
 }
 
 fn run_with(alpha: f64, zeta: f64, h: f64, modes: usize) -> f64 {
-    let reference =
-        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: zeta, modes };
+    let reference = Beam {
+        table: None,
+        length: 25.0,
+        bending_stiffness: 8.323e9,
+        mass_per_length: 2303.0,
+        damping_ratio: zeta,
+        modes,
+    };
     let speed = speed_for_parameter(&reference, alpha);
     let mut beam = ModalBeam::new(25.0, 8.323e9, 2303.0, zeta, modes);
     let mut cache = StepCache::default();

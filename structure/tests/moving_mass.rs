@@ -14,8 +14,14 @@ fn masses() -> Vec<(f64, f64)> {
 
 /// The reference: each mass as an unsprung mass under a negligible sprung one (1 g on 1 N/m).
 fn reference(end: f64) -> vbi_reference::Solution {
-    let beam =
-        Beam { length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio: 0.0, modes: 10 };
+    let beam = Beam {
+        table: None,
+        length: 25.0,
+        bending_stiffness: 2.87e9 * 2.90,
+        mass_per_length: 2303.0,
+        damping_ratio: 0.0,
+        modes: 10,
+    };
     let riders = masses()
         .into_iter()
         .map(|(offset, m)| SprungMass { unsprung_mass: m, ..SprungMass::new(offset, 1e-3, 1.0, 0.0) })

@@ -331,9 +331,14 @@ impl ScenarioFmus {
     }
 
     /// The default recorded columns (DESIGN.md): bridge midspan and quarter deflections, midspan
-    /// acceleration, and per contact the body displacement and acceleration and the wheel load.
+    /// acceleration, each output point's deflection and acceleration, and per contact the body displacement and acceleration and the wheel load.
     pub fn default_column_names(&self) -> Vec<String> {
         let mut names = vec!["bridge.midspan.u".to_string(), "bridge.quarter.u".into(), "bridge.midspan.a".into()];
+        let points = self.origin.as_ref().map_or(0, |(s, _)| s.bridge.points.len());
+        for k in 1..=points {
+            names.push(format!("bridge.point[{k}].u"));
+            names.push(format!("bridge.point[{k}].a"));
+        }
         for i in 1..=self.contacts {
             names.push(format!("vehicle.body[{i}].u"));
             names.push(format!("vehicle.body[{i}].a"));

@@ -129,6 +129,7 @@ impl MatlabRun {
 /// The 25 m beam of the scripts: E = 2.87e9 N/m², I = (1/12)·1.63·2.77³ = 2.887 m⁴, 2303 kg/m.
 pub fn script_beam_25m(modes: usize) -> Beam {
     Beam {
+        table: None,
         length: 25.0,
         bending_stiffness: 2.87e9 * script_inertia(),
         mass_per_length: 2303.0,
@@ -156,7 +157,7 @@ pub fn single_mass_script(modes: usize) -> Crossing {
 /// value in the code behind Figs. K.4–K.6); the script's end time is 2(L + 8)/v.
 pub fn two_mass_script(length: f64, modes: usize) -> Crossing {
     Crossing::of_masses(
-        Beam { length, bending_stiffness: 8.67e10 * script_inertia(), ..script_beam_25m(modes) },
+        Beam { table: None, length, bending_stiffness: 8.67e10 * script_inertia(), ..script_beam_25m(modes) },
         27.78,
         GRAVITY,
         vec![script_bogie(0.0), script_bogie(8.0)],

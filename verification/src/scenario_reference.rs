@@ -2,7 +2,8 @@
 //! moving forces, or a preset consist as 1-DOF, 2-DOF or full-coach vehicles.
 
 use vbi_reference::{
-    Beam, CoachBogie, Crossing, FullCoach, MovingForce, SolveOptions, SprungMass, Suspension, Tolerances, TwoDofBogie,
+    Beam, CoachBogie, Crossing, FullCoach, ModeTable, MovingForce, SolveOptions, SprungMass, Suspension, Tolerances,
+    TwoDofBogie,
 };
 use vbi_scenario::{Bogie, BridgeModel, Consist, Scenario, TrainModel};
 
@@ -17,13 +18,14 @@ pub struct NotCovered {
 }
 
 /// The crossing and solve options of a (validated) scenario, for the cases the reference covers:
-/// `bridge.model = "beam"` with any train.
+/// `bridge.model = "beam"` or `"modes"` (the modes file's tabulated shapes) with any train.
 pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions), NotCovered> {
     let b = &scenario.bridge;
-    if b.model != BridgeModel::Beam {
+    if !matches!(b.model, BridgeModel::Beam | BridgeModel::Modes) {
         return Err(NotCovered {
             key: "bridge.model".into(),
-            reason: "the reference covers the simply supported beam only (model = \"beam\")".into(),
+            reason: "the reference covers the simply supported beam and imported modes (model = \"beam\" or \"modes\")"
+                .into(),
         });
     }
     if b.rayleigh.is_some() {
@@ -45,14 +47,31 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         });
     }
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
-    let crossing = Crossing::of_masses(
-        Beam {
+    let beam = match &b.modes_data {
+        Some(data) if b.model == BridgeModel::Modes => {
+            // As the Bridge FMU: with max_frequency, every mode up to it.
+            let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
+            let table = mode_table(data, count, b.max_frequency)?;
+            Beam {
+                length: table.span(),
+                bending_stiffness: 1.0,
+                mass_per_length: 1.0,
+                damping_ratio: b.damping_ratio,
+                modes: table.modes(),
+                table: Some(std::sync::Arc::new(table)),
+            }
+        }
+        _ => Beam {
+            table: None,
             length: b.length.ok_or_else(|| missing("bridge.length"))?,
             bending_stiffness: b.ei().ok_or_else(|| missing("bridge.EI"))?,
             mass_per_length: b.mass_per_length.ok_or_else(|| missing("bridge.mass_per_length"))?,
             damping_ratio: b.damping_ratio,
             modes: b.modes,
         },
+    };
+    let crossing = Crossing::of_masses(
+        beam,
         scenario.train.speed_ms(),
         scenario.run.gravity,
         vec![],
@@ -79,6 +98,21 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         tolerances: Tolerances { rtol: scenario.reference.rtol, atol: scenario.reference.atol },
     };
     Ok((crossing, options))
+}
+
+/// The modes of a modes file the cut-off keeps (the lowest `modes`, none above `max_frequency`), as
+/// the reference's own table.
+fn mode_table(
+    data: &vbi_scenario::bridge_files::ModesFile,
+    modes: usize,
+    max_frequency: Option<f64>,
+) -> Result<ModeTable, NotCovered> {
+    let kept = data.modes.iter().take(modes).take_while(|m| max_frequency.is_none_or(|f| m.frequency_hz <= f));
+    let kept: Vec<_> = kept.map(|m| (m.shape.clone(), m.slope.clone(), m.frequency_hz, m.damping_ratio)).collect();
+    let mut stations = data.stations.clone();
+    let last = stations.len() - 1;
+    stations[last] = data.length;
+    ModeTable::new(stations, kept).map_err(|e| NotCovered { key: "bridge.modes_file".into(), reason: e.to_string() })
 }
 
 /// The consist's vehicles as the train model has them (thesis App. C.3): a 1-DOF sprung mass per bogie

@@ -35,8 +35,14 @@ fn peaks_converge_in_modes() {
 /// α ≈ 0.6 (Frýba 1999, §1.3: 1.743 at α = 0.618), and tends to 1 as α → 0.
 #[test]
 fn dynamic_amplification_reproduces_fryba() {
-    let beam =
-        Beam { length: 25.0, bending_stiffness: 8.323e9, mass_per_length: 2303.0, damping_ratio: 0.0, modes: 10 };
+    let beam = Beam {
+        table: None,
+        length: 25.0,
+        bending_stiffness: 8.323e9,
+        mass_per_length: 2303.0,
+        damping_ratio: 0.0,
+        modes: 10,
+    };
     let alphas: Vec<f64> = (1..=30).map(|k| 0.05 * k as f64).collect();
     let rows = dynamic_amplification(&beam, &alphas, 4000);
     let top = rows.iter().max_by(|a, b| a.overall.total_cmp(&b.overall)).unwrap();

@@ -30,6 +30,8 @@ enum Slot {
     MidspanA,
     Unsprung(usize),
     Energy,
+    PointU(usize),
+    PointA(usize),
 }
 
 /// The bridge FMU's model.
@@ -58,6 +60,9 @@ pub struct BridgeFmu {
     step_speed: Vec<f64>,
     /// How it is integrated in time.
     method: Method,
+    /// The output points along the track, m (`[bridge] points`).
+    #[serde(default)]
+    points: Vec<f64>,
     #[serde(skip)]
     cache: StepCache,
     #[serde(skip)]
@@ -76,6 +81,15 @@ enum Kind {
         /// The frame's mass, kg.
         mass: f64,
     },
+    /// A frame file's finite-element model, with its total mass, kg.
+    Frame {
+        /// The frame's mass, kg.
+        mass: f64,
+        /// Its lowest natural frequency, Hz, for HHT-α (which keeps no modes); NaN otherwise.
+        first_frequency: f64,
+    },
+    /// Imported modes (a modes file).
+    Imported,
 }
 
 impl Kind {
@@ -84,6 +98,8 @@ impl Kind {
         match (self, other) {
             (Kind::Beam, Kind::Beam) => true,
             (Kind::Arch { arch: a, mass: m }, Kind::Arch { arch: b, mass: n }) => a == b && m.to_bits() == n.to_bits(),
+            (Kind::Frame { mass: m, .. }, Kind::Frame { mass: n, .. }) => m.to_bits() == n.to_bits(),
+            (Kind::Imported, Kind::Imported) => true,
             _ => false,
         }
     }
@@ -130,6 +146,7 @@ impl BridgeFmu {
     fn first_frequency(&self) -> f64 {
         match (self.kind, &self.method) {
             (Kind::Arch { arch, .. }, Method::Hht(_)) => vbi_structure::arch::first_frequency(arch).unwrap_or(f64::NAN),
+            (Kind::Frame { first_frequency, .. }, Method::Hht(_)) => first_frequency,
             _ => self.beam.circular_frequency(1) / (2.0 * std::f64::consts::PI),
         }
     }
@@ -148,7 +165,11 @@ impl BridgeFmu {
             1 => Slot::QuarterU,
             2 => Slot::MidspanA,
             j if j - 3 < self.contacts => Slot::Unsprung(j - 3),
-            _ => Slot::Energy,
+            j if j - 3 == self.contacts => Slot::Energy,
+            j => {
+                let p = j - 4 - self.contacts;
+                if p % 2 == 0 { Slot::PointU(p / 2) } else { Slot::PointA(p / 2) }
+            }
         }
     }
 
@@ -171,29 +192,47 @@ impl BridgeFmu {
             let mut o = std::mem::take(&mut self.outputs);
             self.loads_into(&mut o.loads, false);
             let b = &self.beam;
+            let (n, points) = (self.contacts, self.points.len());
             o.values.clear();
+            let sections = self.sections();
             if let Method::Hht(direct) = &mut self.method {
-                let response = direct.response(&o.loads, 0.5 * b.length, 0.25 * b.length);
+                let response = direct.response(&o.loads, &sections);
                 match response {
-                    Ok(r) => o.values.extend((0..3 * self.contacts + 3).map(|k| r.value(k, &self.force))),
+                    Ok(r) => o.values.extend((0..3 * n + 3 + 2 * points).map(|k| r.value(k, &self.force))),
                     Err(e) => {
                         self.outputs = o;
                         return Err(e);
                     }
                 }
-            } else if self.wheelsets_on_bridge() {
-                let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
-                o.values.extend(o.rails.iter().flat_map(|r| [r.u, r.v, r.a]));
-                o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
             } else {
-                if !o.response_valid {
-                    b.rail_response(&o.loads, 0.5 * b.length, &mut o.response);
-                    o.sections = [b.deflection(0.5 * b.length), b.deflection(0.25 * b.length)];
-                    o.response_valid = true;
+                // The points ride along as contacts at rest without load: their rail is the bridge's
+                // deflection and acceleration there.
+                o.loads.extend(self.points.iter().map(|&x| ContactLoad {
+                    x,
+                    speed: 0.0,
+                    force: [0.0; 3],
+                    unsprung_mass: 0.0,
+                }));
+                let mut at_points = Vec::with_capacity(2 * points);
+                if self.wheelsets_on_bridge() {
+                    let midspan_a = b.rails_and_acceleration(&o.loads, 0.5 * b.length, &mut o.scratch, &mut o.rails);
+                    o.values.extend(o.rails[..n].iter().flat_map(|r| [r.u, r.v, r.a]));
+                    o.values.extend([b.deflection(0.5 * b.length), b.deflection(0.25 * b.length), midspan_a]);
+                    at_points.extend(o.rails[n..].iter().zip(&self.points).flat_map(|(r, &x)| [b.deflection(x), r.a]));
+                } else {
+                    if !o.response_valid {
+                        b.rail_response(&o.loads, 0.5 * b.length, &mut o.response);
+                        o.sections = [b.deflection(0.5 * b.length), b.deflection(0.25 * b.length)];
+                        o.response_valid = true;
+                    }
+                    let (r, f) = (&o.response, &self.force);
+                    o.values.extend((0..n).flat_map(|i| [r.free[i].u, r.free[i].v, r.acceleration(i, f)]));
+                    o.values.extend([o.sections[0], o.sections[1], r.acceleration(n + points, f)]);
+                    let point = |j: usize| [b.deflection(self.points[j]), r.acceleration(n + j, f)];
+                    at_points.extend((0..points).flat_map(point));
                 }
-                let (r, n) = (&o.response, self.contacts);
-                o.values.extend((0..n).flat_map(|i| [r.free[i].u, r.free[i].v, r.acceleration(i, &self.force)]));
-                o.values.extend([o.sections[0], o.sections[1], r.acceleration(n, &self.force)]);
+                o.values.extend(at_points);
+                o.loads.truncate(n);
             }
             o.valid = true;
             self.outputs = o;
@@ -210,6 +249,15 @@ impl BridgeFmu {
                 d.moved();
             }
         }
+    }
+
+    /// The section outputs' places and kinds (0 displacement, 2 acceleration), in the outputs'
+    /// order: midspan.u, quarter.u, midspan.a, then point[k].u, point[k].a.
+    fn sections(&self) -> Vec<(f64, usize)> {
+        let l = self.beam.length;
+        let mut s = vec![(0.5 * l, 0), (0.25 * l, 0), (0.5 * l, 2)];
+        s.extend(self.points.iter().flat_map(|&x| [(x, 0), (x, 2)]));
+        s
     }
 
     /// The bridge's kinetic and strain energy, J: Σ M_n (q̇_n² + ω_n² q_n²) / 2 over the kept modes
@@ -283,14 +331,18 @@ impl Model for BridgeFmu {
                 Variable::parameter("EI", b.bending_stiffness, "N.m2", "bending stiffness"),
                 Variable::parameter("mass_per_length", b.mass_per_length, "kg/m", "mass per unit length"),
             ],
-            Kind::Arch { .. } => vec![
+            Kind::Arch { .. } | Kind::Frame { .. } | Kind::Imported => vec![
                 Variable::fixed_local("length", "m", "length of track on the bridge, fixed by the model"),
                 Variable::fixed_local(
                     "first_frequency",
                     "Hz",
                     "lowest natural frequency: of the kept modes, or with HHT-alpha the frame's own",
                 ),
-                Variable::fixed_local("mass", "kg", "total mass of the finite-element model"),
+                if self.kind == Kind::Imported {
+                    Variable::fixed_local("modes", "1", "number of imported modes kept")
+                } else {
+                    Variable::fixed_local("mass", "kg", "total mass of the finite-element model")
+                },
             ],
         };
         let mut v = bridge;
@@ -343,7 +395,7 @@ impl Model for BridgeFmu {
         let sections = if self.is_hht() { all_inputs.clone() } else { vec![] };
         v.push(Variable::output("midspan.u", "m", "deflection at x = L/2", sections.clone()));
         v.push(Variable::output("quarter.u", "m", "deflection at x = L/4", sections));
-        v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs));
+        v.push(Variable::output("midspan.a", "m/s2", "acceleration at x = L/2", all_inputs.clone()));
         for i in 0..self.contacts {
             let mut p = Variable::parameter(
                 format!("contact[{}].unsprung_mass", i + 1),
@@ -365,6 +417,22 @@ impl Model for BridgeFmu {
             "kinetic and strain energy of the bridge (the kept modes, or HHT's full system), with the wheelsets' kinetic energy where this FMU carries them",
             energy_inputs,
         ));
+        let point_inputs = if self.is_hht() { all_inputs.clone() } else { vec![] };
+        for (k, x) in self.points.iter().enumerate() {
+            let p = k + 1;
+            v.push(Variable::output(
+                format!("point[{p}].u"),
+                "m",
+                format!("deflection at point {p}, x = {x} m"),
+                point_inputs.clone(),
+            ));
+            v.push(Variable::output(
+                format!("point[{p}].a"),
+                "m/s2",
+                format!("acceleration at point {p}, x = {x} m"),
+                all_inputs.clone(),
+            ));
+        }
         for p in v.iter_mut().take(PARAMETERS) {
             p.variability = Variability::Fixed;
         }
@@ -382,7 +450,8 @@ impl Model for BridgeFmu {
             Slot::Parameter(0) => b.length,
             Slot::Parameter(1) if self.kind != Kind::Beam => self.first_frequency(),
             Slot::Parameter(2) if self.kind != Kind::Beam => match self.kind {
-                Kind::Arch { mass, .. } => mass,
+                Kind::Arch { mass, .. } | Kind::Frame { mass, .. } => mass,
+                Kind::Imported => self.beam.modes() as f64,
                 Kind::Beam => f64::NAN,
             },
             Slot::Parameter(1) => b.bending_stiffness,
@@ -400,6 +469,8 @@ impl Model for BridgeFmu {
             Slot::MidspanA => self.output(3 * n + 2).unwrap_or(f64::NAN),
             Slot::Unsprung(i) => self.unsprung[i],
             Slot::Energy => self.energy().unwrap_or(f64::NAN),
+            Slot::PointU(j) => self.output(3 * n + 3 + 2 * j).unwrap_or(f64::NAN),
+            Slot::PointA(j) => self.output(3 * n + 4 + 2 * j).unwrap_or(f64::NAN),
         }
     }
 
@@ -456,8 +527,8 @@ impl Model for BridgeFmu {
             // G times the seed, for every output (the end state is affine in the loads).
             let mut loads = std::mem::take(&mut self.outputs.loads);
             self.loads_into(&mut loads, false);
-            let (b, n) = (&self.beam, self.contacts);
-            let (midspan, quarter) = (0.5 * b.length, 0.25 * b.length);
+            let n = self.contacts;
+            let sections = self.sections();
             let rows: Vec<Option<usize>> = unknowns
                 .iter()
                 .map(|&u| match self.slot(u) {
@@ -467,12 +538,14 @@ impl Model for BridgeFmu {
                     Slot::MidspanU => Some(3 * n),
                     Slot::QuarterU => Some(3 * n + 1),
                     Slot::MidspanA => Some(3 * n + 2),
+                    Slot::PointU(j) => Some(3 * n + 3 + 2 * j),
+                    Slot::PointA(j) => Some(3 * n + 4 + 2 * j),
                     _ => None,
                 })
                 .collect();
             let energy: Vec<bool> = unknowns.iter().map(|&u| self.slot(u) == Slot::Energy).collect();
             let Method::Hht(direct) = &mut self.method else { return None };
-            let mut result = direct.response(&loads, midspan, quarter).map(|response| {
+            let mut result = direct.response(&loads, &sections).map(|response| {
                 for (o, row) in out.iter_mut().zip(&rows) {
                     *o = row.map_or(0.0, |k| response.gain_times(k, &f));
                 }
@@ -491,11 +564,12 @@ impl Model for BridgeFmu {
             if let Err(e) = self.output(0) {
                 return Some(Err(e));
             }
-            let (r, n) = (&self.outputs.response, self.contacts);
+            let (r, n, points) = (&self.outputs.response, self.contacts, self.points.len());
             for (o, &u) in out.iter_mut().zip(unknowns) {
                 *o = match self.slot(u) {
                     Slot::A(i) => r.gain_times(i, &f),
-                    Slot::MidspanA => r.gain_times(n, &f),
+                    Slot::MidspanA => r.gain_times(n + points, &f),
+                    Slot::PointA(j) => r.gain_times(n + j, &f),
                     _ => 0.0,
                 };
             }
@@ -504,9 +578,9 @@ impl Model for BridgeFmu {
         let mut loads = Vec::new();
         self.loads_into(&mut loads, false);
         // The mode shapes at the contacts and at midspan, once for all the seeds at these positions.
-        let points = || self.x.iter().copied().chain([0.5 * self.beam.length]);
+        let points = || self.x.iter().copied().chain([0.5 * self.beam.length]).chain(self.points.iter().copied());
         let mut cache = std::mem::take(&mut self.outputs.jacobian_shapes);
-        let same = cache.0.len() == self.contacts + 1 && cache.0.iter().copied().eq(points());
+        let same = cache.0.len() == self.contacts + 1 + self.points.len() && cache.0.iter().copied().eq(points());
         if !same || cache.1.len() != cache.0.len() * self.beam.modes() {
             cache.0.clear();
             cache.0.extend(points());
@@ -525,6 +599,7 @@ impl Model for BridgeFmu {
                 Slot::A(i) if self.beam.rail_on_span(self.x[i]) => sum(i),
                 Slot::A(_) => 0.0,
                 Slot::MidspanA => sum(n),
+                Slot::PointA(j) => sum(n + 1 + j),
                 _ => 0.0,
             };
         }
@@ -590,9 +665,13 @@ impl Model for BridgeFmu {
             ("force rates", saved.force_rate.len(), n),
             ("unsprung masses", saved.unsprung.len(), n),
             ("step speeds", if saved.step_speed.is_empty() { n } else { saved.step_speed.len() }, n),
+            ("output points", saved.points.len(), self.points.len()),
         ];
         if let Some((what, have, want)) = sizes.iter().find(|(_, have, want)| have != want) {
             return Err(format!("it has {have} {what}, this bridge {want}"));
+        }
+        if saved.points.iter().zip(&self.points).any(|(a, b)| a.to_bits() != b.to_bits()) {
+            return Err("its output points are not this bridge's".into());
         }
         let values = saved.beam.q.iter().chain(&saved.beam.qd).chain(&saved.x).chain(&saved.force);
         let values = values.chain(saved.x_rate.iter().flatten()).chain(&saved.x_curvature).chain(&saved.step_speed);
@@ -646,18 +725,35 @@ impl BridgeFmu {
     /// The model of a configuration, with the modes of a finite-element bridge or without.
     fn configured(config: &str, with_modes: bool) -> Result<Self, String> {
         let s = Scenario::parse(config, "config.toml").map_err(|e| e.to_string())?;
+        Self::of_scenario(&s, with_modes)
+    }
+
+    /// The bridge a scenario's Bridge FMU steps by modal superposition (whatever its integrator):
+    /// the modes kept, their shapes along the track and their damping.
+    pub fn modal_bridge(scenario: &Scenario) -> Result<ModalBeam, String> {
+        let mut s = scenario.clone();
+        (s.bridge.integrator, s.bridge.hht_alpha) = (Integrator::Modal, None);
+        Ok(Self::of_scenario(&s, true)?.beam)
+    }
+
+    /// The model of a (validated) scenario, with the modes of a finite-element bridge or without.
+    fn of_scenario(s: &Scenario, with_modes: bool) -> Result<Self, String> {
         let n = s.contact_count();
         let b = &s.bridge;
         let required = |v: Option<f64>, key: &str| v.ok_or_else(|| format!("{key} is required"));
         let arch = match b.model {
-            BridgeModel::Beam => None,
             BridgeModel::Arch2d => Some(Arch::Plane),
             BridgeModel::Arch3d => Some(Arch::Space),
+            _ => None,
         };
         // HHT-α integrates the full system: the modes are not computed for it.
         let modal = b.integrator == Integrator::Modal;
-        let (beam, kind) = match arch {
-            None => (
+        let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
+        let kept = Kept { count, max_frequency: b.max_frequency };
+        let span = b.span().ok_or("bridge: the length of track on the bridge is not known")?;
+        let frame_file = || b.frame_data.as_ref().ok_or_else(|| "bridge.frame_data is required".to_string());
+        let (beam, kind) = match (b.model, arch) {
+            (BridgeModel::Beam, _) => (
                 ModalBeam::new(
                     required(b.length, "bridge.length")?,
                     required(b.ei(), "bridge.EI")?,
@@ -667,23 +763,47 @@ impl BridgeFmu {
                 ),
                 Kind::Beam,
             ),
-            Some(arch) if with_modes && modal => {
-                let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
-                let fe = vbi_structure::arch::build(arch, Kept { count, max_frequency: b.max_frequency })
+            (BridgeModel::Modes, _) => {
+                let data = b.modes_data.as_ref().ok_or("bridge.modes_data is required")?;
+                let track = vbi_structure::imported::track_modes(data, count, b.max_frequency)
                     .map_err(|e| format!("bridge.{e}"))?;
+                (ModalBeam::on_track(std::sync::Arc::new(track), b.damping_ratio), Kind::Imported)
+            }
+            (_, Some(arch)) if with_modes && modal => {
+                let fe = vbi_structure::arch::build(arch, kept).map_err(|e| format!("bridge.{e}"))?;
                 (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), Kind::Arch { arch, mass: fe.mass })
             }
-            Some(arch) => {
+            (_, Some(arch)) => {
                 let (frame, _) = vbi_structure::arch::frame_of(arch);
-                let span = vbi_structure::frame::arch2d::SPAN;
                 (ModalBeam::new(span, 0.0, 0.0, b.damping_ratio, 0), Kind::Arch { arch, mass: frame.mass() })
+            }
+            (_, None) if with_modes && modal => {
+                let fe = vbi_structure::arch::build_frame(frame_file()?, kept).map_err(|e| format!("bridge.{e}"))?;
+                let kind = Kind::Frame { mass: fe.mass, first_frequency: f64::NAN };
+                (ModalBeam::on_track(fe.track.clone(), b.damping_ratio), kind)
+            }
+            (_, None) => {
+                let (frame, _) = vbi_structure::frame_file::model_of(frame_file()?)
+                    .map_err(|f| format!("bridge.frame_data: {f}"))?;
+                let first_frequency = if with_modes {
+                    frame.modes(1, None)?.frequencies().first().copied().unwrap_or(f64::NAN)
+                } else {
+                    f64::NAN
+                };
+                (
+                    ModalBeam::new(span, 0.0, 0.0, b.damping_ratio, 0),
+                    Kind::Frame { mass: frame.mass(), first_frequency },
+                )
             }
         };
         let mut beam = beam;
         beam.rayleigh = b.rayleigh;
         let method = match (b.integrator, arch) {
-            (Integrator::Hht, Some(arch)) if with_modes => {
-                let system = vbi_structure::arch::full_system(arch)?;
+            (Integrator::Hht, arch) if with_modes => {
+                let system = match arch {
+                    Some(arch) => vbi_structure::arch::full_system(arch)?,
+                    None => vbi_structure::arch::frame_full_system(frame_file()?)?,
+                };
                 let alpha = b.hht_alpha.unwrap_or(vbi_scenario::THESIS_HHT_ALPHA);
                 Method::Hht(Box::new(DirectBridge::new(system, alpha, b.rayleigh.unwrap_or([0.0; 2]))?))
             }
@@ -707,6 +827,7 @@ impl BridgeFmu {
             x_curvature: vec![0.0; n],
             force_rate: vec![[0.0; 2]; n],
             step_speed: vec![],
+            points: b.points.clone(),
             cache: StepCache::default(),
             outputs: Outputs::default(),
         })

@@ -5,7 +5,7 @@ use vbi_reference::{Beam, Crossing, GRAVITY, MovingForce, SprungMass};
 
 /// The 25 m beam of App. E.1.3 (E = 2.87e9 N/m², I = 2.90 m⁴, 2303 kg/m).
 pub fn beam_25m(modes: usize, damping_ratio: f64) -> Beam {
-    Beam { length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio, modes }
+    Beam { table: None, length: 25.0, bending_stiffness: 2.87e9 * 2.90, mass_per_length: 2303.0, damping_ratio, modes }
 }
 
 /// The VIRM bogie of the scripts as a 1-DOF sprung mass.
