@@ -85,8 +85,14 @@ fn absurd_runs_are_refused_before_they_start() {
 #[test]
 fn the_reference_library_refuses_what_it_cannot_solve() {
     use vbi_reference::{Beam, Crossing, GRAVITY, SolveOptions, SprungMass, solve};
-    let beam =
-        |length: f64| Beam { length, bending_stiffness: 8.3e9, mass_per_length: 2303.0, damping_ratio: 0.0, modes: 10 };
+    let beam = |length: f64| Beam {
+        table: None,
+        length,
+        bending_stiffness: 8.3e9,
+        mass_per_length: 2303.0,
+        damping_ratio: 0.0,
+        modes: 10,
+    };
     let crossing = |length| {
         Crossing::of_masses(beam(length), 27.78, GRAVITY, vec![SprungMass::new(0.0, 5750.0, 1.595e6, 0.0)], vec![])
     };
