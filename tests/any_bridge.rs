@@ -32,7 +32,7 @@ impl Table {
         let text = std::fs::read_to_string(path).unwrap();
         let mut lines = text.lines();
         let header = lines.next().unwrap().split(',').map(String::from).collect();
-        Table { header, rows: lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect() }
+        Table { header, rows: lines.map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect() }
     }
 
     fn column(&self, name: &str) -> Vec<f64> {
@@ -299,4 +299,28 @@ fn the_mode_shapes_go_out_for_paraview_and_no_input_is_overwritten() {
     let out = vbi(&["modes", scenario.to_str().unwrap(), "--export", scenario.to_str().unwrap()]);
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("is an input"));
     assert_eq!(std::fs::read(&scenario).unwrap(), before);
+}
+
+/// A speed study's table carries each bridge point's peak deflection and acceleration (the deck's
+/// DAF and its EN 1990 A2 acceleration at any point), each the peak of `vbi run` at that speed.
+#[test]
+fn a_speed_study_tables_every_bridge_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("study");
+    let scenario = "scenarios/virm6-1dof-continuous-3span.toml";
+    ok(&["sweep", scenario, "--speeds", "100:140:40", "--out", study.to_str().unwrap(), "--quiet"]);
+    let table = Table::read(&study.join("sweep.csv"));
+    let text =
+        std::fs::read_to_string(root().join(scenario)).unwrap().replace("speed_kmh = 125.0", "speed_kmh = 140.0");
+    let at_140 = dir.path().join("at-140.toml");
+    std::fs::write(&at_140, text.replace("frames/", &format!("{}/", root().join("scenarios/frames").display())))
+        .unwrap();
+    let run = run_csv(&at_140, dir.path(), "run.csv");
+    let peak = |v: Vec<f64>| v.into_iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for k in 1..=3 {
+        for (what, column) in [("u", format!("bridge.point[{k}].u_peak")), ("a", format!("bridge.point[{k}].a_peak"))] {
+            let (tabled, ran) = (table.column(&column)[1], peak(run.column(&format!("bridge.point[{k}].{what}"))));
+            assert!((tabled - ran).abs() <= 1e-12 * ran, "{column}: {tabled} in the table, {ran} from vbi run");
+        }
+    }
 }

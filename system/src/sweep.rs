@@ -121,6 +121,21 @@ pub struct CaseResult {
     pub governing: String,
     /// The largest Wb RMS.
     pub wb_rms: f64,
+    /// Per output point of the bridge (`[bridge] points`): its peak deflection and acceleration
+    /// (the deck's, EN 1990 A2.4.4.2.1).
+    #[serde(default)]
+    pub points: Vec<PointPeaks>,
+}
+
+/// A bridge point's peaks over a case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PointPeaks {
+    /// `bridge.point[k]`.
+    pub name: String,
+    /// Peak |u|, m.
+    pub u_peak: f64,
+    /// Peak |a|, m/s².
+    pub a_peak: f64,
 }
 
 /// A study: the scenario, what is varied, its values.
@@ -213,8 +228,13 @@ impl Study {
             .into_iter()
             .filter(|n| n.ends_with(".a") && n.starts_with("vehicle.body"))
             .collect();
+        let points: Vec<String> = (1..=scenario.bridge.points.len()).map(|k| format!("bridge.point[{k}]")).collect();
         let mut columns = vec![Column::of(&sim, "bridge.midspan.u")?];
         columns.extend(names.iter().map(|n| Column::of(&sim, n)).collect::<vbi_cosim::Result<Vec<_>>>()?);
+        for p in &points {
+            columns.push(Column::of(&sim, &format!("{p}.u"))?);
+            columns.push(Column::of(&sim, &format!("{p}.a"))?);
+        }
         let mut recorder = Recorder::in_memory(columns, 1);
         let mut range = fmus.range_guard(&sim)?;
         let mut scheme = scheme_of(&scenario.run, sim.names())?;
@@ -244,6 +264,14 @@ impl Study {
             .map(|b| (b.name.clone(), b.peak))
             .unwrap_or_default();
         let wb_rms = bodies.iter().map(|b| b.wb_rms).fold(0.0, f64::max);
+        let points = points
+            .into_iter()
+            .map(|name| PointPeaks {
+                u_peak: vbi_reference::peak(&passage(&format!("{name}.u"))),
+                a_peak: vbi_reference::peak(&passage(&format!("{name}.a"))),
+                name,
+            })
+            .collect();
         Ok(CaseResult {
             index,
             cases: self.values.len(),
@@ -254,6 +282,7 @@ impl Study {
             peak: top,
             governing,
             wb_rms,
+            points,
         })
     }
 }
@@ -327,13 +356,14 @@ pub fn read_cases(dir: &Path, values: &[f64]) -> Result<Vec<CaseResult>> {
     Ok(cases)
 }
 
-/// A case's own consistency: every measure finite and not negative, the midspan within 100 m (any
+/// A case's own consistency: every measure (the bridge points' too) finite and not negative, the midspan within 100 m (any
 /// bridge's deflection is far below), and the top-level peak, its governing body point and the Wb
 /// RMS those of the body points.
 fn consistent(c: &CaseResult) -> Result<()> {
     let bodies = c.bodies.iter().flat_map(|b| [("peak", b.peak), ("wb_rms", b.wb_rms)]);
     let top = [("peak", c.peak), ("wb_rms", c.wb_rms), ("midspan_peak", c.midspan_peak)];
-    if let Some((name, v)) = bodies.chain(top).find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+    let points = c.points.iter().flat_map(|p| [("point u_peak", p.u_peak), ("point a_peak", p.a_peak)]);
+    if let Some((name, v)) = bodies.chain(top).chain(points).find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
         bail!("its {name} is {v}, not a finite number ≥ 0");
     }
     if c.midspan_peak > 100.0 {
@@ -352,18 +382,25 @@ fn consistent(c: &CaseResult) -> Result<()> {
     Ok(())
 }
 
-/// The table of a study: one row per case, `value,peak,wb_rms,governing,midspan_peak` and each body
-/// point's peak and Wb RMS, numbers in their shortest exact form.
+/// The table of a study: one row per case, `value,peak,wb_rms,governing,midspan_peak`, each body
+/// point's peak and Wb RMS, and each bridge point's peak deflection and acceleration, numbers in
+/// their shortest exact form.
 pub fn table(cases: &[CaseResult]) -> String {
     let mut s = String::from("value,peak,wb_rms,governing,midspan_peak");
     for b in cases.first().map_or(&[][..], |c| &c.bodies[..]) {
         s += &format!(",{0}.peak,{0}.wb_rms", b.name);
+    }
+    for p in cases.first().map_or(&[][..], |c| &c.points[..]) {
+        s += &format!(",{0}.u_peak,{0}.a_peak", p.name);
     }
     s.push('\n');
     for c in cases {
         s += &format!("{:?},{:?},{:?},{},{:?}", c.value, c.peak, c.wb_rms, c.governing, c.midspan_peak);
         for b in &c.bodies {
             s += &format!(",{:?},{:?}", b.peak, b.wb_rms);
+        }
+        for p in &c.points {
+            s += &format!(",{:?},{:?}", p.u_peak, p.a_peak);
         }
         s.push('\n');
     }

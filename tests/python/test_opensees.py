@@ -59,32 +59,44 @@ def test_opensees_gives_the_frequencies_of_vbi_modes(tmp_path):
     assert abs(peak - (2 / (3 * 12000.0 * 20.0)) ** 0.5) < 1e-3 * peak
 
 
-def test_a_moving_load_over_imported_opensees_modes_gives_opensees_history(tmp_path):
-    # 100 kN at 30 m/s over the continuous girder: vbi's FMUs on the 40 lowest OpenSees modes (to
-    # 240 Hz) against OpenSees's Newmark history of the full model at 1 ms, loads spread on the
-    # nodes; deflections in each span's middle to 1 % of the peak.
-    modes = tmp_path / "girder-modes.json"
-    opensees(ROOT / "scripts" / "opensees-modes.py", ROOT / "scenarios" / "frames" / "continuous-3span.toml", modes, "--count", 40)
-    scenario = tmp_path / "girder.toml"
+def passage_against_opensees(tmp_path, frame, count, speed, points, nodes):
+    """vbi's FMUs on the lowest `count` OpenSees modes of `frame` under 100 kN at `speed` (m/s),
+    against OpenSees's Newmark history of the full model at 1 ms (loads spread on the nodes): the
+    largest difference and the peak of each point's deflection."""
+    modes = tmp_path / f"{frame}.json"
+    opensees(ROOT / "scripts" / "opensees-modes.py", ROOT / "scenarios" / "frames" / frame, modes, "--count", count)
+    scenario = tmp_path / f"{frame}-passage.toml"
     scenario.write_text(
-        '[bridge]\nmodel = "modes"\nmodes_file = "girder-modes.json"\npoints = [10.0, 30.0]\n\n'
-        "[train]\nspeed = 30.0\n[[train.force]]\nforce = 1e5\n\n[run]\nstep = 0.001\ngravity = 0.0\n"
+        f'[bridge]\nmodel = "modes"\nmodes_file = "{modes.name}"\npoints = [{", ".join(map(str, points))}]\n\n'
+        f"[train]\nspeed = {speed}\n[[train.force]]\nforce = 1e5\n\n[run]\nstep = 0.001\ngravity = 0.0\n"
     )
-    csv = tmp_path / "vbi.csv"
+    csv = tmp_path / f"{frame}.csv"
     vbi("run", scenario, "--quiet", "--out", csv)
     lines = csv.read_text().splitlines()
     header = lines[0].split(",")
     rows = [[float(v) for v in line.split(",")] for line in lines[1:]]
     history = json.loads(
-        opensees(HERE / "opensees_passage.py", ROOT / "scenarios" / "frames" / "continuous-3span.toml", 1e5, 30.0, 0.001, 10, 30)
+        opensees(HERE / "opensees_passage.py", ROOT / "scenarios" / "frames" / frame, 1e5, speed, 0.001, *nodes)
     )
-    times = history["time"]
-    for j, column in enumerate(["bridge.point[1].u", "bridge.point[2].u"]):
-        k = header.index(column)
+    results = []
+    for j in range(len(points)):
+        k = header.index(f"bridge.point[{j + 1}].u")
         ours = {round(r[0], 6): r[k] for r in rows}
-        pairs = [(ours[round(t, 6)], u[j]) for t, u in zip(times, history["u"]) if round(t, 6) in ours]
+        pairs = [(ours[round(t, 6)], u[j]) for t, u in zip(history["time"], history["u"]) if round(t, 6) in ours]
         assert len(pairs) > 1500, len(pairs)
-        peak = max(abs(b) for _, b in pairs)
-        worst = max(abs(a - b) for a, b in pairs)
-        assert peak > 1e-4, peak
-        assert worst <= 0.01 * peak, f"{column}: {worst:.3e} m against a peak of {peak:.3e} m"
+        results.append((max(abs(a - b) for a, b in pairs), max(abs(b) for _, b in pairs)))
+    return results
+
+
+def test_a_moving_load_over_imported_opensees_modes_gives_opensees_history(tmp_path):
+    # 100 kN at 30 m/s over the continuous girder (vbi on its 40 lowest OpenSees modes, to 240 Hz)
+    # and over the 2D arch (60 modes): each point's deflection within 1 % of its peak.
+    cases = [
+        ("continuous-3span.toml", 40, [10.0, 30.0], [10, 30]),
+        ("kuilenburg-arch2d.toml", 60, [38.605, 77.21], [35, 70]),
+    ]
+    for frame, count, points, nodes in cases:
+        for k, (worst, peak) in enumerate(passage_against_opensees(tmp_path, frame, count, 30.0, points, nodes)):
+            print(f"{frame} point {k + 1}: {worst:.3e} m against a peak of {peak:.3e} m ({worst / peak:.2%})")
+            assert peak > 1e-4, peak
+            assert worst <= 0.01 * peak, f"{frame} point {k + 1}: {worst:.3e} m against a peak of {peak:.3e} m"
