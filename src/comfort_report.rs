@@ -142,8 +142,14 @@ fn section(record: &Record, verdict: &Assessment) -> Result<String> {
     Ok(format!("{html}{history}\n{spectrum_svg}\n"))
 }
 
-/// Writes `dir/index.html` for the records and their assessments; returns its path.
-pub fn write(dir: &Path, sources: &[PathBuf], records: &[(Record, Assessment)]) -> Result<PathBuf> {
+/// Writes `dir/index.html` for the records and their assessments, with the bridge's modes along the
+/// track when the scenario is known; returns its path.
+pub fn write(
+    dir: &Path,
+    sources: &[PathBuf],
+    records: &[(Record, Assessment)],
+    scenario: Option<&vbi_scenario::Scenario>,
+) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join("index.html");
     let listed: Vec<String> = sources.iter().map(|p| escaped(&p.display().to_string())).collect();
@@ -153,6 +159,9 @@ pub fn write(dir: &Path, sources: &[PathBuf], records: &[(Record, Assessment)]) 
     );
     for (record, verdict) in records {
         html += &section(record, verdict)?;
+    }
+    if let Some(scenario) = scenario {
+        html += &crate::mode_shapes::section(scenario)?;
     }
     html += "</body></html>\n";
     crate::outputs::write_whole(&path, html.as_bytes())?;

@@ -3,6 +3,7 @@
 
 pub mod accelerations;
 pub mod comfort_report;
+pub mod mode_shapes;
 pub mod outputs;
 pub mod reference_table;
 pub mod ride;

@@ -163,6 +163,9 @@ enum Command {
         /// the extension), to start one's own bridge from.
         #[arg(long, value_name = "FILE.toml")]
         frame: Option<PathBuf>,
+        /// Write DIR/index.html: the kept modes' shapes along the track as SVG.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
     },
     /// The FMU cache (`$VBI_CACHE_DIR`, else `$XDG_CACHE_HOME/vbi/fmus` or `~/.cache/vbi/fmus`): one entry per FMU structure,
     /// one copy of each library; bounded by `$VBI_CACHE_MAX_MB` (default 1024).
@@ -330,7 +333,7 @@ fn main() -> ExitCode {
                 out: out.as_deref(),
             })
         }
-        Command::Modes { scenario, count, max_frequency, json, export, vtk, frame } => {
+        Command::Modes { scenario, count, max_frequency, json, export, vtk, frame, report } => {
             commands::modes::run(commands::modes::ModesArgs {
                 scenario: &scenario,
                 count,
@@ -339,6 +342,7 @@ fn main() -> ExitCode {
                 export: export.as_deref(),
                 vtk: vtk.as_deref(),
                 frame: frame.as_deref(),
+                report: report.as_deref(),
             })
         }
         Command::Verify { study: None, quick, out, .. } => commands::verify_report::run(quick, &out),

@@ -180,6 +180,9 @@ pub fn write(
     );
     html += &calibration_html(calibration)?;
     html += &prediction_html(prediction, records)?;
+    if let Ok(s) = vbi_scenario::Scenario::load(scenario) {
+        html += &crate::mode_shapes::section(&s)?;
+    }
     html += "</body></html>\n";
     crate::outputs::write_whole(&path, html.as_bytes())?;
     Ok(path)

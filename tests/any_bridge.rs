@@ -324,3 +324,55 @@ fn a_speed_study_tables_every_bridge_point() {
         }
     }
 }
+
+/// `--report` draws the kept modes along the track as SVG, each named with the frequency
+/// `vbi modes` gives, on every kind of bridge.
+#[test]
+fn the_report_draws_the_track_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    for scenario in ["virm6-1dof-arch2d.toml", "thesis-e1-single-25m.toml", "virm6-1dof-viaduct-2span-pier.toml"] {
+        let path = format!("scenarios/{scenario}");
+        let report = dir.path().join(scenario);
+        ok(&["modes", &path, "--report", report.to_str().unwrap()]);
+        let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+        let json: serde_json::Value = serde_json::from_slice(&ok(&["modes", &path, "--json"]).stdout).unwrap();
+        let first = json["frequencies_hz"][0].as_f64().unwrap();
+        assert!(
+            html.contains("<svg") && html.contains(&format!("mode 1, {first:.3} Hz")),
+            "{scenario}: {}",
+            &html[..400]
+        );
+    }
+}
+
+/// The other roads give the built-in passages too: the VIRM-6 on its axles (coach-axles, which the
+/// reference does not cover) over the imported 2D arch modes, and HHT-α on the 2D arch's frame file.
+#[test]
+fn coach_axles_on_imported_modes_and_hht_on_a_frame_file_give_the_built_in_passages() {
+    let dir = tempfile::tempdir().unwrap();
+    let imported = imported_arch2d(dir.path(), "coach-axles", "77.21");
+    let built_in_text = std::fs::read_to_string(root().join("scenarios/virm6-1dof-arch2d.toml"))
+        .unwrap()
+        .replace("model = \"1dof\"", "model = \"coach-axles\"");
+    let built_in = dir.path().join("axles-built-in.toml");
+    std::fs::write(&built_in, &built_in_text).unwrap();
+    let (a, b) = (run_csv(&imported, dir.path(), "axles.csv"), run_csv(&built_in, dir.path(), "axles-b.csv"));
+    for column in ["bridge.midspan.u", "vehicle.body[1].a", "vehicle.body[24].a"] {
+        let e = relative(&a.column(column), &b.column(column));
+        assert!(e < 1e-6, "coach-axles {column}: {e:e} of the peak");
+    }
+    let frame = root().join("scenarios/frames/kuilenburg-arch2d.toml");
+    let hht = |model: &str| {
+        format!(
+            "[bridge]\n{model}\nintegrator = \"hht\"\n\n[train]\nspeed_kmh = 125.0\nmodel = \"1dof\"\npreset = \"virm6\"\n\n[run]\nstep = 0.002\nend = 3.0\n"
+        )
+    };
+    let (f, g) = (dir.path().join("hht-frame.toml"), dir.path().join("hht-built-in.toml"));
+    std::fs::write(&f, hht(&format!("model = \"frame\"\nframe_file = \"{}\"", frame.display()))).unwrap();
+    std::fs::write(&g, hht("model = \"arch2d\"")).unwrap();
+    let (a, b) = (run_csv(&f, dir.path(), "hht-f.csv"), run_csv(&g, dir.path(), "hht-g.csv"));
+    for column in ["bridge.midspan.u", "bridge.midspan.a", "vehicle.body[1].a"] {
+        let e = relative(&a.column(column), &b.column(column));
+        assert!(e < 1e-9, "HHT {column}: {e:e} of the peak");
+    }
+}

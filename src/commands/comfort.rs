@@ -68,7 +68,7 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
     }
     if let Some(dir) = report {
         let sources: Vec<PathBuf> = paths.to_vec();
-        let page = vbi::comfort_report::write(dir, &sources, &records)?;
+        let page = vbi::comfort_report::write(dir, &sources, &records, None)?;
         if !json {
             println!("wrote {}", page.display());
         }

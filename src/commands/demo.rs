@@ -127,7 +127,8 @@ fn comfort_of_the_virm6(out_dir: &Path) -> Result<()> {
             vbi_comfort::scales::iso2631_perception(wb)
         );
     }
-    let page = vbi::comfort_report::write(&out_dir.join("comfort"), std::slice::from_ref(&csv), &assessed)?;
+    let page =
+        vbi::comfort_report::write(&out_dir.join("comfort"), std::slice::from_ref(&csv), &assessed, Some(&scenario))?;
     println!("wrote {} and {} (open it in a browser)", csv.display(), page.display());
     Ok(())
 }

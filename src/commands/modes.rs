@@ -26,6 +26,8 @@ pub struct ModesArgs<'a> {
     pub vtk: Option<&'a Path>,
     /// `--frame FILE.toml`.
     pub frame: Option<&'a Path>,
+    /// `--report DIR`.
+    pub report: Option<&'a Path>,
 }
 
 /// The subcommand: the natural frequencies (Hz, ascending) with each mode's kind and effective
@@ -36,7 +38,7 @@ pub struct ModesArgs<'a> {
 /// the cut-off keeps (their mass distribution unknown: no kind or effective mass). `--export`
 /// writes the modes the Bridge FMU keeps in the modes-file format, `--vtk` the mesh and its modes.
 pub fn run(args: ModesArgs) -> Result<()> {
-    let ModesArgs { scenario: path, count, max_frequency, json, export, vtk, frame } = args;
+    let ModesArgs { scenario: path, count, max_frequency, json, export, vtk, frame, report } = args;
     // Without --count: the lowest 10, or with --max-frequency every mode up to it (at most the
     // model's degrees of freedom and the most modes a scenario keeps).
     let given = count;
@@ -57,6 +59,19 @@ pub fn run(args: ModesArgs) -> Result<()> {
     if let Some(file) = frame {
         outputs.check("--frame", file)?;
         return write_frame(&scenario, path, file);
+    }
+    if let Some(dir) = report {
+        outputs.check_folder("--report", dir, &["index.html"])?;
+        std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
+        let page = dir.join("index.html");
+        let html = format!(
+            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>vbi modes</title>\n<style>body{{font-family:sans-serif;max-width:800px;margin:auto}}</style></head><body>\n<h1>The modes of {}</h1>\n{}</body></html>\n",
+            vbi::comfort_report::escaped(&path.display().to_string()),
+            vbi::mode_shapes::section(&scenario)?
+        );
+        write_whole(&page, html.as_bytes())?;
+        eprintln!("wrote {}", page.display());
+        return Ok(());
     }
     if export.is_some() || vtk.is_some() {
         // The modes the Bridge FMU keeps, with --count or --max-frequency in place of the scenario's.
