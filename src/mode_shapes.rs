@@ -6,25 +6,17 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use plotters::style::RGBColor;
 use vbi_scenario::Scenario;
+
+use vbi_verification::plot::COLOURS;
 
 use crate::comfort_report::{escaped, line_plot};
 
-/// The most modes drawn.
-pub const DRAWN: usize = 6;
+/// The most modes drawn (a colour each).
+pub const DRAWN: usize = COLOURS.len();
 
 /// Points drawn along the track per mode.
 const SAMPLES: usize = 600;
-
-const COLOURS: [RGBColor; DRAWN] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(23, 190, 207),
-];
 
 /// The section: the kept modes' count and frequency range, the lowest [`DRAWN`] shapes as SVG.
 pub fn section(scenario: &Scenario) -> Result<String> {

@@ -57,7 +57,23 @@ pub struct Kept {
 }
 
 type Key = (Arch, Option<u64>, usize);
-type Cache = Mutex<Vec<(Key, Arc<OnceLock<Result<Arc<FeBridge>, String>>>)>>;
+/// A bridge built once, or the reason it could not be.
+type Slot = Arc<OnceLock<Result<Arc<FeBridge>, String>>>;
+type Cache = Mutex<Vec<(Key, Slot)>>;
+
+/// The slot of `key` in a cache, made empty if it has none (one per key, so that threads that
+/// instantiate the same bridge at once build it once).
+fn slot_of<K: PartialEq>(cache: &Mutex<Vec<(K, Slot)>>, key: K) -> Slot {
+    let mut slots = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    match slots.iter().find(|(k, _)| *k == key) {
+        Some((_, slot)) => slot.clone(),
+        None => {
+            let slot = Slot::default();
+            slots.push((key, slot.clone()));
+            slot
+        }
+    }
+}
 
 /// The frame of a finite-element model, and its track's nodes (from x = 0): the 2D arch's girder,
 /// the 3D arch's longitudinal girder at z = 7.15 m.
@@ -80,18 +96,7 @@ pub fn frame_of(arch: Arch) -> (Model, Vec<usize>) {
 pub fn build(arch: Arch, kept: Kept) -> Result<Arc<FeBridge>, String> {
     static CACHE: OnceLock<Cache> = OnceLock::new();
     let key = (arch, kept.max_frequency.map(f64::to_bits), kept.count);
-    let slot = {
-        let mut slots = CACHE.get_or_init(Default::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        match slots.iter().find(|(k, _)| *k == key) {
-            Some((_, slot)) => slot.clone(),
-            None => {
-                let slot = Arc::new(OnceLock::new());
-                slots.push((key, slot.clone()));
-                slot
-            }
-        }
-    };
-    slot.get_or_init(|| built(arch, kept)).clone()
+    slot_of(CACHE.get_or_init(Default::default), key).get_or_init(|| built(arch, kept)).clone()
 }
 
 /// Builds the bridge with the modes `kept`; an error names the cut-off as `max_frequency`.
@@ -146,7 +151,7 @@ pub fn full_system(arch: Arch) -> Result<Arc<crate::hht::FullSystem>, String> {
 }
 
 /// Slots of the frame files' bridges, by the file's text and the modes kept.
-type FrameCache = Mutex<Vec<((String, Option<u64>, usize), Arc<OnceLock<Result<Arc<FeBridge>, String>>>)>>;
+type FrameCache = Mutex<Vec<((String, Option<u64>, usize), Slot)>>;
 
 /// The bridge of a frame file with the modes `kept`, built or from this process's cache (one slot
 /// per file and modes kept).
@@ -154,22 +159,12 @@ pub fn build_frame(file: &vbi_bridge_files::FrameFile, kept: Kept) -> Result<Arc
     static CACHE: OnceLock<FrameCache> = OnceLock::new();
     let text = file.to_toml()?;
     let key = (text, kept.max_frequency.map(f64::to_bits), kept.count);
-    let slot = {
-        let mut slots = CACHE.get_or_init(Default::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        match slots.iter().find(|(k, _)| *k == key) {
-            Some((_, slot)) => slot.clone(),
-            None => {
-                let slot = Arc::new(OnceLock::new());
-                slots.push((key, slot.clone()));
-                slot
-            }
-        }
-    };
-    slot.get_or_init(|| {
-        let (frame, track) = crate::frame_file::model_of(file).map_err(|f| format!("frame_file: {f}"))?;
-        built_from(frame, &track, kept)
-    })
-    .clone()
+    slot_of(CACHE.get_or_init(Default::default), key)
+        .get_or_init(|| {
+            let (frame, track) = crate::frame_file::model_of(file).map_err(|f| format!("frame_file: {f}"))?;
+            built_from(frame, &track, kept)
+        })
+        .clone()
 }
 
 /// The full system of a frame file's model with its track (for HHT-α).

@@ -29,7 +29,8 @@ pub struct Plot {
     pub series: Vec<Series>,
 }
 
-const COLOURS: [RGBColor; 6] = [
+/// The plots' line colours, in order (shared with the command line's HTML reports).
+pub const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
