@@ -5,6 +5,7 @@ pub mod accelerations;
 pub mod comfort_report;
 pub mod mode_shapes;
 pub mod outputs;
+pub mod plot;
 pub mod reference_table;
 pub mod ride;
 pub mod ride_report;

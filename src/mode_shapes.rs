@@ -10,7 +10,7 @@ use vbi_scenario::Scenario;
 
 use vbi_verification::plot::COLOURS;
 
-use crate::comfort_report::{escaped, line_plot};
+use crate::plot::{escaped, line_plot};
 
 /// The most modes drawn (a colour each).
 pub const DRAWN: usize = COLOURS.len();

@@ -12,7 +12,7 @@ use vbi_comfort::spectrum::amplitude;
 use vbi_comfort::weighting::WB_ISO;
 
 use crate::accelerations::Record;
-use crate::comfort_report::{escaped, line_plot};
+use crate::plot::{escaped, line_plot};
 use crate::ride::{BANDS, Calibration, Prediction, Ride};
 
 fn shares(ride: &Ride) -> String {

@@ -166,7 +166,8 @@ fn demo_runs_with_nothing_prepared() {
     // The main job: the VIRM-6's comfort per coach, and its report.
     assert_eq!(stdout.matches("not uncomfortable").count(), 6, "a verdict per coach: {stdout}");
     let page = std::fs::read_to_string(dir.join("comfort/index.html")).unwrap();
-    assert_eq!(page.matches("<svg").count(), 24, "two plots for each of the 12 body points");
+    assert_eq!(page.matches("<svg").count(), 25, "two plots for each of the 12 body points, and the bridge's modes");
+    assert!(page.contains("The bridge's modes along the track"));
 }
 
 #[test]

@@ -35,9 +35,9 @@ use crate::{Fault, number};
 
 /// The most nodes a frame file may have (the 3D arch has about a thousand).
 pub const MAX_NODES: usize = 200_000;
-/// The most nodes a plane frame may have: its matrices are dense (3 dofs a node, 10⁴ dofs are
-/// 0.8 GB a matrix).
-pub const MAX_PLANE_NODES: usize = 3300;
+/// The most nodes a plane frame may have: its matrices and eigensolution are dense (3000 degrees of
+/// freedom are 72 MB a matrix and seconds of solving; a space frame's are sparse).
+pub const MAX_PLANE_NODES: usize = 1000;
 /// The most members a frame file may have.
 pub const MAX_MEMBERS: usize = 400_000;
 
@@ -400,6 +400,16 @@ impl FrameFile {
         if count == 0 || count > MAX_MEMBERS {
             return Err(Fault::new("members", format!("needs 1 to {MAX_MEMBERS} members, got {count}")));
         }
+        let massive = |g: &Members| {
+            let s = &self.sections[&g.section];
+            s.mass_per_length.is_some_and(|m| m > 0.0) || s.density.is_some()
+        };
+        if !self.members.iter().any(massive) && self.masses.is_empty() {
+            return Err(Fault::new(
+                "sections",
+                "the frame has no mass: give a section a mass_per_length or density, or a node a lumped mass",
+            ));
+        }
         if self.supports.is_empty() {
             return Err(Fault::new("supports", "the frame has no support"));
         }
@@ -563,5 +573,32 @@ impl FrameFile {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn girder(nodes: usize, mass: f64) -> String {
+        let xs: Vec<String> = (0..nodes).map(|k| format!("[{k}.0, 0.0]")).collect();
+        let chain: Vec<String> = (0..nodes).map(|k| k.to_string()).collect();
+        format!(
+            "kind = \"plane\"\nnodes = [{}]\ntrack = [{}]\nsupports = [{{ node = 0, fixed = [\"u\", \"v\"] }}, {{ node = {}, fixed = [\"v\"] }}]\n[sections.g]\nE = 2.1e11\nA = 0.1\nI = 0.01\nmass_per_length = {mass:?}\n[[members]]\nsection = \"g\"\nchain = [{}]\n",
+            xs.join(", "),
+            chain.join(", "),
+            nodes - 1,
+            chain.join(", ")
+        )
+    }
+
+    /// A plane frame within its dense limit is read; beyond it, or without mass, it is refused at once.
+    #[test]
+    fn a_plane_frame_is_refused_past_its_dense_limit_and_without_mass() {
+        assert!(FrameFile::parse(&girder(11, 1000.0), false).is_ok());
+        let big = FrameFile::parse(&girder(MAX_PLANE_NODES + 1, 1000.0), false).unwrap_err();
+        assert_eq!(big.at, "nodes", "{big}");
+        let massless = FrameFile::parse(&girder(11, 0.0), false).unwrap_err();
+        assert_eq!(massless.at, "sections", "{massless}");
     }
 }

@@ -26,6 +26,12 @@ pub const MAX_VALUES: usize = 20_000_000;
 pub const LENGTH: (f64, f64) = (0.1, 1e4);
 /// The highest natural frequency a mode may have, Hz.
 pub const MAX_FREQUENCY_HZ: f64 = 1e4;
+/// The lowest natural frequency a mode may have, Hz (a period of 100 s: no bridge's).
+pub const MIN_FREQUENCY_HZ: f64 = 0.01;
+/// The closest two stations may be, as a share of the length.
+pub const MIN_SPACING: f64 = 1e-6;
+/// The largest |φ| a mass-normalised mode may have, 1/√kg (a 1 µg bridge's).
+pub const MAX_SHAPE: f64 = 1e3;
 
 /// A modes file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -111,6 +117,18 @@ impl ModesFile {
                 ),
             ));
         }
+        let closest = MIN_SPACING * self.length;
+        if let Some(k) = (1..s.len()).find(|&k| s[k] - s[k - 1] < closest) {
+            return Err(Fault::new(
+                format!("stations[{k}]"),
+                format!(
+                    "is {} m from stations[{}]: stations must be at least {} m apart",
+                    number(s[k] - s[k - 1]),
+                    k - 1,
+                    number(closest)
+                ),
+            ));
+        }
         let last = s[s.len() - 1];
         if (last - self.length).abs() > 1e-9 * self.length {
             return Err(Fault::new(
@@ -129,10 +147,10 @@ impl ModesFile {
         }
         for (n, mode) in self.modes.iter().enumerate() {
             let f = mode.frequency_hz;
-            if !(f.is_finite() && f > 0.0 && f <= MAX_FREQUENCY_HZ) {
+            if !(f.is_finite() && (MIN_FREQUENCY_HZ..=MAX_FREQUENCY_HZ).contains(&f)) {
                 return Err(Fault::new(
                     format!("modes[{n}].frequency_hz"),
-                    format!("must be above 0 and at most {} Hz, got {}", number(MAX_FREQUENCY_HZ), number(f)),
+                    format!("must be {} to {} Hz, got {}", MIN_FREQUENCY_HZ, number(MAX_FREQUENCY_HZ), number(f)),
                 ));
             }
             if n > 0 && f < self.modes[n - 1].frequency_hz {
@@ -158,6 +176,20 @@ impl ModesFile {
                     return Err(Fault::new(format!("modes[{n}].{key}[{k}]"), "is not a finite number"));
                 }
             }
+            // A slope: at most MAX_SHAPE's change over the closest spacing.
+            let bounds = [("shape", Some(&mode.shape), MAX_SHAPE), ("slope", mode.slope.as_ref(), MAX_SHAPE / closest)];
+            for (key, v, most) in bounds.into_iter().filter_map(|(k, v, m)| v.map(|v| (k, v, m))) {
+                if let Some(k) = v.iter().position(|x| x.abs() > most) {
+                    return Err(Fault::new(
+                        format!("modes[{n}].{key}[{k}]"),
+                        format!(
+                            "{} is beyond any mass-normalised mode's (at most {} in size, φᵀMφ = 1)",
+                            number(v[k]),
+                            number(most)
+                        ),
+                    ));
+                }
+            }
             if let Some(z) = mode.damping_ratio
                 && !(z.is_finite() && (0.0..1.0).contains(&z))
             {
@@ -166,6 +198,9 @@ impl ModesFile {
                     format!("must be in [0, 1), got {}", number(z)),
                 ));
             }
+        }
+        if self.modes.iter().all(|m| m.shape.iter().all(|v| *v == 0.0)) {
+            return Err(Fault::new("modes", "no mode moves the track: every shape is zero at every station"));
         }
         Ok(())
     }
@@ -209,6 +244,11 @@ mod tests {
             (Box::new(|f| f.modes[1].damping_ratio = Some(1.5)), "modes[1].damping_ratio"),
             (Box::new(|f| f.length = -1.0), "length"),
             (Box::new(|f| f.modes.clear()), "modes"),
+            (Box::new(|f| f.stations[1] = 1e-300), "stations[1]"),
+            (Box::new(|f| f.modes[0].frequency_hz = 1e-6), "modes[0].frequency_hz"),
+            (Box::new(|f| f.modes[0].shape[1] = 1e300), "modes[0].shape[1]"),
+            (Box::new(|f| f.modes[1].slope = Some(vec![0.0, 1e300, 0.0])), "modes[1].slope[1]"),
+            (Box::new(|f| f.modes.iter_mut().for_each(|m| m.shape = vec![0.0; 3])), "modes"),
         ];
         for (spoil, at) in cases {
             let mut f = file();

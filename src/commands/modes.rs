@@ -98,6 +98,12 @@ pub fn run(args: ModesArgs) -> Result<()> {
         }
         BridgeModel::Modes => {
             let data = scenario.bridge.modes_data.as_ref().context("no modes file")?;
+            // Without --count or --max-frequency, the modes the scenario keeps.
+            let b = &scenario.bridge;
+            let (count, max_frequency) = match (given, max_frequency) {
+                (None, None) => (if b.max_frequency.is_some() { data.modes.len() } else { b.modes }, b.max_frequency),
+                _ => (count, max_frequency),
+            };
             let track = vbi_structure::imported::track_modes(data, count, max_frequency).map_err(anyhow::Error::msg)?;
             let n = track.modes();
             ((0..n).map(|k| track.omega(k) / std::f64::consts::TAU).collect(), vec!["imported"; n], vec![None; n])

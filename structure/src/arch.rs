@@ -109,11 +109,14 @@ fn built(arch: Arch, kept: Kept) -> Result<Arc<FeBridge>, String> {
 fn built_from(frame: Model, track_nodes: &[usize], kept: Kept) -> Result<Arc<FeBridge>, String> {
     let modes = frame.modes(kept.count, kept.max_frequency).map_err(|e| format!("max_frequency: {e}"))?;
     if modes.omega.is_empty() {
+        let Some(limit) = kept.max_frequency else {
+            return Err("the frame has no mode (no mass where it can move)".into());
+        };
         let first = frame.modes(1, None)?.frequencies().first().copied().unwrap_or(f64::NAN);
-        return Err(format!(
-            "max_frequency: no mode below {} Hz (the first is at {first:.4} Hz)",
-            kept.max_frequency.unwrap_or_default()
-        ));
+        return Err(format!("max_frequency: no mode below {limit} Hz (the first is at {first:.4} Hz)"));
+    }
+    if let Some(f) = modes.frequencies().into_iter().find(|f| !(f.is_finite() && *f <= 1e4)) {
+        return Err(format!("a mode at {f:e} Hz: check the sections' stiffness and mass"));
     }
     let track = Arc::new(frame.track_modes(&modes, track_nodes)?.moving_the_track(TRACK_SHARE)?);
     Ok(Arc::new(FeBridge { mass: frame.mass(), frame, modes, track }))
@@ -162,7 +165,7 @@ pub fn build_frame(file: &vbi_bridge_files::FrameFile, kept: Kept) -> Result<Arc
     slot_of(CACHE.get_or_init(Default::default), key)
         .get_or_init(|| {
             let (frame, track) = crate::frame_file::model_of(file).map_err(|f| format!("frame_file: {f}"))?;
-            built_from(frame, &track, kept)
+            built_from(frame, &track, kept).map_err(|e| format!("frame_file: {e}"))
         })
         .clone()
 }
