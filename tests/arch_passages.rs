@@ -111,7 +111,7 @@ fn hht_in_the_bridge_fmu_agrees_with_the_modal_passages() {
         )
         .unwrap()
     };
-    let hht = |text: &str| text.replace("max_frequency = 30.0", "max_frequency = 30.0\nintegrator = \"hht\"");
+    let hht = |text: &str| text.replace("max_frequency = 30.0", "integrator = \"hht\"");
     let plane = read("arch2d");
     let cases = [(
         "2D, modes to 150 Hz",

@@ -1,5 +1,6 @@
-//! Fuzz targets (issue 13): the scenario parser, the modelDescription reader, the SSP reader and the
-//! FMU states' deserialization, fed random bytes and random mutations of valid inputs (flipped,
+//! Fuzz targets (issue 13): the scenario parser, the modelDescription reader, the SSP reader, the
+//! FMU states' deserialization, and (issues 24, 26) the modes and frame files' readers, the comfort
+//! reader and the studies' case files, fed random bytes and random mutations of valid inputs (flipped,
 //! inserted and deleted bytes, numbers replaced by extremes) by proptest, 256 cases each (more with
 //! PROPTEST_CASES). Each input is accepted or refused with a message; nothing panics, no FMU call ends
 //! in fmi2Fatal, and what is accepted keeps the reader's promises (a scenario that validates has a
@@ -116,8 +117,128 @@ fn cases() -> ProptestConfig {
     common::proptest_config(256)
 }
 
+/// A small modes file with slopes on one mode and not on the other, its damping given once.
+const MODES_FILE: &str = r#"{"description": "fuzz", "length": 20.0, "stations": [0.0, 5.0, 10.0, 15.0, 20.0], "modes": [{"frequency_hz": 4.5, "shape": [0.0, 0.0045, 0.0064, 0.0045, 0.0], "slope": [0.0014, 0.001, 0.0, -0.001, -0.0014], "damping_ratio": 0.02}, {"frequency_hz": 18.0, "shape": [0.0, 0.0064, 0.0, -0.0064, 0.0]}]}"#;
+
+/// A results CSV of two body columns and a measurement file (`time;acceleration`), 2 s at 200 Hz.
+fn records() -> [String; 2] {
+    let mut csv = String::from("time,vehicle.body[1].a,vehicle.body[2].a\n");
+    let mut measured = String::new();
+    for k in 0..400 {
+        let t = k as f64 * 0.005;
+        let a = 0.3 * (std::f64::consts::TAU * 1.2 * t).sin();
+        csv += &format!("{t},{a},{}\n", 0.5 * a);
+        measured += &format!("{t};{a}\n");
+    }
+    [csv, measured]
+}
+
+/// A case file of a speed study (as `vbi sweep` writes it).
+fn case() -> vbi_system::sweep::CaseResult {
+    use vbi_system::sweep::{BodyPoint, CaseResult, Parameter, PointPeaks};
+    CaseResult {
+        index: 0,
+        cases: 1,
+        parameter: Parameter::SpeedKmh,
+        value: 125.0,
+        midspan_peak: 0.012,
+        bodies: vec![
+            BodyPoint { name: "vehicle.body[1].a".into(), peak: 0.14, wb_rms: 0.05 },
+            BodyPoint { name: "vehicle.body[2].a".into(), peak: 0.11, wb_rms: 0.04 },
+        ],
+        peak: 0.14,
+        governing: "vehicle.body[1].a".into(),
+        wb_rms: 0.05,
+        points: vec![PointPeaks { name: "bridge.point[1]".into(), u_peak: 0.011, a_peak: 0.3 }],
+    }
+}
+
+fn frame_file() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/frames/viaduct-2span-pier.toml")).unwrap()
+}
+
 proptest! {
     #![proptest_config(cases())]
+
+    /// A modes file is refused with a place, or read into track modes that keep its promises: finite
+    /// shapes and frequencies, the file's length, its modes up to the cut-off.
+    #[test]
+    fn the_modes_file_reader_refuses_or_reads(edits in prop::collection::vec(mutation(), 1..8)) {
+        let text = String::from_utf8_lossy(&mutated(MODES_FILE.as_bytes(), &edits)).into_owned();
+        match vbi_scenario::bridge_files::ModesFile::parse(&text) {
+            Err(fault) => prop_assert!(!fault.reason.is_empty()),
+            Ok(file) => {
+                let track = vbi_structure::imported::track_modes(&file, 2000, None);
+                let track = track.map_err(|e| TestCaseError::fail(format!("a checked file failed: {e}")))?;
+                prop_assert_eq!(track.modes(), file.modes.len());
+                prop_assert!((track.span() - file.length).abs() <= 1e-9 * file.length);
+                for n in 0..track.modes() {
+                    prop_assert!(track.omega(n).is_finite() && track.omega(n) > 0.0);
+                    for k in 0..track.nodes() {
+                        prop_assert!(track.nodal(k, n).iter().all(|v| v.is_finite()), "{}", text);
+                    }
+                }
+            }
+        }
+    }
+
+    /// A record read for `vbi comfort` (a results CSV or a measurement file, mutated) is refused, or
+    /// its samples are finite and evenly spaced; its assessment refuses a sample beyond 100 g, or
+    /// gives finite measures.
+    #[test]
+    fn the_comfort_reader_refuses_or_reads(which in 0usize..2, edits in prop::collection::vec(mutation(), 1..8)) {
+        let dir = tempfile::tempdir().unwrap();
+        let name = if which == 0 { "run.csv" } else { "trip.txt" };
+        let path = dir.path().join(name);
+        std::fs::write(&path, mutated(records()[which].as_bytes(), &edits)).unwrap();
+        if let Ok(records) = vbi::accelerations::read(&path, &[]) {
+            for r in records {
+                prop_assert!(r.dt.is_finite() && r.dt > 0.0 && r.start.is_finite(), "{}: dt {}", r.name, r.dt);
+                prop_assert!(r.values.iter().all(|v| v.is_finite()), "{}", r.name);
+                // The assessment refuses a sample beyond 100 g, or rates one within with finite measures.
+                let within = r.values.iter().all(|v| v.abs() <= vbi_comfort::MAX_ACCELERATION);
+                match r.assess() {
+                    Ok(a) => {
+                        prop_assert!(within, "a sample beyond 100 g was rated");
+                        prop_assert!([a.peak, a.rms, a.wb_rms, a.vdv].iter().all(|v| v.is_finite() && *v >= 0.0));
+                    }
+                    Err(e) => prop_assert!(!e.to_string().is_empty()),
+                }
+            }
+        }
+    }
+
+    /// A study's case file, mutated, is refused by the merge, or read back consistent: measures
+    /// finite and not negative, the top-level peak its body points' largest.
+    #[test]
+    fn the_sweep_case_reader_refuses_or_reads(edits in prop::collection::vec(mutation(), 1..8)) {
+        let dir = tempfile::tempdir().unwrap();
+        let text = serde_json::to_string_pretty(&case()).unwrap();
+        std::fs::write(vbi_system::sweep::case_file(dir.path(), 0), mutated(text.as_bytes(), &edits)).unwrap();
+        if let Ok(cases) = vbi_system::sweep::read_cases(dir.path(), &[125.0]) {
+            for c in cases {
+                let top = c.bodies.iter().map(|b| b.peak).fold(0.0, f64::max);
+                prop_assert!(c.peak == top && c.midspan_peak.is_finite() && c.midspan_peak >= 0.0);
+                prop_assert!(c.points.iter().all(|p| p.u_peak.is_finite() && p.a_peak.is_finite() && p.u_peak >= 0.0));
+            }
+        }
+    }
+
+    /// A frame file is refused with a place, or becomes a model whose track starts at its first node
+    /// and whose checks pass; nothing panics.
+    #[test]
+    fn the_frame_file_reader_refuses_or_builds(edits in prop::collection::vec(mutation(), 1..8)) {
+        let text = String::from_utf8_lossy(&mutated(frame_file().as_bytes(), &edits)).into_owned();
+        if let Ok(file) = vbi_scenario::bridge_files::FrameFile::parse(&text, false) {
+            match vbi_structure::frame_file::model_of(&file) {
+                Ok((model, track)) => {
+                    prop_assert_eq!(track, file.track.clone());
+                    prop_assert!(model.mass().is_finite() && model.mass() > 0.0);
+                }
+                Err(fault) => prop_assert!(!fault.reason.is_empty()),
+            }
+        }
+    }
 
     #[test]
     fn the_scenario_parser_accepts_only_runnable_scenarios(which in 0usize..64, edits in prop::collection::vec(mutation(), 1..8)) {

@@ -120,3 +120,54 @@ fn the_bridge_fmu_never_answers_ok_with_values_that_are_not_finite() {
         assert!(e.contains("no longer finite") || e.contains("phase"), "{name} = {value:e}: {e}");
     }
 }
+
+/// The FMUs' inputs in their physical ranges (issue 26, class 6): the Bridge refuses a wheel load of
+/// 1e12 N (it answered fmi2OK with a midspan of −76 m before) and a contact 1e9 m away, naming the
+/// input; a step with ordinary inputs still runs.
+#[test]
+fn the_bridge_fmu_refuses_inputs_beyond_any_physical_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = vbi_scenario::Scenario::parse(BASE, "base").unwrap();
+    let fmus = vbi::coupled::ScenarioFmus::new(&scenario).unwrap();
+    let ssp = dir.path().join("system.ssp");
+    fmus.write_ssp(&ssp, 1.0).unwrap();
+    let system = vbi_cosim::ssp::SspSystem::open(&ssp).unwrap();
+    let index = system.structure.components.iter().position(|c| c.name == "bridge").unwrap();
+    let fmu: &Fmu = &system.fmus[index];
+    let vr = |name: &str| fmu.description.variable(name).unwrap().value_reference;
+    for (x, force, refused) in
+        [(3.0, 1e5, None), (3.0, 1e12, Some("contact[1].force")), (1e9, 1e5, Some("contact[1].x"))]
+    {
+        let mut bridge = Instance::new(fmu, "bridge", false).unwrap();
+        bridge.enter_initialization(0.0, Some(1.0)).unwrap();
+        bridge.exit_initialization().unwrap();
+        bridge.set_real(&[vr("contact[1].x"), vr("contact[1].force")], &[x, force]).unwrap();
+        let stepped = bridge.do_step(0.0, 1e-3);
+        match refused {
+            None => stepped.unwrap(),
+            Some(input) => {
+                let e = stepped.expect_err("an absurd input is refused").to_string();
+                assert!(e.contains(input), "{force:e} N at {x} m: {e}");
+            }
+        }
+    }
+}
+
+/// Rayleigh damping that makes a kept mode overdamped (ζ ≥ 1) is refused, naming the mode, as a
+/// `damping_ratio` of 1 is (issue 26, class 6); a light Rayleigh damping runs.
+#[test]
+fn rayleigh_damping_that_overdamps_a_kept_mode_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let with = |rayleigh: &str| {
+        let path = dir.path().join("r.toml");
+        std::fs::write(&path, BASE.replace("modes = 10\n", &format!("modes = 10\nrayleigh = {rayleigh}\n"))).unwrap();
+        let out = dir.path().join("r.csv");
+        vbi(&["run", path.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()])
+    };
+    let (code, stderr) = with("[0.05, 1e-4]");
+    assert_eq!(code, Some(0), "{stderr}");
+    // a_K = 0.05 s: mode 10 of the 25 m beam (ω ≈ 2.9e3 rad/s) has ζ ≈ 73.
+    let (code, stderr) = with("[0.0, 0.05]");
+    assert_ne!(code, Some(0));
+    assert!(stderr.contains("bridge.rayleigh") && stderr.contains("not below 1"), "{stderr}");
+}

@@ -31,9 +31,7 @@ fn config(which: usize, speed: f64) -> String {
         1 => read("virm6-coach-25m.toml").replace("model = \"coach\"", "model = \"2dof\""),
         2 => read("virm6-coach-25m.toml"),
         3 => read("virm6-1dof-arch2d.toml"),
-        _ => {
-            read("virm6-1dof-arch2d.toml").replace("max_frequency = 30.0", "max_frequency = 30.0\nintegrator = \"hht\"")
-        }
+        _ => read("virm6-1dof-arch2d.toml").replace("max_frequency = 30.0", "integrator = \"hht\""),
     };
     // The speed as given (the FMUs take it as a parameter; the inputs below move the contacts).
     let text = text.replace("speed_kmh = 125.0", &format!("speed = {speed}"));

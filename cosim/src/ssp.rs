@@ -210,11 +210,15 @@ impl SystemStructure {
         let file = std::fs::File::open(path).map_err(Error::io(format!("cannot open {at}")))?;
         let mut archive = zip::ZipArchive::new(file).map_err(Error::archive(format!("{at} is not a zip archive")))?;
         let mut xml = String::new();
-        archive
-            .by_name("SystemStructure.ssd")
-            .map_err(|_| bad(&at, "no SystemStructure.ssd"))?
+        let limit = crate::import::fmu::MAX_XML_BYTES;
+        let entry = archive.by_name("SystemStructure.ssd").map_err(|_| bad(&at, "no SystemStructure.ssd"))?;
+        // Counted as read: the size an archive declares can lie.
+        std::io::Read::take(entry, limit + 1)
             .read_to_string(&mut xml)
             .map_err(Error::io(format!("cannot read {at}")))?;
+        if xml.len() as u64 > limit {
+            return Err(bad(&at, format!("SystemStructure.ssd has more than {limit} bytes")));
+        }
         SystemStructure::from_ssd(&xml, &at)
     }
 }

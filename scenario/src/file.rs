@@ -81,8 +81,9 @@ pub struct Bridge {
     pub second_moment: Option<f64>,
     /// `mass_per_length`, kg/m (beam).
     pub mass_per_length: Option<f64>,
-    /// `modes`: modes kept by modal models (default 10).
-    #[serde(default = "default_modes")]
+    /// `modes`: modes kept by modal models (default 10; written out only when not the default, so
+    /// that a scenario with `max_frequency` reads back without the conflict).
+    #[serde(default = "default_modes", skip_serializing_if = "is_default_modes")]
     pub modes: usize,
     /// `max_frequency`, Hz (finite-element models): keep every mode up to it instead of the lowest
     /// `modes`.
@@ -133,10 +134,17 @@ fn two_values<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>
 }
 
 fn default_modes() -> usize {
-    10
+    Bridge::DEFAULT_MODES
+}
+
+fn is_default_modes(modes: &usize) -> bool {
+    *modes == default_modes()
 }
 
 impl Bridge {
+    /// The modes kept when `modes` is not given.
+    pub const DEFAULT_MODES: usize = 10;
+
     /// The length of track on the bridge, m: the beam's `length`, the arch's span, the modes file's
     /// length or the frame file's track (once read).
     pub fn span(&self) -> Option<f64> {

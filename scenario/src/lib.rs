@@ -8,7 +8,9 @@ mod file;
 mod structure;
 mod validate;
 
-pub use validate::{MAX_CONTACTS, MAX_MODES, MAX_POINTS, MAX_STEPS, number};
+pub use validate::{
+    MAX_CONTACT_FORCE, MAX_CONTACT_POSITION, MAX_CONTACTS, MAX_MODES, MAX_POINTS, MAX_RAIL_INPUT, MAX_STEPS, number,
+};
 /// The files a user's own bridge comes in.
 pub use vbi_bridge_files as bridge_files;
 /// The `[track]` table's types and the rail they build.
@@ -69,23 +71,35 @@ impl Scenario {
         let invalid =
             |key: &str, reason: String| ScenarioError::Invalid { origin: origin.to_string(), key: key.into(), reason };
         scenario.read_bridge_files(folder).map_err(|(key, reason)| invalid(&key, reason))?;
-        // Imported modes: all of the file's unless `modes` says otherwise.
-        let modes_given = || {
-            let table: Option<toml::Table> = toml::from_str(text).ok();
-            table.and_then(|t| t.get("bridge").and_then(|r| r.get("modes")).map(|_| ())).is_some()
-        };
+        let table: Option<toml::Table> = toml::from_str(text).ok();
+        let given = |key: &str| table.as_ref().and_then(|t| t.get("bridge")).and_then(|b| b.get(key)).is_some();
+        // Keys that would be ignored are refused: the cut-off keeps all modes up to it, and HHT-α
+        // integrates the full system (it keeps no modes).
+        if given("modes") && given("max_frequency") {
+            return Err(invalid(
+                "bridge.modes",
+                "give modes (the lowest N) or max_frequency (every mode up to it), not both".into(),
+            ));
+        }
+        if scenario.bridge.integrator == Integrator::Hht
+            && let Some(key) = ["modes", "max_frequency"].into_iter().find(|k| given(k))
+        {
+            return Err(invalid(
+                &format!("bridge.{key}"),
+                "integrator = \"hht\" integrates the full system and keeps no modes: remove it".into(),
+            ));
+        }
+        // Imported modes: all of the file's unless `modes` or `max_frequency` says otherwise.
         if let Some(data) = &scenario.bridge.modes_data
             && scenario.bridge.model == BridgeModel::Modes
-            && !modes_given()
+            && !given("modes")
+            && !given("max_frequency")
         {
             scenario.bridge.modes = data.modes.len();
         }
         // HHT-α's full system has no place for the wheelsets: unless `[run] unsprung` says
         // otherwise, the vehicle carries them.
-        let unsprung_given = || {
-            let table: Option<toml::Table> = toml::from_str(text).ok();
-            table.and_then(|t| t.get("run").and_then(|r| r.get("unsprung")).map(|_| ())).is_some()
-        };
+        let unsprung_given = || table.as_ref().and_then(|t| t.get("run")).and_then(|r| r.get("unsprung")).is_some();
         if scenario.bridge.integrator == Integrator::Hht && !unsprung_given() {
             scenario.run.unsprung = UnsprungSide::Vehicle;
         }
@@ -123,7 +137,7 @@ impl Scenario {
         if self.bridge.modes_file.is_none() && self.bridge.frame_file.is_none() {
             return original.to_string();
         }
-        toml::to_string(self).unwrap_or_else(|e| format!("# unwritable scenario: {e}"))
+        self.to_toml().unwrap_or_else(|e| format!("# unwritable scenario: {e}"))
     }
 
     /// The files reading the scenario file `path` reads: itself, and the modes or frame file its

@@ -41,6 +41,7 @@ impl Scenario {
         b.damping_ratio = 0.0;
         // A bridge file's data travels inline: its path is not structure.
         (b.modes_file, b.frame_file) = (None, None);
+
         let t = &mut s.train;
         (t.speed, t.speed_kmh) = (Some(canonical::SPEED), None);
         for v in &mut t.vehicle {
@@ -66,6 +67,17 @@ impl Scenario {
 
     /// [`Scenario::structure`] as the TOML text an FMU is configured with.
     pub fn structure_text(&self) -> String {
-        toml::to_string(&self.structure()).unwrap_or_else(|e| format!("# unwritable structure: {e}"))
+        self.structure().to_toml().unwrap_or_else(|e| format!("# unwritable structure: {e}"))
+    }
+
+    /// The scenario as TOML that reads back as it: with `integrator = "hht"`, which keeps no modes,
+    /// without `modes` and `max_frequency` (a reader refuses them beside it), and `modes` only when
+    /// it is not the default.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let mut s = self.clone();
+        if s.bridge.integrator == crate::file::Integrator::Hht {
+            (s.bridge.modes, s.bridge.max_frequency) = (crate::file::Bridge::DEFAULT_MODES, None);
+        }
+        toml::to_string(&s)
     }
 }

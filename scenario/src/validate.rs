@@ -19,6 +19,15 @@ pub const STEPS_PER_WAVELENGTH: f64 = 4.0;
 /// by it).
 pub const MAX_MODES: usize = 2000;
 
+/// The largest wheel load an FMU takes as input, N: ten times the largest force a scenario may give
+/// (its dynamic part included); beyond it a master's input is no physical load.
+pub const MAX_CONTACT_FORCE: f64 = 1e10;
+/// The largest rail displacement, velocity and acceleration a Vehicle FMU takes as input (m, m/s,
+/// m/s²): a hundred metres of deflection, the speed of sound in steel, 10⁵ g.
+pub const MAX_RAIL_INPUT: [f64; 3] = [100.0, 6e3, 1e6];
+/// The farthest a contact may be from the bridge, m (a thousand times the longest span).
+pub const MAX_CONTACT_POSITION: f64 = 1e7;
+
 /// The most output points (`[bridge] points`) a scenario may have.
 pub const MAX_POINTS: usize = 100;
 
@@ -126,6 +135,30 @@ impl Scenario {
     /// nor a huge `end` makes a run that does not end or fills the disk).
     fn validate_size(&self) -> Check {
         let b = &self.bridge;
+        if let (BridgeModel::Modes, Some(data)) = (b.model, &b.modes_data) {
+            // The whole train's weight at the station it bends most, W max_x Σ φ_n(x)² / ω_n² over
+            // the modes kept (mass-normalised modes): past a tenth of the span, no linear model holds.
+            let count = if b.max_frequency.is_some() { data.modes.len() } else { b.modes.min(data.modes.len()) };
+            let kept =
+                data.modes.iter().take(count).take_while(|m| b.max_frequency.is_none_or(|f| m.frequency_hz <= f));
+            let kept: Vec<_> = kept.collect();
+            let flexibility = (0..data.stations.len())
+                .map(|k| {
+                    kept.iter().map(|m| (m.shape[k] / (std::f64::consts::TAU * m.frequency_hz)).powi(2)).sum::<f64>()
+                })
+                .fold(0.0, f64::max);
+            let sag = weight(self) * flexibility;
+            if sag.is_nan() || sag > 0.1 * data.length {
+                return fail(
+                    "bridge.modes_file",
+                    format!(
+                        "the train's weight ({:.3e} N) would bend the bridge by {sag:.3e} m through these modes, more than a tenth of its {} m: are the shapes mass-normalised (φᵀMφ = 1, 1/√kg) and the frequencies in Hz?",
+                        weight(self),
+                        number(data.length)
+                    ),
+                );
+            }
+        }
         if let (BridgeModel::Beam, Some(length), Some(ei), Some(m)) = (b.model, b.length, b.ei(), b.mass_per_length) {
             if !ei.is_finite() {
                 return fail("bridge.EI", format!("E · I is not a finite number ({ei})"));
@@ -350,6 +383,12 @@ impl Scenario {
                 data.check().map_err(|f| ("bridge.modes_data".to_string(), f.to_string()))?;
                 if frame {
                     return fail("bridge.frame_file", "belongs to model = \"frame\"");
+                }
+                if b.modes > data.modes.len() {
+                    return fail(
+                        "bridge.modes",
+                        format!("{} modes asked, but the modes file has {}", b.modes, data.modes.len()),
+                    );
                 }
             }
             BridgeModel::Frame => {

@@ -38,7 +38,7 @@ pub const NAMES: [&str; 2] = ["vehicle", "bridge"];
 /// again (with any `--step`/`--end` already applied), so that the parameters' start values are the
 /// run's.
 pub fn fmu_config(scenario: &Scenario) -> Result<String> {
-    toml::to_string(scenario).context("cannot write the scenario for the FMUs")
+    scenario.to_toml().context("cannot write the scenario for the FMUs")
 }
 
 /// A scenario's values of the FMUs' parameters, per FMU (vehicle, bridge): (value reference, value),

@@ -187,6 +187,26 @@ impl BridgeFmu {
         }
     }
 
+    /// The inputs' physical ranges, checked when a step commits them (not when outputs are read: a
+    /// master's Newton iterates on the loads may pass through any value): a wheel load within
+    /// [`vbi_scenario::MAX_CONTACT_FORCE`], a position within [`vbi_scenario::MAX_CONTACT_POSITION`]
+    /// of the bridge.
+    fn check_inputs(&self) -> Result<(), String> {
+        let far = vbi_scenario::MAX_CONTACT_POSITION;
+        if let Some(i) = self.x.iter().position(|x| !(x.is_finite() && x.abs() <= far)) {
+            return Err(format!("contact[{}].x = {} m is not within {far:e} m of the bridge", i + 1, self.x[i]));
+        }
+        let most = vbi_scenario::MAX_CONTACT_FORCE;
+        if let Some(i) = self.force.iter().position(|f| !(f.is_finite() && f.abs() <= most)) {
+            return Err(format!(
+                "contact[{}].force = {:e} N is beyond any wheel load (at most {most:e} N either way)",
+                i + 1,
+                self.force[i]
+            ));
+        }
+        Ok(())
+    }
+
     fn output(&mut self, k: usize) -> Result<f64, String> {
         if !self.outputs.valid {
             let mut o = std::mem::take(&mut self.outputs);
@@ -682,6 +702,7 @@ impl Model for BridgeFmu {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        self.check_inputs()?;
         self.outputs.valid = false;
         self.outputs.response_valid = false;
         if let Some(i) = self.x_curvature.iter().position(|a| 0.5 * a.abs() * step * step > MAX_POSITION_CURVATURE) {
@@ -798,6 +819,15 @@ impl BridgeFmu {
         };
         let mut beam = beam;
         beam.rayleigh = b.rayleigh;
+        // Rayleigh's ζ_n = a_M / 2ω_n + a_K ω_n / 2 grows without bound at both ends of the spectrum:
+        // every kept mode must stay underdamped, as one `damping_ratio` must.
+        if let Some(n) = (1..=beam.modes()).find(|&n| beam.damping(n).is_nan() || beam.damping(n) >= 1.0) {
+            return Err(format!(
+                "bridge.rayleigh: gives mode {n} ({:.4} Hz) the damping ratio {:.4}, not below 1 (an overdamped mode): lower a_M or a_K, or keep fewer modes",
+                beam.circular_frequency(n) / std::f64::consts::TAU,
+                beam.damping(n)
+            ));
+        }
         let method = match (b.integrator, arch) {
             (Integrator::Hht, arch) if with_modes => {
                 let system = match arch {

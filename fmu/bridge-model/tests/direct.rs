@@ -21,7 +21,7 @@ fn config(model: &str) -> String {
     let base = std::fs::read_to_string(path).unwrap();
     base.replace(
         "max_frequency = 30.0",
-        &format!("max_frequency = 30.0\nintegrator = \"hht\"\nhht_alpha = {ALPHA}\nrayleigh = {RAYLEIGH:?}"),
+        &format!("integrator = \"hht\"\nhht_alpha = {ALPHA}\nrayleigh = {RAYLEIGH:?}"),
     )
 }
 

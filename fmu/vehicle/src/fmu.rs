@@ -557,6 +557,18 @@ impl Model for VehicleFmu {
     }
 
     fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        // The rail's inputs within their physical ranges (vbi_scenario::MAX_RAIL_INPUT).
+        for (c, rail) in self.rail.iter().enumerate() {
+            for (d, (value, most)) in rail.iter().zip(vbi_scenario::MAX_RAIL_INPUT).enumerate() {
+                if !(value.is_finite() && value.abs() <= most) {
+                    let (name, unit) = [("u", "m"), ("v", "m/s"), ("a", "m/s²")][d];
+                    return Err(format!(
+                        "contact[{}].{name} = {value:e} {unit} is beyond any rail's (at most {most:e} {unit})",
+                        c + 1
+                    ));
+                }
+            }
+        }
         self.time = time;
         let active = self.track.active();
         if active {
