@@ -82,11 +82,8 @@ fn values_beyond_the_physical_are_refused_by_name() {
     }
 }
 
-/// The Bridge FMU with parameters no scenario would pass, set through the FMI API: a beam of EI 1e300
-/// and 1e-300 kg/m (ω infinite), a train at 1e300 m/s: each either refuses a call or answers finite
-/// values, whatever is asked.
-#[test]
-fn the_bridge_fmu_never_answers_ok_with_values_that_are_not_finite() {
+/// BASE's system as an SSP (in a folder kept while it is open), and the bridge's index in it.
+fn base_system() -> (tempfile::TempDir, vbi_cosim::ssp::SspSystem, usize) {
     let dir = tempfile::tempdir().unwrap();
     let scenario = vbi_scenario::Scenario::parse(BASE, "base").unwrap();
     let fmus = vbi::coupled::ScenarioFmus::new(&scenario).unwrap();
@@ -94,6 +91,15 @@ fn the_bridge_fmu_never_answers_ok_with_values_that_are_not_finite() {
     fmus.write_ssp(&ssp, 1.0).unwrap();
     let system = vbi_cosim::ssp::SspSystem::open(&ssp).unwrap();
     let index = system.structure.components.iter().position(|c| c.name == "bridge").unwrap();
+    (dir, system, index)
+}
+
+/// The Bridge FMU with parameters no scenario would pass, set through the FMI API: a beam of EI 1e300
+/// and 1e-300 kg/m (ω infinite), a train at 1e300 m/s: each either refuses a call or answers finite
+/// values, whatever is asked.
+#[test]
+fn the_bridge_fmu_never_answers_ok_with_values_that_are_not_finite() {
+    let (_dir, system, index) = base_system();
     let fmu: &Fmu = &system.fmus[index];
     let vr = |name: &str| fmu.description.variable(name).unwrap().value_reference;
     let outputs: Vec<u32> = ["midspan.u", "midspan.a", "contact[1].u", "contact[1].a"].iter().map(|n| vr(n)).collect();
@@ -126,13 +132,7 @@ fn the_bridge_fmu_never_answers_ok_with_values_that_are_not_finite() {
 /// input; a step with ordinary inputs still runs.
 #[test]
 fn the_bridge_fmu_refuses_inputs_beyond_any_physical_load() {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = vbi_scenario::Scenario::parse(BASE, "base").unwrap();
-    let fmus = vbi::coupled::ScenarioFmus::new(&scenario).unwrap();
-    let ssp = dir.path().join("system.ssp");
-    fmus.write_ssp(&ssp, 1.0).unwrap();
-    let system = vbi_cosim::ssp::SspSystem::open(&ssp).unwrap();
-    let index = system.structure.components.iter().position(|c| c.name == "bridge").unwrap();
+    let (_dir, system, index) = base_system();
     let fmu: &Fmu = &system.fmus[index];
     let vr = |name: &str| fmu.description.variable(name).unwrap().value_reference;
     for (x, force, refused) in

@@ -19,10 +19,7 @@ fn config(model: &str) -> String {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/virm6-2dof-{model}.toml"));
     let base = std::fs::read_to_string(path).unwrap();
-    base.replace(
-        "max_frequency = 30.0",
-        &format!("integrator = \"hht\"\nhht_alpha = {ALPHA}\nrayleigh = {RAYLEIGH:?}"),
-    )
+    base.replace("max_frequency = 30.0", &format!("integrator = \"hht\"\nhht_alpha = {ALPHA}\nrayleigh = {RAYLEIGH:?}"))
 }
 
 /// How far before the bridge the first load starts, m: the full system's loop starts at rest with
