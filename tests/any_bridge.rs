@@ -167,8 +167,8 @@ fn the_continuous_girder_has_the_single_span_frequency() {
 
 /// The VIRM-6 as 1-DOF, 2-DOF and full coaches on the imported 2D arch modes, at the default
 /// coupling and 1 ms, against the reference solution on its own interpolation of the same modes file
-/// (DOP853 at rtol 1e-10): the deflections to 1e-4 and the body accelerations to 3e-3 of their peaks
-/// (the co-simulation's O(h²) at 1 ms).
+/// (DOP853 at rtol 1e-10): the deflections (at midspan and at an output point, which both report)
+/// to 1e-4 and the body accelerations to 3e-3 of their peaks (the co-simulation's O(h²) at 1 ms).
 #[test]
 fn the_virm6_on_imported_modes_agrees_with_the_reference() {
     let dir = tempfile::tempdir().unwrap();
@@ -176,8 +176,10 @@ fn the_virm6_on_imported_modes_agrees_with_the_reference() {
         let scenario = imported_arch2d(dir.path(), train, "30.0");
         let cosim = run_csv(&scenario, dir.path(), &format!("{train}.csv"));
         let reference = reference_csv(&scenario, dir.path(), &format!("{train}-reference.csv"));
-        let e = relative(&cosim.column("bridge.midspan.u"), &reference.column("bridge.midspan.u"));
-        assert!(e < 1e-4, "{train}: midspan {e:e} of the peak");
+        for column in ["bridge.midspan.u", "bridge.point[1].u"] {
+            let e = relative(&cosim.column(column), &reference.column(column));
+            assert!(e < 1e-4, "{train}: {column} {e:e} of the peak");
+        }
         for body in [1, 6, 12] {
             let column = format!("vehicle.body[{body}].a");
             let e = relative(&cosim.column(&column), &reference.column(&column));

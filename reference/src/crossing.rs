@@ -27,6 +27,8 @@ pub struct Crossing {
     pub coaches: Vec<FullCoach>,
     /// The moving constant forces.
     pub forces: Vec<MovingForce>,
+    /// Output points along the span, m: the solution records each one's deflection and acceleration.
+    pub points: Vec<f64>,
 }
 
 impl Crossing {
@@ -52,7 +54,7 @@ impl Crossing {
 
     /// A crossing of moving forces and 1-DOF sprung masses only.
     pub fn of_masses(beam: Beam, speed: f64, gravity: f64, masses: Vec<SprungMass>, forces: Vec<MovingForce>) -> Self {
-        Crossing { beam, speed, gravity, masses, bogies: vec![], coaches: vec![], forces }
+        Crossing { beam, speed, gravity, masses, bogies: vec![], coaches: vec![], forces, points: vec![] }
     }
 
     /// Every vehicle, in contact order.

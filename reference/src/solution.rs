@@ -66,6 +66,9 @@ pub struct Solution {
     pub quarter_u: Vec<f64>,
     /// Midspan acceleration, m/s².
     pub midspan_a: Vec<f64>,
+    /// Per output point of the crossing ([`crate::Crossing::points`]): its deflection, m, and its
+    /// acceleration, m/s².
+    pub points: Vec<[Vec<f64>; 2]>,
     /// One history per vehicle contact, in the crossing's contact order.
     pub bodies: Vec<BodyHistory>,
     /// Energy terms.

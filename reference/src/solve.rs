@@ -124,6 +124,8 @@ struct Recorder<'a> {
     layout: StateLayout,
     midspan_shape: Vec<f64>,
     quarter_shape: Vec<f64>,
+    /// The mode shapes at each output point.
+    point_shapes: Vec<Vec<f64>>,
     omegas: Vec<f64>,
     dydt: Vec<f64>,
     /// Body points (scratch).
@@ -141,6 +143,7 @@ impl<'a> Recorder<'a> {
             layout,
             midspan_shape: shape(0.5 * beam.length),
             quarter_shape: shape(0.25 * beam.length),
+            point_shapes: crossing.points.iter().map(|&x| shape(x)).collect(),
             omegas: (1..=beam.modes).map(|n| beam.circular_frequency(n)).collect(),
             dydt: vec![0.0; layout.dimension()],
             points: Vec::new(),
@@ -149,6 +152,11 @@ impl<'a> Recorder<'a> {
                 midspan_u: Vec::with_capacity(capacity),
                 quarter_u: Vec::with_capacity(capacity),
                 midspan_a: Vec::with_capacity(capacity),
+                points: crossing
+                    .points
+                    .iter()
+                    .map(|_| [Vec::with_capacity(capacity), Vec::with_capacity(capacity)])
+                    .collect(),
                 bodies,
                 energy: EnergyHistory::default(),
                 statistics: Statistics::default(),
@@ -166,6 +174,10 @@ impl<'a> Recorder<'a> {
         s.midspan_u.push(modal(&self.midspan_shape, &y[l.q()..]));
         s.quarter_u.push(modal(&self.quarter_shape, &y[l.q()..]));
         s.midspan_a.push(modal(&self.midspan_shape, &self.dydt[l.q_rate()..]));
+        for (point, shape) in s.points.iter_mut().zip(&self.point_shapes) {
+            point[0].push(modal(shape, &y[l.q()..]));
+            point[1].push(modal(shape, &self.dydt[l.q_rate()..]));
+        }
 
         let beam = &c.beam;
         let beam_energy: f64 = (0..l.modes)

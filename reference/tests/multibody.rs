@@ -54,6 +54,7 @@ fn crossing(damping_ratio: f64, damping: f64) -> Crossing {
         bogies: vec![two_dof(9.0, 25_750.0, &b)],
         coaches: vec![coach(14.0, 3_091_341.0, damping)],
         forces: vec![MovingForce { offset: 6.0, force: 8.0e4 }],
+        points: vec![],
     }
 }
 

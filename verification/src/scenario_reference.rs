@@ -77,6 +77,7 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
         vec![],
         scenario.train.force.iter().map(|f| MovingForce { offset: f.offset, force: f.force }).collect(),
     );
+    let crossing = Crossing { points: b.points.clone(), ..crossing };
     let crossing = match scenario.consist() {
         None => Crossing {
             masses: scenario
