@@ -79,6 +79,12 @@ impl ModesFile {
         ModesFile::parse(&text).map_err(|f| format!("{}: {f}", path.display()))
     }
 
+    /// The modes a cut-off keeps: the lowest `count`, and with `max_frequency` (Hz) only those up
+    /// to it.
+    pub fn kept(&self, count: usize, max_frequency: Option<f64>) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().take(count).take_while(move |m| max_frequency.is_none_or(|f| m.frequency_hz <= f))
+    }
+
     /// The file's JSON text.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| unreachable!("plain numbers serialise: {e}"))

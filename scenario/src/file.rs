@@ -159,6 +159,15 @@ impl Bridge {
         }
     }
 
+    /// The modes the bridge keeps, as (at most how many, up to which frequency in Hz): the lowest
+    /// `modes`, or with `max_frequency` every mode up to it (at most [`crate::MAX_MODES`]).
+    pub fn cut_off(&self) -> (usize, Option<f64>) {
+        match self.max_frequency {
+            Some(f) => (crate::MAX_MODES, Some(f)),
+            None => (self.modes, None),
+        }
+    }
+
     /// Whether the bridge is a finite-element model (arches and frame files): its modes come from
     /// an eigensolution, and HHT-α can integrate its full system.
     pub fn is_finite_element(&self) -> bool {

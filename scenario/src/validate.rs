@@ -138,10 +138,8 @@ impl Scenario {
         if let (BridgeModel::Modes, Some(data)) = (b.model, &b.modes_data) {
             // The whole train's weight at the station it bends most, W max_x Σ φ_n(x)² / ω_n² over
             // the modes kept (mass-normalised modes): past a tenth of the span, no linear model holds.
-            let count = if b.max_frequency.is_some() { data.modes.len() } else { b.modes.min(data.modes.len()) };
-            let kept =
-                data.modes.iter().take(count).take_while(|m| b.max_frequency.is_none_or(|f| m.frequency_hz <= f));
-            let kept: Vec<_> = kept.collect();
+            let (count, max_frequency) = b.cut_off();
+            let kept: Vec<_> = data.kept(count, max_frequency).collect();
             let flexibility = (0..data.stations.len())
                 .map(|k| {
                     kept.iter().map(|m| (m.shape[k] / (std::f64::consts::TAU * m.frequency_hz)).powi(2)).sum::<f64>()

@@ -101,7 +101,7 @@ pub fn run(args: ModesArgs) -> Result<()> {
             // Without --count or --max-frequency, the modes the scenario keeps.
             let b = &scenario.bridge;
             let (count, max_frequency) = match (given, max_frequency) {
-                (None, None) => (if b.max_frequency.is_some() { data.modes.len() } else { b.modes }, b.max_frequency),
+                (None, None) => b.cut_off(),
                 _ => (count, max_frequency),
             };
             let track = vbi_structure::imported::track_modes(data, count, max_frequency).map_err(anyhow::Error::msg)?;
@@ -164,16 +164,12 @@ fn write_frame(scenario: &Scenario, path: &Path, file: &Path) -> Result<()> {
     let known: Vec<(&str, [f64; 7])> = match scenario.bridge.model {
         BridgeModel::Arch2d => {
             let (arch, girder, hanger) = vbi_structure::frame::arch2d::sections();
-            let v = |s: vbi_structure::frame::element::Section| {
-                [s.youngs_modulus, 0.0, s.area, s.second_moment, 0.0, 0.0, s.mass_per_length]
-            };
+            let v = |s| vbi_structure::frame_file::plane_values(&s);
             vec![("arch", v(arch)), ("girder", v(girder)), ("hanger", v(hanger))]
         }
         BridgeModel::Arch3d => {
             let s = vbi_structure::space::arch3d::sections();
-            let v = |s: vbi_structure::space::element::SpaceSection| {
-                [s.youngs_modulus, s.shear_modulus, s.area, s.iy, s.iz, s.torsion, s.mass_per_length]
-            };
+            let v = |s| vbi_structure::frame_file::space_values(&s);
             vec![
                 ("arch", v(s.arch)),
                 ("main-girder", v(s.main_girder)),
@@ -269,8 +265,8 @@ fn write_modes(scenario: &Scenario, path: &Path, export: Option<&Path>, vtk: Opt
 fn frame_mesh(scenario: &Scenario, track: &vbi_structure::track::TrackModes) -> Result<Mesh> {
     let (frame, _) = frame_of(scenario)?;
     let b = &scenario.bridge;
-    let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
-    let all = frame.modes(count.min(frame.dofs()), b.max_frequency).map_err(anyhow::Error::msg)?;
+    let (count, max_frequency) = b.cut_off();
+    let all = frame.modes(count.min(frame.dofs()), max_frequency).map_err(anyhow::Error::msg)?;
     let (points, lines, per_node, translations): (Vec<[f64; 3]>, Vec<[usize; 2]>, usize, usize) = match &frame {
         Model::Plane(f) => {
             (f.nodes.iter().map(|p| [p[0], p[1], 0.0]).collect(), f.members.iter().map(|m| m.nodes).collect(), 3, 2)

@@ -117,6 +117,16 @@ fn spec(values: [f64; 7], plane: bool, link: bool) -> SectionSpec {
     }
 }
 
+/// A plane section as a frame file's values: (E, G = 0, A, I, Iz = 0, J = 0, mass per length).
+pub fn plane_values(s: &Section) -> [f64; 7] {
+    [s.youngs_modulus, 0.0, s.area, s.second_moment, 0.0, 0.0, s.mass_per_length]
+}
+
+/// A space section as a frame file's values: (E, G, A, Iy, Iz, J, mass per length).
+pub fn space_values(s: &SpaceSection) -> [f64; 7] {
+    [s.youngs_modulus, s.shear_modulus, s.area, s.iy, s.iz, s.torsion, s.mass_per_length]
+}
+
 /// A member as written: its section's values, link flag, depth direction and nodes.
 type WrittenMember = ([f64; 7], bool, Option<[f64; 3]>, [usize; 2]);
 
@@ -136,32 +146,14 @@ pub fn frame_file_of(
             f.nodes.iter().map(|p| p.to_vec()).collect(),
             &f.fixed,
             &f.masses,
-            f.members
-                .iter()
-                .map(|m| {
-                    let s = m.section;
-                    (
-                        [s.youngs_modulus, 0.0, s.area, s.second_moment, 0.0, 0.0, s.mass_per_length],
-                        m.link,
-                        None,
-                        m.nodes,
-                    )
-                })
-                .collect(),
+            f.members.iter().map(|m| (plane_values(&m.section), m.link, None, m.nodes)).collect(),
         ),
         Model::Space(f) => (
             Kind::Space,
             f.nodes.iter().map(|p| p.to_vec()).collect(),
             &f.fixed,
             &f.masses,
-            f.members
-                .iter()
-                .map(|m| {
-                    let s = m.section;
-                    let v = [s.youngs_modulus, s.shear_modulus, s.area, s.iy, s.iz, s.torsion, s.mass_per_length];
-                    (v, m.link, Some(m.depth), m.nodes)
-                })
-                .collect(),
+            f.members.iter().map(|m| (space_values(&m.section), m.link, Some(m.depth), m.nodes)).collect(),
         ),
     };
     let plane = kind == Kind::Plane;

@@ -15,8 +15,7 @@ use crate::track::TrackModes;
 /// `max_frequency` (Hz) only those up to it. An error when none is kept.
 pub fn track_modes(file: &ModesFile, count: usize, max_frequency: Option<f64>) -> Result<TrackModes, String> {
     file.check().map_err(|f| f.to_string())?;
-    let kept: Vec<&Mode> =
-        file.modes.iter().take(count).take_while(|m| max_frequency.is_none_or(|f| m.frequency_hz <= f)).collect();
+    let kept: Vec<&Mode> = file.kept(count, max_frequency).collect();
     if kept.is_empty() {
         return Err(format!(
             "max_frequency: no mode of the file is at or below {} Hz (the first is at {} Hz)",

@@ -49,9 +49,8 @@ pub fn reference_problem(scenario: &Scenario) -> Result<(Crossing, SolveOptions)
     let missing = |key: &str| NotCovered { key: key.into(), reason: "is required".into() };
     let beam = match &b.modes_data {
         Some(data) if b.model == BridgeModel::Modes => {
-            // As the Bridge FMU: with max_frequency, every mode up to it.
-            let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
-            let table = mode_table(data, count, b.max_frequency)?;
+            let (count, max_frequency) = b.cut_off();
+            let table = mode_table(data, count, max_frequency)?;
             Beam {
                 length: table.span(),
                 bending_stiffness: 1.0,
@@ -108,8 +107,10 @@ fn mode_table(
     modes: usize,
     max_frequency: Option<f64>,
 ) -> Result<ModeTable, NotCovered> {
-    let kept = data.modes.iter().take(modes).take_while(|m| max_frequency.is_none_or(|f| m.frequency_hz <= f));
-    let kept: Vec<_> = kept.map(|m| (m.shape.clone(), m.slope.clone(), m.frequency_hz, m.damping_ratio)).collect();
+    let kept: Vec<_> = data
+        .kept(modes, max_frequency)
+        .map(|m| (m.shape.clone(), m.slope.clone(), m.frequency_hz, m.damping_ratio))
+        .collect();
     let mut stations = data.stations.clone();
     let last = stations.len() - 1;
     stations[last] = data.length;

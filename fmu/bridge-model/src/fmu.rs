@@ -769,8 +769,8 @@ impl BridgeFmu {
         };
         // HHT-α integrates the full system: the modes are not computed for it.
         let modal = b.integrator == Integrator::Modal;
-        let count = if b.max_frequency.is_some() { vbi_scenario::MAX_MODES } else { b.modes };
-        let kept = Kept { count, max_frequency: b.max_frequency };
+        let (count, max_frequency) = b.cut_off();
+        let kept = Kept { count, max_frequency };
         let span = b.span().ok_or("bridge: the length of track on the bridge is not known")?;
         let frame_file = || b.frame_data.as_ref().ok_or_else(|| "bridge.frame_data is required".to_string());
         let (beam, kind) = match (b.model, arch) {
@@ -786,7 +786,7 @@ impl BridgeFmu {
             ),
             (BridgeModel::Modes, _) => {
                 let data = b.modes_data.as_ref().ok_or("bridge.modes_data is required")?;
-                let track = vbi_structure::imported::track_modes(data, count, b.max_frequency)
+                let track = vbi_structure::imported::track_modes(data, count, max_frequency)
                     .map_err(|e| format!("bridge.{e}"))?;
                 (ModalBeam::on_track(std::sync::Arc::new(track), b.damping_ratio), Kind::Imported)
             }
