@@ -6,6 +6,7 @@ pub mod comfort_report;
 pub mod mode_shapes;
 pub mod outputs;
 pub mod plot;
+pub mod record_names;
 pub mod reference_table;
 pub mod ride;
 pub mod ride_report;

@@ -145,3 +145,34 @@ fn bad_input_is_refused_by_name() {
     let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap(), "--column", "x"]);
     assert!(!ok && err.contains("is a measurement"), "{err}");
 }
+
+#[test]
+fn records_of_one_stem_are_named_by_their_folders() {
+    // Two trips of one name in two folders (as measurements/bridge/trip_1.txt and
+    // measurements/full/trip_1.txt): 2 Hz sines of 0.5 and 0.2 m/s², each keeps its own value.
+    let dir = tempfile::tempdir().unwrap();
+    let mut paths = vec![];
+    for (folder, amplitude) in [("bridge", 0.5), ("full", 0.2)] {
+        std::fs::create_dir(dir.path().join(folder)).unwrap();
+        let path = dir.path().join(folder).join("trip_1.txt");
+        let text: String = (0..4000)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                format!("{t};{}\n", amplitude * (2.0 * std::f64::consts::PI * 2.0 * t).sin()).replace('.', ",")
+            })
+            .collect();
+        std::fs::write(&path, text).unwrap();
+        paths.push(path);
+    }
+    let (ok, out, err) = vbi(&["comfort", paths[0].to_str().unwrap(), paths[1].to_str().unwrap(), "--json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for (name, amplitude) in [("bridge/trip_1", 0.5), ("full/trip_1", 0.2)] {
+        let expected = WB_ISO.magnitude(2.0) * amplitude / 2f64.sqrt();
+        let wb = json[name]["wb_rms"].as_f64().unwrap_or_else(|| panic!("no `{name}` in {out}"));
+        assert!((wb / expected - 1.0).abs() < 0.02, "{name}: {wb} against {expected}");
+    }
+    // The same file twice is still refused.
+    let (ok, _, err) = vbi(&["comfort", paths[0].to_str().unwrap(), paths[0].to_str().unwrap()]);
+    assert!(!ok && err.contains("two records are called `trip_1`"), "{err}");
+}

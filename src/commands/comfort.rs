@@ -21,7 +21,9 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
     if let Some(c) = columns.iter().find(|c| *c == "time" || NOT_ACCELERATIONS.iter().any(|s| c.ends_with(s))) {
         bail!("--column {c} is not an acceleration (those end in `.a`): comfort rates accelerations, m/s²");
     }
-    for path in paths {
+    let inputs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+    let names = vbi::record_names::distinct(&inputs);
+    for (path, name) in paths.iter().zip(&names) {
         for mut record in read(path, columns)? {
             // A bare moving force has no body: its body column is zero throughout, and rating it would
             // say "very good" of nothing.
@@ -36,10 +38,13 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
                 continue;
             }
             if paths.len() > 1 {
-                let stem = path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
-                if record.name != stem {
-                    record.name = format!("{stem}: {}", record.name);
-                }
+                // A measurement's one record is named by its file's stem: the distinct name replaces it.
+                let stem = path.file_stem().map(|s| s.to_string_lossy());
+                record.name = if stem.as_deref() == Some(record.name.as_str()) {
+                    name.clone()
+                } else {
+                    format!("{name}: {}", record.name)
+                };
             }
             let verdict = record.assess().with_context(|| path.display().to_string())?;
             if record.resampled && !json {
