@@ -6,12 +6,18 @@ mod output;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 
 /// Vehicle–bridge interaction by FMI co-simulation.
 #[derive(Parser)]
 #[command(name = "vbi", version, about)]
 struct Cli {
+    /// Less output: no progress bars, summaries or notes (errors still go to standard error).
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    /// More output: -v also prints the FMUs' log messages.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count, conflicts_with = "quiet")]
+    verbose: u8,
     #[command(subcommand)]
     command: Command,
 }
@@ -19,12 +25,14 @@ struct Cli {
 #[derive(Subcommand)]
 #[allow(clippy::large_enum_variant)]
 enum Command {
-    /// Run the built-in default scenario (the thesis's 25 m beam with one sprung mass) and write its
-    /// results.
+    /// The built-in default: the thesis's 25 m beam with one sprung mass (the reference solution,
+    /// the two FMUs and their co-simulation compared), then the main job, the VIRM-6 full coach
+    /// model at 125 km/h over the 2D Kuilenburgse spoorbrug, with its comfort verdict per coach and
+    /// an HTML report.
     Demo {
         /// Folder for the results.
-        #[arg(long, default_value = "vbi-demo")]
-        out_dir: PathBuf,
+        #[arg(long, visible_alias = "out-dir", value_name = "DIR", default_value = "vbi-demo")]
+        out: PathBuf,
     },
     /// The co-simulation of a scenario through Vehicle.fmu and Bridge.fmu (or of the system in an
     /// SSP 1.0 archive, SYSTEM.ssp).
@@ -40,12 +48,12 @@ enum Command {
         /// Variables to record, e.g. `bridge.midspan.u,vehicle.body[1].a` (default: the contract set).
         #[arg(long, value_delimiter = ',')]
         variables: Vec<String>,
-        /// No progress bar, no summary.
-        #[arg(long)]
-        quiet: bool,
-        /// Print the FMUs' log messages.
+        /// Print the FMUs' log messages (as -v does).
         #[arg(long)]
         log: bool,
+        /// Print the summary as JSON (on standard output; the CSV then needs --out).
+        #[arg(long, requires = "out")]
+        json: bool,
         /// Also write the system as an SSP 1.0 archive (both FMUs, connections) for other tools.
         #[arg(long)]
         ssp: Option<PathBuf>,
@@ -60,24 +68,44 @@ enum Command {
         #[arg(long)]
         allow_outside_fmus: bool,
     },
-    /// The independent reference solution of a scenario (a beam with 1-DOF sprung masses).
+    /// Checks a scenario (or a .ssp) as `vbi run` would, up to the FMUs instantiated and
+    /// initialized, without stepping: the same refusals with the same messages, or what would run.
+    Check {
+        /// The scenario file (TOML), or a .ssp.
+        scenario: PathBuf,
+        /// Variables that would be recorded (checked against the FMUs' names).
+        #[arg(long, value_delimiter = ',')]
+        variables: Vec<String>,
+        /// The `[run]` keys from the command line, as for `vbi run`.
+        #[command(flatten)]
+        options: commands::run::RunOptions,
+        /// For a .ssp: the TOML file of its [run] table.
+        #[arg(long)]
+        settings: Option<PathBuf>,
+        /// For a .ssp: allow components whose FMU lies outside the archive.
+        #[arg(long)]
+        allow_outside_fmus: bool,
+    },
+    /// The independent reference solution of a scenario: the modal bridge (the beam, an arch, a
+    /// frame or imported modes) under the train's 1-DOF, bogie or full-coach vehicles, or bare
+    /// forces, integrated as one system (thesis §2.6, App. E).
     Reference {
         /// The scenario file (TOML).
         scenario: PathBuf,
         /// Write the CSV here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// No summary.
-        #[arg(long)]
-        quiet: bool,
+        /// Print the summary as JSON (on standard output; the CSV then needs --out).
+        #[arg(long, requires = "out")]
+        json: bool,
     },
     /// Write Vehicle.fmu and Bridge.fmu (FMI 2.0 Co-Simulation) for a scenario.
     Fmu {
         /// The scenario file (TOML).
         scenario: PathBuf,
         /// Folder for the two .fmu files.
-        #[arg(long)]
-        out_dir: PathBuf,
+        #[arg(long, visible_alias = "out-dir", value_name = "DIR")]
+        out: PathBuf,
     },
     /// Passenger comfort per acceleration column of results (CSV of `vbi run` or `vbi reference`) or
     /// measurements (`time;acceleration`, decimal commas): EN 1990 A2, ISO 2631, EN 12299.
@@ -191,6 +219,20 @@ enum Command {
         #[arg(long, default_value = "scenarios/thesis-e1-single-25m.toml")]
         scenario: PathBuf,
     },
+    /// The shell completion script, on standard output (e.g. `vbi completions bash >
+    /// ~/.local/share/bash-completion/completions/vbi`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// The manual page (roff): `vbi.1` on standard output, or with --out one page per command
+    /// (vbi.1, vbi-run.1, …) into DIR.
+    Man {
+        /// The folder of the pages.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// `vbi sweep`.
@@ -223,9 +265,6 @@ struct SweepCli {
     /// Run only shard K of N (K from 1), for many machines; merge afterwards.
     #[arg(long)]
     shard: Option<String>,
-    /// No progress bar and no summary.
-    #[arg(long, global = true)]
-    quiet: bool,
 }
 
 #[derive(clap::Subcommand)]
@@ -237,11 +276,11 @@ enum SweepCommand {
     },
 }
 
-fn sweep(cli: SweepCli) -> anyhow::Result<()> {
+fn sweep(cli: SweepCli, quiet: bool) -> anyhow::Result<()> {
     use anyhow::Context;
     use vbi::sweep::Parameter;
     if let Some(SweepCommand::Merge { dir }) = cli.merge {
-        return commands::sweep::merge(&dir, cli.quiet);
+        return commands::sweep::merge(&dir, quiet);
     }
     let scenario = cli.scenario.context("give a scenario file (or `vbi sweep merge DIR`)")?;
     let out = cli.out.context("give --out DIR, the folder of the study's files")?;
@@ -266,7 +305,7 @@ fn sweep(cli: SweepCli) -> anyhow::Result<()> {
         range,
         out: &out,
         shard: cli.shard.as_deref(),
-        quiet: cli.quiet,
+        quiet,
     })
 }
 
@@ -288,9 +327,10 @@ enum Study {
 fn main() -> ExitCode {
     output::install();
     let cli = Cli::parse();
+    let quiet = cli.quiet;
     let result = match cli.command {
-        Command::Demo { out_dir } => commands::demo::run(&out_dir),
-        Command::Run { scenario, out, every, variables, quiet, log, ssp, options, settings, allow_outside_fmus } => {
+        Command::Demo { out } => commands::demo::run(&out),
+        Command::Run { scenario, out, every, variables, log, json, ssp, options, settings, allow_outside_fmus } => {
             options.overrides().and_then(|overrides| {
                 commands::run::run(commands::run::RunArgs {
                     scenario: &scenario,
@@ -298,7 +338,9 @@ fn main() -> ExitCode {
                     every,
                     variables,
                     quiet,
-                    log,
+                    log: log || cli.verbose > 0,
+                    json,
+                    check_only: false,
                     ssp: ssp.as_deref(),
                     settings: settings.as_deref(),
                     overrides,
@@ -306,12 +348,35 @@ fn main() -> ExitCode {
                 })
             })
         }
-        Command::Reference { scenario, out, quiet } => commands::reference::run(&scenario, out.as_deref(), quiet),
-        Command::Fmu { scenario, out_dir } => commands::fmu::run(&scenario, &out_dir),
-        Command::Comfort { results, column, json, report } => {
-            commands::comfort::run(&results, &column, json, report.as_deref())
+        Command::Check { scenario, variables, options, settings, allow_outside_fmus } => {
+            options.overrides().and_then(|overrides| {
+                commands::run::run(commands::run::RunArgs {
+                    scenario: &scenario,
+                    out: None,
+                    every: 1,
+                    variables,
+                    quiet,
+                    log: cli.verbose > 0,
+                    json: false,
+                    check_only: true,
+                    ssp: None,
+                    settings: settings.as_deref(),
+                    overrides,
+                    allow_outside_fmus,
+                })
+            })
         }
-        Command::Sweep(cli) => sweep(cli),
+        Command::Reference { scenario, out, json } => commands::reference::run(&scenario, out.as_deref(), quiet, json),
+        Command::Fmu { scenario, out } => commands::fmu::run(&scenario, &out, quiet),
+        Command::Comfort { results, column, json, report } => {
+            commands::comfort::run(&results, &column, json || quiet, json, report.as_deref())
+        }
+        Command::Sweep(cli) => sweep(cli, quiet),
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "vbi", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man { out } => commands::man::run(Cli::command(), out.as_deref(), quiet),
         Command::Cache { action } => commands::cache::run(action),
         Command::Ride { scenario, measurements, seeds, out, json } => {
             let measurements = measurements.unwrap_or_else(commands::ride::default_measurements);

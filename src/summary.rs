@@ -9,6 +9,42 @@ fn argmax_abs(x: &[f64]) -> (usize, f64) {
     x.iter().enumerate().fold((0, 0.0), |(i, m), (j, v)| if v.abs() > m { (j, v.abs()) } else { (i, m) })
 }
 
+/// The figures of [`reference_summary`] as JSON.
+pub fn reference_summary_json(s: &Solution) -> serde_json::Value {
+    let t = |k: usize| s.time.get(k).copied().unwrap_or(0.0);
+    let (k, u) = argmax_abs(&s.midspan_u);
+    let bodies: Vec<serde_json::Value> = s
+        .bodies
+        .iter()
+        .map(|b| {
+            let (ka, a) = argmax_abs(&b.a);
+            serde_json::json!({ "u_peak": peak(&b.u), "a_peak": a, "a_peak_time": t(ka) })
+        })
+        .collect();
+    let st = s.statistics;
+    serde_json::json!({
+        "samples": s.time.len(),
+        "end": t(s.time.len().saturating_sub(1)),
+        "midspan_u_peak": u,
+        "midspan_u_peak_time": t(k),
+        "quarter_u_peak": peak(&s.quarter_u),
+        "midspan_a_peak": peak(&s.midspan_a),
+        "bodies": bodies,
+        "energy_residual_j": energy_residual(s).0,
+        "energy_residual_relative": energy_residual(s).1,
+        "integrator": { "accepted": st.accepted, "rejected": st.rejected, "evaluations": st.evaluations },
+    })
+}
+
+/// The worst energy-balance residual, J, and its ratio to the largest term.
+fn energy_residual(s: &Solution) -> (f64, f64) {
+    let e = &s.energy;
+    let n = s.time.len();
+    let scale = (0..n).map(|k| e.stored(k).abs().max(e.drive_work[k].abs())).fold(0.0, f64::max);
+    let worst = (0..n).map(|k| e.residual(k).abs()).fold(0.0, f64::max);
+    (worst, worst / scale.max(f64::MIN_POSITIVE))
+}
+
 /// Peaks with their times, the energy balance and the integrator's work.
 pub fn reference_summary(s: &Solution) -> String {
     let mut out = String::new();
@@ -29,16 +65,9 @@ pub fn reference_summary(s: &Solution) -> String {
             t(ka)
         );
     }
-    let n = s.time.len();
-    if n > 0 {
-        let e = &s.energy;
-        let scale = (0..n).map(|k| e.stored(k).abs().max(e.drive_work[k].abs())).fold(0.0, f64::max);
-        let worst = (0..n).map(|k| e.residual(k).abs()).fold(0.0, f64::max);
-        let _ = writeln!(
-            out,
-            "energy balance: worst residual {worst:.3e} J ({:.3e} of the largest term)",
-            worst / scale.max(f64::MIN_POSITIVE)
-        );
+    if !s.time.is_empty() {
+        let (worst, relative) = energy_residual(s);
+        let _ = writeln!(out, "energy balance: worst residual {worst:.3e} J ({relative:.3e} of the largest term)");
     }
     let st = s.statistics;
     let _ =

@@ -148,7 +148,7 @@ fn modes_of_the_arches_come_from_their_frame_models() {
 #[test]
 fn demo_runs_with_nothing_prepared() {
     let dir = scratch("demo");
-    let run = vbi(&["demo", "--out-dir", dir.to_str().unwrap()]);
+    let run = vbi(&["demo", "--out", dir.to_str().unwrap()]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let (header, rows) = read_csv(&dir.join("reference.csv"));
     assert_eq!((header[0].as_str(), rows.len()), ("time", 1801));

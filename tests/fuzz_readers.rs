@@ -352,6 +352,7 @@ fn system_structure() -> vbi_cosim::ssp::SystemStructure {
         ],
         stop_time: Some(1.0),
         start_time: 0.0,
+        step: Some(1e-3),
     }
 }
 

@@ -38,7 +38,7 @@ fn unchecked_steps_and_ends_are_refused_by_name() {
         (&["--end", "nan"], "run.end"),
         (&["--step", "1", "--end", "0.5"], "run.end"),
         (&["--every", "0"], "--every"),
-        (&["--extrapolation", "3"], "run.extrapolation"),
+        (&["--extrapolation", "3"], "--extrapolation"),
     ];
     for (options, named) in cases {
         let mut args = vec!["run", SCENARIO, "--quiet", "--out", out];

@@ -160,3 +160,78 @@ fn an_fmu_outside_the_archive_runs_when_allowed() {
         assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&reference).unwrap(), "{name}: the same numbers");
     }
 }
+
+/// The scenario's step goes into the archive as its DefaultExperiment's step (the Open Simulation
+/// Platform's annotation), and `vbi run` of the archive takes it: the archive's run (in the
+/// scenario's order, bridge first) equals the scenario's at 2 ms, row for row, with no --step given
+/// (issue 25): to the bit until the wheel leaves the beam at 0.9 s, an event the scenario's run
+/// steps to and the archive does not know of, and to rounding after it.
+#[test]
+fn the_archive_carries_its_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-e1-single-25m.toml");
+    let (ssp, direct, from_ssp) = (dir.path().join("s.ssp"), dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let (ok, err) = vbi(&[
+        "run",
+        scenario,
+        "--quiet",
+        "--step",
+        "0.002",
+        "--out",
+        direct.to_str().unwrap(),
+        "--ssp",
+        ssp.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let mut ssd = String::new();
+    zip::ZipArchive::new(std::fs::File::open(&ssp).unwrap())
+        .unwrap()
+        .by_name("SystemStructure.ssd")
+        .unwrap()
+        .read_to_string(&mut ssd)
+        .unwrap();
+    assert!(ssd.contains("<osp:FixedStepAlgorithm baseStepSize=\"0.002\"/>"), "{ssd}");
+    let (ok, err) = vbi(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--quiet",
+        "--order",
+        "bridge,vehicle",
+        "--out",
+        from_ssp.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let column = |path: &Path| -> Vec<(f64, f64)> {
+        let mut reader = csv::Reader::from_path(path).unwrap();
+        let headers = reader.headers().unwrap().clone();
+        let index = headers.iter().position(|h| h == "bridge.midspan.u").unwrap();
+        let rows = reader.records().map(|r| r.unwrap());
+        rows.map(|r| (r[0].parse().unwrap(), r[index].parse().unwrap())).collect()
+    };
+    let (a, b) = (column(&direct), column(&from_ssp));
+    assert_eq!((a.len(), b.len()), (901, 901), "1.8 s in 2 ms steps and t = 0");
+    let peak = a.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+    for (k, (a, b)) in a.iter().zip(&b).enumerate() {
+        let same = if a.0 < 0.9 { a == b } else { a.0 == b.0 && (a.1 - b.1).abs() <= 1e-12 * peak };
+        assert!(same, "row {k}: {a:?} from the scenario, {b:?} from the archive");
+    }
+}
+
+/// An FMU unpacked into a folder whose name needs percent-encoding (a space, `%`, `#`) reads its
+/// resources: the URI handed to fmi2Instantiate is built by a URL library and decoded by the FMU.
+#[test]
+fn an_fmu_in_a_folder_with_spaces_and_percent_signs_reads_its_resources() {
+    use vbi_cosim::{Fmu, Instance, Simulator};
+    let dir = tempfile::tempdir().unwrap();
+    let ssp = base_ssp(dir.path());
+    let fmu = dir.path().join("Bridge.fmu");
+    bridge_fmu_of(&ssp, &fmu);
+    let folder = dir.path().join("a b%20c #1");
+    zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap().extract(&folder).unwrap();
+    let unpacked = Fmu::open_unpacked(&folder).unwrap();
+    assert!(unpacked.resource_uri().contains("a%20b%2520c%20%231"), "{}", unpacked.resource_uri());
+    let mut bridge = Instance::new(&unpacked, "bridge", false).unwrap();
+    bridge.enter_initialization(0.0, None).unwrap();
+    bridge.exit_initialization().unwrap();
+    bridge.do_step(0.0, 1e-3).unwrap();
+}

@@ -58,8 +58,14 @@ fn write_ssp(dir: &Path) -> PathBuf {
         link("spring", "F2", "mass2", "F"),
     ];
     let ssp = dir.join("three.ssp");
-    let structure =
-        SystemStructure { name: "oscillator".into(), components, connections, stop_time: Some(END), start_time: 0.0 };
+    let structure = SystemStructure {
+        name: "oscillator".into(),
+        components,
+        connections,
+        stop_time: Some(END),
+        start_time: 0.0,
+        step: None,
+    };
     let files: Vec<(&str, &Path)> = fmus.iter().map(|(r, p)| (*r, p.as_path())).collect();
     structure.write_ssp(&ssp, &files).unwrap();
     ssp

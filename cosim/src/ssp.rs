@@ -58,7 +58,14 @@ pub struct SystemStructure {
     pub stop_time: Option<f64>,
     /// DefaultExperiment startTime, s (0, or before it a train's run-in).
     pub start_time: f64,
+    /// The communication step, s, as the DefaultExperiment's annotation of the Open Simulation
+    /// Platform (`com.opensimulationplatform`: `osp:FixedStepAlgorithm baseStepSize`), which SSP
+    /// 1.0 leaves to annotations and libcosim and its tools read.
+    pub step: Option<f64>,
 }
+
+/// The annotation type of a DefaultExperiment's fixed step.
+const OSP_ANNOTATION: &str = "com.opensimulationplatform";
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -116,7 +123,15 @@ impl SystemStructure {
         }
         x += "    </ssd:Connections>\n  </ssd:System>\n";
         if let Some(stop) = self.stop_time {
-            x += &format!("  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{stop:?}\"/>\n", self.start_time);
+            x += &format!("  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{stop:?}\"", self.start_time);
+            match self.step {
+                Some(step) => {
+                    x += &format!(
+                        ">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{OSP_ANNOTATION}\">\n        <osp:Algorithm xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\">\n          <osp:FixedStepAlgorithm baseStepSize=\"{step:?}\"/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+                    )
+                }
+                None => x += "/>\n",
+            }
         }
         x += "</ssd:SystemStructureDescription>\n";
         x
@@ -177,6 +192,7 @@ impl SystemStructure {
             connections,
             stop_time: raw.experiment.as_ref().and_then(|e| e.stop_time),
             start_time: raw.experiment.as_ref().and_then(|e| e.start_time).unwrap_or(0.0),
+            step: raw.experiment.as_ref().and_then(raw::Experiment::step),
         })
     }
 
@@ -322,6 +338,38 @@ mod raw {
         pub stop_time: Option<f64>,
         #[serde(rename = "@startTime")]
         pub start_time: Option<f64>,
+        #[serde(rename = "ssd:Annotations")]
+        pub annotations: Option<Annotations>,
+    }
+    impl Experiment {
+        /// The fixed step of the Open Simulation Platform's annotation, if there is one.
+        pub fn step(&self) -> Option<f64> {
+            let annotations = self.annotations.as_ref()?;
+            let osp = annotations.annotations.iter().find(|a| a.kind.as_deref() == Some(super::OSP_ANNOTATION))?;
+            osp.algorithm.as_ref()?.fixed_step.as_ref()?.base_step_size
+        }
+    }
+    #[derive(Deserialize)]
+    pub struct Annotations {
+        #[serde(rename = "ssc:Annotation", default)]
+        pub annotations: Vec<Annotation>,
+    }
+    #[derive(Deserialize)]
+    pub struct Annotation {
+        #[serde(rename = "@type")]
+        pub kind: Option<String>,
+        #[serde(rename = "osp:Algorithm")]
+        pub algorithm: Option<Algorithm>,
+    }
+    #[derive(Deserialize)]
+    pub struct Algorithm {
+        #[serde(rename = "osp:FixedStepAlgorithm")]
+        pub fixed_step: Option<FixedStep>,
+    }
+    #[derive(Deserialize)]
+    pub struct FixedStep {
+        #[serde(rename = "@baseStepSize")]
+        pub base_step_size: Option<f64>,
     }
     #[derive(Deserialize)]
     pub struct System {
@@ -446,6 +494,7 @@ mod tests {
             ],
             stop_time: Some(1.8),
             start_time: 0.0,
+            step: Some(1e-3),
         }
     }
 
@@ -453,6 +502,14 @@ mod tests {
     fn ssd_round_trips() {
         let s = system();
         assert_eq!(SystemStructure::from_ssd(&s.to_ssd(), "test").unwrap(), s);
+    }
+
+    #[test]
+    fn the_step_is_read_from_the_osp_annotation_and_other_annotations_are_ignored() {
+        let none = SystemStructure { step: None, ..system() };
+        assert_eq!(SystemStructure::from_ssd(&none.to_ssd(), "test").unwrap(), none);
+        let other = system().to_ssd().replace(OSP_ANNOTATION, "org.example");
+        assert_eq!(SystemStructure::from_ssd(&other, "test").unwrap().step, None);
     }
 
     #[test]

@@ -265,6 +265,7 @@ pub struct Force {
 }
 
 /// `coupling`: the co-simulation scheme.
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Coupling {
@@ -278,6 +279,7 @@ pub enum Coupling {
 }
 
 /// `first`: which FMU steps first in Gauss–Seidel.
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FirstFmu {
@@ -292,6 +294,7 @@ pub enum FirstFmu {
 }
 
 /// `acceleration`: how the implicit scheme's fixed-point iteration is accelerated.
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Acceleration {
@@ -343,6 +346,7 @@ pub struct Run {
 }
 
 /// `[run] unsprung`: the partition of the unsprung masses.
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UnsprungSide {

@@ -9,7 +9,7 @@ use vbi::accelerations::{Record, read};
 use vbi_comfort::Assessment;
 
 /// The subcommand.
-pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Path>) -> Result<()> {
+pub fn run(paths: &[PathBuf], columns: &[String], quiet: bool, json: bool, report: Option<&Path>) -> Result<()> {
     if let Some(dir) = report {
         let inputs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
         vbi::outputs::Outputs::new(&inputs).check_folder("--report", dir, &["index.html"])?;
@@ -28,7 +28,7 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
             // A bare moving force has no body: its body column is zero throughout, and rating it would
             // say "very good" of nothing.
             if columns.is_empty() && record.values.iter().all(|v| *v == 0.0) {
-                if !json {
+                if !quiet {
                     eprintln!(
                         "note: {}: `{}` is zero throughout (a bare force has no body): left out",
                         path.display(),
@@ -47,7 +47,7 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
                 };
             }
             let verdict = record.assess().with_context(|| path.display().to_string())?;
-            if record.resampled && !json {
+            if record.resampled && !quiet {
                 eprintln!(
                     "note: {}: `{}` was sampled unevenly; resampled every {:.4} ms",
                     path.display(),
@@ -74,7 +74,7 @@ pub fn run(paths: &[PathBuf], columns: &[String], json: bool, report: Option<&Pa
     if let Some(dir) = report {
         let sources: Vec<PathBuf> = paths.to_vec();
         let page = vbi::comfort_report::write(dir, &sources, &records, None)?;
-        if !json {
+        if !quiet {
             println!("wrote {}", page.display());
         }
     }

@@ -4,6 +4,7 @@ pub mod cache;
 pub mod comfort;
 pub mod demo;
 pub mod fmu;
+pub mod man;
 pub mod modes;
 pub mod profile;
 pub mod reference;

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use vbi::reference_table::reference_table;
-use vbi::summary::reference_summary;
+use vbi::summary::{reference_summary, reference_summary_json};
 use vbi_reference::{Solution, solve};
 use vbi_scenario::Scenario;
 use vbi_verification::scenario_reference::reference_problem;
@@ -30,7 +30,7 @@ pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {
 }
 
 /// The subcommand.
-pub fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<()> {
+pub fn run(path: &Path, out: Option<&Path>, quiet: bool, json: bool) -> Result<()> {
     if let Some(out) = out {
         let read = Scenario::files_read_by(path);
         vbi::outputs::Outputs::new(&read.iter().map(|p| p.as_path()).collect::<Vec<_>>()).check("--out", out)?;
@@ -40,7 +40,11 @@ pub fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<()> {
     let solution = solve_scenario(&scenario, &path.display().to_string())?;
     let elapsed = started.elapsed();
     write_results(&solution, out)?;
-    if !quiet {
+    if json {
+        let mut summary = reference_summary_json(&solution);
+        summary["elapsed_s"] = elapsed.as_secs_f64().into();
+        println!("{summary:#}");
+    } else if !quiet {
         let summary = reference_summary(&solution);
         let timing = format!("solved in {:.2} ms", elapsed.as_secs_f64() * 1e3);
         // The CSV may be on standard output: keep the summary out of it.

@@ -26,6 +26,10 @@ pub struct RunArgs<'a> {
     pub quiet: bool,
     /// Print the FMUs' log messages.
     pub log: bool,
+    /// The summary as JSON, on standard output.
+    pub json: bool,
+    /// Stop before the first step (`vbi check`): everything checked, the FMUs initialized.
+    pub check_only: bool,
     /// Also write the system as SSP here.
     pub ssp: Option<&'a Path>,
     /// A TOML file whose `[run]` table sets how to run (for a .ssp; a scenario has its own).
@@ -204,7 +208,39 @@ fn summary(report: &RunReport, h: f64, recorder: &Recorder, energy: Option<&Ener
     s
 }
 
-fn print_summary(args: &RunArgs<'_>, text: String) {
+/// The summary as JSON: the scheme, the steps, each recorded displacement's and acceleration's
+/// peak with its time, the implicit scheme's iterations and the interface energy.
+fn summary_json(report: &RunReport, h: f64, recorder: &Recorder, energy: Option<&EnergyMonitor>) -> serde_json::Value {
+    let peaks: serde_json::Map<String, serde_json::Value> = recorder
+        .peaks()
+        .filter(|(name, _)| name.ends_with(".u") || name.ends_with(".a"))
+        .map(|(name, p)| (name.to_string(), serde_json::json!({ "value": p.value, "time": p.time })))
+        .collect();
+    let mut json = serde_json::json!({
+        "scheme": report.scheme,
+        "steps": report.steps,
+        "step": h,
+        "end": report.end,
+        "elapsed_s": report.elapsed.as_secs_f64(),
+        "peaks": peaks,
+        "iterations": {
+            "mean": report.mean_iterations(),
+            "max": report.max_iterations,
+            "largest_final_residual": report.max_residual,
+        },
+    });
+    if let Some(e) = energy {
+        let (residual, scale) = e.residual();
+        json["interface_energy"] = serde_json::json!({ "residual_j": residual, "largest_side_j": scale });
+    }
+    json
+}
+
+fn print_summary(args: &RunArgs<'_>, text: String, json: serde_json::Value) {
+    if args.json {
+        println!("{json:#}");
+        return;
+    }
     if args.quiet {
         return;
     }
@@ -224,18 +260,24 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
             eprintln!("note: component `{}` is loaded from outside the archive: {}", c.name, c.source);
         }
     }
+    // The step of the archive's DefaultExperiment, then --settings, then the command line.
+    let mut defaults = Run::default();
+    if let Some(step) = system.structure.step {
+        defaults.step = step;
+    }
     let file_run = match args.settings {
         Some(path) => {
             #[derive(serde::Deserialize)]
             #[serde(deny_unknown_fields)]
             struct Settings {
                 #[serde(default)]
-                run: Run,
+                run: toml::Table,
             }
             let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-            toml::from_str::<Settings>(&text).with_context(|| format!("{}", path.display()))?.run
+            let settings = toml::from_str::<Settings>(&text).with_context(|| format!("{}", path.display()))?;
+            overridden(&defaults, &settings.run).with_context(|| format!("{}", path.display()))?
         }
-        None => Run::default(),
+        None => defaults,
     };
     let run = overridden(&file_run, &args.overrides)?;
     let (end, source) = match (args.overrides.get("end").and(run.end), file_run.end, system.structure.stop_time) {
@@ -262,6 +304,9 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let names = if args.variables.is_empty() { system.output_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names)?;
     let scheme = scheme_of(&run, sim.names())?;
+    if args.check_only {
+        return checked(args, &format!("{} components, {}", sim.len(), scheme.name()), end / run.step, run.step, end);
+    }
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
     // A startTime before 0 (a scenario's run-in) is a whole number of steps before t = 0.
     let start = system.structure.start_time;
@@ -278,11 +323,25 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     }
     let lead = (lead as usize).div_ceil(args.every.max(1)) * args.every.max(1);
     let report = run_system(&mut sim, &run, scheme, (lead, end), &mut recorder, None, None, args.quiet)?;
-    print_summary(args, summary(&report, run.step, &recorder, None));
+    print_summary(args, summary(&report, run.step, &recorder, None), summary_json(&report, run.step, &recorder, None));
     Ok(())
 }
 
-/// The subcommand.
+/// What `vbi check` prints of a system that would run.
+fn checked(args: &RunArgs<'_>, what: &str, steps: f64, h: f64, end: f64) -> Result<()> {
+    if !args.quiet {
+        println!(
+            "{}: ok, {what}: {} steps of {} s to t = {} s",
+            args.scenario.display(),
+            steps.round(),
+            vbi_scenario::number(h),
+            vbi_scenario::number(end)
+        );
+    }
+    Ok(())
+}
+
+/// The subcommand (and `vbi check`, which stops before the first step).
 pub fn run(args: RunArgs<'_>) -> Result<()> {
     check_outputs(&args)?;
     if args.scenario.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp")) {
@@ -309,6 +368,12 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     let mut energy = fmus.energy_monitor(&sim)?;
     let mut range = fmus.range_guard(&sim)?;
     let scheme = scheme_of(&scenario.run, sim.names())?;
+    if args.check_only {
+        let n = scenario.contact_count();
+        let what = format!("{n} contact{}, {}", if n == 1 { "" } else { "s" }, scheme.name());
+        let steps = (end / scenario.run.step) as usize + scenario.lead_in_steps();
+        return checked(&args, &what, steps as f64, scenario.run.step, end);
+    }
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
     let report = run_system(
         &mut sim,
@@ -321,7 +386,8 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         Some(&mut range),
         args.quiet,
     )?;
-    print_summary(&args, summary(&report, scenario.run.step, &recorder, Some(&energy)));
+    let (h, energy) = (scenario.run.step, Some(&energy));
+    print_summary(&args, summary(&report, h, &recorder, energy), summary_json(&report, h, &recorder, energy));
     Ok(())
 }
 
@@ -329,7 +395,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
 /// are the keys.
 #[derive(clap::Args, serde::Serialize, Clone, Debug, Default)]
 pub struct RunOptions {
-    /// Macro step, s (overrides [run].step; 1 ms for a .ssp).
+    /// Macro step, s (overrides [run].step; for a .ssp, its DefaultExperiment's step, else 1 ms).
     #[arg(long)]
     #[serde(skip_serializing_if = "Option::is_none")]
     step: Option<f64>,
@@ -337,26 +403,26 @@ pub struct RunOptions {
     #[arg(long, allow_hyphen_values = true)]
     #[serde(skip_serializing_if = "Option::is_none")]
     end: Option<f64>,
-    /// Coupling scheme: jacobi | gauss-seidel | implicit (overrides [run].coupling).
-    #[arg(long)]
+    /// Coupling scheme (overrides [run].coupling).
+    #[arg(long, value_enum)]
     #[serde(skip_serializing_if = "Option::is_none")]
-    coupling: Option<String>,
-    /// Degree of input extrapolation: 0 | 1 | 2.
-    #[arg(long)]
+    coupling: Option<vbi_scenario::Coupling>,
+    /// Degree of input extrapolation.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<u8>::new().range(0..=2))]
     #[serde(skip_serializing_if = "Option::is_none")]
     extrapolation: Option<u8>,
-    /// Gauss–Seidel: the FMU that steps first, vehicle | bridge.
-    #[arg(long)]
+    /// Gauss–Seidel: the FMU that steps first.
+    #[arg(long, value_enum)]
     #[serde(skip_serializing_if = "Option::is_none")]
-    first: Option<String>,
+    first: Option<vbi_scenario::FirstFmu>,
     /// Gauss–Seidel: the stepping order by component name, e.g. `a,b,c` (systems from SSP).
     #[arg(long, value_delimiter = ',')]
     #[serde(skip_serializing_if = "Vec::is_empty")]
     order: Vec<String>,
-    /// Implicit: acceleration, constant | aitken | iqn-ils.
-    #[arg(long)]
+    /// Implicit: how the fixed-point iteration is accelerated.
+    #[arg(long, value_enum)]
     #[serde(skip_serializing_if = "Option::is_none")]
-    acceleration: Option<String>,
+    acceleration: Option<vbi_scenario::Acceleration>,
     /// Implicit: convergence tolerance.
     #[arg(long)]
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -370,14 +436,14 @@ pub struct RunOptions {
     #[serde(skip_serializing_if = "Option::is_none")]
     reuse: Option<usize>,
     /// Explicit schemes: close the interface's algebraic loops at each communication point with the
-    /// interface Jacobian (true | false).
-    #[arg(long)]
+    /// interface Jacobian.
+    #[arg(long, value_name = "BOOL")]
     #[serde(skip_serializing_if = "Option::is_none")]
     interface_jacobian: Option<bool>,
-    /// Which FMU carries the unsprung masses that follow the rail: bridge | vehicle.
-    #[arg(long)]
+    /// Which FMU carries the unsprung masses that follow the rail.
+    #[arg(long, value_enum)]
     #[serde(skip_serializing_if = "Option::is_none")]
-    unsprung: Option<String>,
+    unsprung: Option<vbi_scenario::UnsprungSide>,
 }
 
 impl RunOptions {

@@ -384,7 +384,8 @@ impl ScenarioFmus {
             .collect();
         // A scenario's run-in starts the experiment before t = 0.
         let start_time = self.origin.as_ref().map_or(0.0, |(s, _)| s.start_time());
-        SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time), start_time }
+        let step = self.origin.as_ref().map(|(s, _)| s.run.step);
+        SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time), start_time, step }
     }
 
     /// Writes the system as a .ssp with both FMUs inside.

@@ -65,7 +65,7 @@ def package(tmp: Path, name: str, text: str) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     scenario = folder / "scenario.toml"
     scenario.write_text(text)
-    subprocess.run(vbi_command() + ["fmu", str(scenario), "--out-dir", str(folder)], check=True, cwd=ROOT)
+    subprocess.run(vbi_command() + ["fmu", str(scenario), "--out", str(folder)], check=True, cwd=ROOT)
     return {"Vehicle": str(folder / "Vehicle.fmu"), "Bridge": str(folder / "Bridge.fmu"), "folder": folder}
 
 

@@ -128,9 +128,15 @@ impl Fmu {
         Ok(Fmu { description: Arc::new(description), library, folder })
     }
 
-    /// The `file:` URI of the unpacked resources folder.
+    /// The `file:` URI of the unpacked resources folder, percent-encoded (RFC 8089), with its
+    /// trailing slash (a folder).
     pub fn resource_uri(&self) -> String {
-        format!("file://{}", self.resources().display())
+        let folder = std::path::absolute(self.resources()).unwrap_or_else(|_| self.resources());
+        match url::Url::from_directory_path(&folder) {
+            Ok(uri) => uri.into(),
+            // Only a relative path is refused, and the path is absolute.
+            Err(()) => format!("file://{}", folder.display()),
+        }
     }
 
     /// The unpacked resources folder.
