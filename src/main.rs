@@ -215,9 +215,10 @@ enum Command {
         /// Where the report goes.
         #[arg(long, default_value = "target/verification")]
         out: PathBuf,
-        /// The scenario of a STUDY's mode-convergence, amplification or co-simulation tables.
-        #[arg(long, default_value = "scenarios/thesis-e1-single-25m.toml")]
-        scenario: PathBuf,
+        /// The scenario of a STUDY's mode-convergence, amplification or co-simulation tables
+        /// (default: the shipped thesis-e1-single-25m.toml).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
     },
     /// The shell completion script, on standard output (e.g. `vbi completions bash >
     /// ~/.local/share/bash-completion/completions/vbi`).
@@ -307,6 +308,16 @@ fn sweep(cli: SweepCli, quiet: bool) -> anyhow::Result<()> {
         shard: cli.shard.as_deref(),
         quiet,
     })
+}
+
+/// A shipped scenario: `scenarios/NAME` of the working folder if it is there (the source tree),
+/// else of the install ([`vbi::package::shipped_scenarios`]).
+fn shipped(name: &str) -> PathBuf {
+    let here = PathBuf::from("scenarios").join(name);
+    match vbi::package::shipped_scenarios() {
+        Some(dir) if !here.is_file() => dir.join(name),
+        _ => here,
+    }
 }
 
 /// The studies whose tables `vbi verify STUDY` prints.
@@ -411,12 +422,14 @@ fn main() -> ExitCode {
             })
         }
         Command::Verify { study: None, quick, out, .. } => commands::verify_report::run(quick, &out),
-        Command::Verify { study: Some(Study::Cosim), scenario, .. } => commands::verify::cosim_report(&scenario),
+        Command::Verify { study: Some(Study::Cosim), scenario, .. } => {
+            commands::verify::cosim_report(&scenario.unwrap_or_else(|| shipped("thesis-e1-single-25m.toml")))
+        }
         Command::Verify { study: Some(study), scenario, .. } => commands::verify::run(
             matches!(study, Study::All | Study::Matlab),
             matches!(study, Study::All | Study::Modes),
             matches!(study, Study::All | Study::Amplification),
-            &scenario,
+            &scenario.unwrap_or_else(|| shipped("thesis-e1-single-25m.toml")),
         ),
     };
     match result {

@@ -23,7 +23,8 @@ fn library_file(stem: &str) -> String {
 
 /// The FMU shared libraries: in `$VBI_FMU_LIB_DIR` if set; otherwise, when run from the source tree,
 /// built now (`cargo build` of the two FMU crates in the profile of this binary) and taken from
-/// beside the executable; otherwise beside the executable.
+/// beside the executable; otherwise beside the executable, or in `../lib/vbi` of its folder (an
+/// install by `scripts/install` or a release archive: `bin/vbi`, `lib/vbi/`).
 pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
     let dir = if let Some(dir) = std::env::var_os("VBI_FMU_LIB_DIR") {
         PathBuf::from(dir)
@@ -36,7 +37,11 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
             dir
         };
         build_in_source_tree(&dir)?;
-        dir
+        let installed = dir.parent().map(|prefix| prefix.join("lib").join("vbi"));
+        match installed {
+            Some(lib) if !dir.join(library_file(FMUS[0].1)).is_file() && lib.is_dir() => lib,
+            _ => dir,
+        }
     };
     FMUS.iter()
         .map(|(id, stem, _)| {
@@ -44,10 +49,18 @@ pub fn fmu_libraries() -> Result<Vec<(String, PathBuf)>> {
             if path.is_file() {
                 Ok((id.to_string(), path))
             } else {
-                bail!("the {id} FMU library {} was not found; build it with `cargo build -p vbi-{stem}-fmu` or set VBI_FMU_LIB_DIR", path.display())
+                bail!("the {id} FMU library {} was not found: install vbi with `scripts/install` (bin/vbi beside lib/vbi/), build the library with `cargo build -p vbi-{stem}-fmu`, or set VBI_FMU_LIB_DIR", path.display())
             }
         })
         .collect()
+}
+
+/// The folder of the shipped scenarios in an install (`share/vbi/scenarios` beside the executable's
+/// `bin/`), if there is one.
+pub fn shipped_scenarios() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = exe.parent()?.parent()?.join("share").join("vbi").join("scenarios");
+    dir.is_dir().then_some(dir)
 }
 
 /// The newest modification time of the FMU libraries' sources (what their build depends on).

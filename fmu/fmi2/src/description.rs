@@ -25,7 +25,7 @@ pub fn model_description<M: Model>(model: &M, config: &str) -> String {
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" generationTool="vbi {v}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" version="{v}" generationTool="vbi {v}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         id = M::IDENTIFIER,
         guid = guid(M::IDENTIFIER, &M::structure_of(config)),
         d = escape(M::DESCRIPTION),
