@@ -7,7 +7,7 @@
 //! passage's peak midspan deflection on the track line lies between the author's Ansys values on the
 //! two sides of the deck (8.3 mm at z = 0, 16 mm at z = 10.3 m; App. L.3.3), its peak body
 //! accelerations within 10 % of his 3D run with 2-DOF bogies (0.203 m/s²; our coach model and
-//! bogies agree within 4 %, see README "The tied-arch bridges"), every output finite.
+//! bogies agree within 4 %, see docs/bridges.md), every output finite.
 //!
 //! Targets: the modal analysis at least 10× faster than `eigsh`; the passage under 1 s on this 2-core
 //! machine. SciPy is skipped (and said so) without `.venv` or `VBI_PYTHON`.

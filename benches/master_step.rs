@@ -3,7 +3,7 @@
 //! and the same coupling written with fmpy (`fmpy_peer.py`) in the same run, as a ratio.
 //!
 //! Each timed run is checked first: its outputs are finite (the VIRM-6 coach model is run with
-//! Gauss–Seidel of degree 0, which is stable on it at 1 ms; degree 1 is not, see the README).
+//! Gauss–Seidel of degree 0, which is stable on it at 1 ms; degree 1 is not, see docs/cosim.md).
 //!
 //! Run: `cargo bench --bench master_step` (the fmpy peer needs `.venv` from `scripts/test`).
 

@@ -86,9 +86,9 @@ enum Command {
         #[arg(long)]
         allow_outside_fmus: bool,
     },
-    /// The independent reference solution of a scenario: the modal bridge (the beam, an arch, a
-    /// frame or imported modes) under the train's 1-DOF, bogie or full-coach vehicles, or bare
-    /// forces, integrated as one system (thesis §2.6, App. E).
+    /// The independent reference solution of a scenario: the beam or imported modes (an arch's or a
+    /// frame's by `vbi modes --export`) under the train's 1-DOF, bogie or full-coach vehicles, or
+    /// bare forces, integrated as one system (thesis §2.6, App. E).
     Reference {
         /// The scenario file (TOML).
         scenario: PathBuf,

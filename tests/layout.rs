@@ -1,6 +1,6 @@
 //! The house's layout: no module of a crate uses, through `crate::` or `super::` paths, a module that
 //! uses it back (directly or around a circle), so that each file can be read after the files it
-//! uses; and the layout the README and `../shared/DESIGN.md` describe is the tree's.
+//! uses; and the layout docs/layout.md and `../shared/DESIGN.md` describe is the tree's.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -164,16 +164,16 @@ fn the_circle_check_finds_a_circle() {
     assert!(circles(&uses(&modules(dir.path()))).is_empty());
 }
 
-/// Every crate folder the workspace lists is in the README's layout section, and every folder
+/// Every crate folder the workspace lists is in docs/layout.md's layout, and every folder
 /// DESIGN.md's layout names is in the tree.
 #[test]
 fn the_documented_layout_is_the_tree() {
     let members: Vec<String> = members().into_iter().filter(|m| m != ".").collect();
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let layout = readme.split("## Layout").nth(1).expect("README has a Layout section");
+    let readme = std::fs::read_to_string(root().join("docs/layout.md")).unwrap();
+    let layout = readme.split("# Layout").nth(1).expect("docs/layout.md has a Layout section");
     let layout = layout.split("\n## ").next().unwrap();
     for member in &members {
-        assert!(layout.contains(&format!("{member}/")), "README's layout does not list {member}/");
+        assert!(layout.contains(&format!("{member}/")), "docs/layout.md does not list {member}/");
     }
     // What DESIGN.md's layout names is in the tree (but what it marks as to come).
     let design = std::fs::read_to_string(root().join("../shared/DESIGN.md")).expect("../shared/DESIGN.md");

@@ -1,9 +1,9 @@
-//! The README's table of limits (issue 26: size limits stated in one place) is the code's: every
+//! The table of limits in docs/hardening.md (issue 26: size limits stated in one place) is the code's: every
 //! row names a constant and gives its value, and every constant of the table is there.
 
 use std::path::Path;
 
-/// The constants of the table, by the name the README gives them.
+/// The constants of the table, by the name the documentation gives them.
 fn constants() -> Vec<(&'static str, f64)> {
     use vbi_scenario::bridge_files as files;
     vec![
@@ -33,8 +33,8 @@ fn constants() -> Vec<(&'static str, f64)> {
 
 #[test]
 fn the_readme_states_every_limit_as_the_code_has_it() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
-    let table = readme.split("## Limits").nth(1).expect("README has a Limits section");
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/hardening.md")).unwrap();
+    let table = readme.split("## Limits").nth(1).expect("docs/hardening.md has a Limits section");
     let table = table.split("\n## ").next().unwrap();
     let rows: Vec<(String, f64)> = table
         .lines()
@@ -49,10 +49,10 @@ fn the_readme_states_every_limit_as_the_code_has_it() {
         let known = code
             .iter()
             .find(|(n, _)| n == name)
-            .unwrap_or_else(|| panic!("README names {name}, not in the table's code"));
-        assert_eq!(*value, known.1, "{name}: README {value}, code {}", known.1);
+            .unwrap_or_else(|| panic!("docs/hardening.md names {name}, not in the table's code"));
+        assert_eq!(*value, known.1, "{name}: docs/hardening.md {value}, code {}", known.1);
     }
     for (name, _) in &code {
-        assert!(rows.iter().any(|(n, _)| n == name), "README's limits leave out {name}");
+        assert!(rows.iter().any(|(n, _)| n == name), "docs/hardening.md's limits leave out {name}");
     }
 }

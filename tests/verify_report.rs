@@ -50,8 +50,8 @@ fn holds(f: &serde_json::Value) -> bool {
         }
 }
 
-/// The quick report's known differences from the thesis, each with its cause in the report (README,
-/// "The tied-arch bridges"): a change to this list is a change of what the report finds.
+/// The quick report's known differences from the thesis, each with its cause in the report
+/// (docs/bridges.md): a change to this list is a change of what the report finds.
 const KNOWN: [&str; 6] = [
     "rings.coach.pitch",
     "passages.arch2d.coach.body",

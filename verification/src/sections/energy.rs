@@ -119,7 +119,7 @@ pub fn section(quick: bool, tick: &dyn Fn()) -> Result<Section> {
              interface polynomials' error; it must fall at least as H^{LEAST_ORDER} over the finest halving. \
              tests/invariants.rs checks the same on 64 random beams and trains, and on the 2D arch (modes, \
              HHT-α with α = 0, α = −0.1 losing energy). With the wheelsets on the vehicle the implicit scheme is \
-             unstable on stiff beams at 1 ms (README, Invariants); here ω₁₀H = 3 at 1 ms and it stays bounded, but \
+             unstable on stiff beams at 1 ms (docs/verification.md, Invariants); here ω₁₀H = 3 at 1 ms and it stays bounded, but \
              its error is checked where the highest mode is resolved, at 0.5 ms (ω₁₀H = 1.5), as in the tests."
         ),
         figures,

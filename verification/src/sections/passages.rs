@@ -125,7 +125,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
         plane[1].body,
         Tolerance::Relative(0.05),
         "m/s²",
-        "the same bogies under a rigid body in bounce and pitch: about the same (README, \"The tied-arch bridges\")",
+        "the same bogies under a rigid body in bounce and pitch: about the same (docs/bridges.md)",
     ));
     figures.push(
         Figure::new(
@@ -204,7 +204,7 @@ pub fn section(space: bool, tick: &dyn Fn()) -> Result<Section> {
                17.4–17.6: our model is softer in the antisymmetric mode, as the thesis's hand calculation and \
                its 3D model are), nor the 3D deflections (Ansys records the main girder at z = 0, ours the \
                track line), nor Ansys's 3D 1-DOF and coach accelerations (four and eight times its 2-DOF run: \
-               the thesis names its post-processing's noise, L.2). README, \"The tied-arch bridges\", has the \
+               the thesis names its post-processing's noise, L.2). docs/bridges.md, has the \
                reasons at length."
             .into(),
         figures,

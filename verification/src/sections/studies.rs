@@ -66,7 +66,7 @@ pub fn cut_off_section(space: bool, tick: &dyn Fn()) -> Result<Section> {
         text: "The VIRM-6 at 125 km/h over the tied arches through both FMUs, with every mode up to 15, 30 (the \
                shipped scenarios) and 60 Hz: the 30 Hz peaks within 1 % (deflections) and 2 % (body \
                acceleration) of the 60 Hz ones. The bridge's own midspan acceleration is not checked: it is made \
-               of the local modes up to the cut-off (README, \"The tied-arch bridges\")."
+               of the local modes up to the cut-off (docs/bridges.md)."
             .into(),
         figures,
         tables: vec![table],

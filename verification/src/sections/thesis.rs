@@ -2,7 +2,7 @@
 //! published Matlab runs (App. E.1, E.2, K.2) against the reference solution, and the natural
 //! frequencies and masses of the tied-arch models (App. M.3.3, Table N.4). Where ours and the
 //! thesis's part by more than a few percent, the tolerance covers the difference and the note says
-//! why (README, "The tied-arch bridges").
+//! why (docs/bridges.md).
 
 use std::time::Instant;
 
@@ -82,7 +82,7 @@ pub fn arch_section(space: bool) -> Result<Section> {
     let f = plane.modes(3, None).map_err(anyhow::Error::msg)?.frequencies();
     let antisymmetric = "our antisymmetric stiffness agrees with the thesis's hand calculation and its 3D model \
                          (1.10 Hz), not with its 2D Ansys runs, whose APDL builds the same model from the same data \
-                         (README, \"The tied-arch bridges\")";
+                         (docs/bridges.md)";
     for (k, thesis) in [1.38, 1.91, 3.12].into_iter().enumerate() {
         figures.push(
             Figure::new(
@@ -167,7 +167,7 @@ fn static_checks(frame: &Frame, track: &[usize]) -> Result<(Vec<Figure>, String)
         .map_err(anyhow::Error::msg)?;
     let (midspan, quarter) = (deflection(full.as_slice(), span / 2.0), deflection(anti.as_slice(), span / 4.0));
     let stiffer = "the thesis's Ansys 2D model is stiffer in the antisymmetric mode than its hand calculation, \
-                   its 3D model and ours (f₁ 1.38 Hz against 1.10 and 1.14), from the same data (README)";
+                   its 3D model and ours (f₁ 1.38 Hz against 1.10 and 1.14), from the same data (docs/bridges.md)";
     let figures = vec![
         Figure::new(
             "thesis.arch2d.antisymmetric-hand",
