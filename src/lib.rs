@@ -2,6 +2,7 @@
 //! it shares: results tables and the presentation of the reference solution.
 
 pub mod accelerations;
+pub mod bridge_response;
 pub mod comfort_report;
 pub mod mode_shapes;
 pub mod outputs;

@@ -340,7 +340,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let quiet = cli.quiet;
     let result = match cli.command {
-        Command::Demo { out } => commands::demo::run(&out),
+        Command::Demo { out } => commands::demo::run(&out, quiet),
         Command::Run { scenario, out, every, variables, log, json, ssp, options, settings, allow_outside_fmus } => {
             options.overrides().and_then(|overrides| {
                 commands::run::run(commands::run::RunArgs {

@@ -109,6 +109,26 @@ fn the_report_has_a_plot_per_record_and_never_overwrites_an_input() {
             && html.contains("Wb-weighted")
             && html.contains("largest above 0.3 Hz at 4.00 Hz")
     );
+    // The page opens with the summary: every body point, the governing one marked. The 1.2 m/s²
+    // sine at 4 Hz has both the larger peak and (Wb ≈ 1 there, 0.4 at 1 Hz) the larger Wb RMS.
+    let summary = &html[html.find("<h2>Summary</h2>").expect("a summary")..html.find("<h2 id=").unwrap()];
+    let marked: Vec<&str> = summary.lines().filter(|l| l.contains('★') && l.starts_with("<tr>")).collect();
+    assert_eq!(marked.len(), 1, "{summary}");
+    assert!(
+        marked[0].contains("vehicle.body[1].a") && marked[0].contains("EN 1990 A2 (peak), ISO 2631-1"),
+        "{summary}"
+    );
+    assert!(summary.contains("vehicle.body[2].a"), "{summary}");
+    // The bridge's own response: the zero midspan column, and no deck acceleration to check.
+    assert!(summary.contains("bridge.midspan.u"), "{summary}");
+    // The spectra end where the energy does, above each sine's frequency (4 Hz, 1 Hz) but within
+    // 2.5 times it, not at 40 Hz.
+    let tops: Vec<f64> =
+        html.split("energy below ").skip(1).map(|rest| rest.split(" Hz").next().unwrap().parse().unwrap()).collect();
+    assert_eq!(tops.len(), 2);
+    for (top, f) in tops.iter().zip([4.0, 1.0]) {
+        assert!(*top > f && *top <= 2.5 * f, "the spectrum of the {f} Hz sine ends at {top} Hz");
+    }
     // An input called index.html in the report's folder is not overwritten.
     let inside = report.join("index.html");
     std::fs::copy(&csv, &inside).unwrap();

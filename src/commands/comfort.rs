@@ -73,7 +73,11 @@ pub fn run(paths: &[PathBuf], columns: &[String], quiet: bool, json: bool, repor
     }
     if let Some(dir) = report {
         let sources: Vec<PathBuf> = paths.to_vec();
-        let page = vbi::comfort_report::write(dir, &sources, &records, None)?;
+        let mut bridge = Vec::new();
+        for (path, name) in paths.iter().zip(&names) {
+            bridge.push((name.clone(), vbi::bridge_response::bridge_peaks(path)?));
+        }
+        let page = vbi::comfort_report::write(dir, &sources, &records, &bridge, None)?;
         if !quiet {
             println!("wrote {}", page.display());
         }
