@@ -2,13 +2,12 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
+use vbi::mode_table::{ModeTable, check_max_frequency, frame_of, mode_table};
 use vbi::outputs::{Outputs, write_whole};
 use vbi::vtk::Mesh;
 use vbi_scenario::{BridgeModel, Scenario};
-use vbi_structure::arch::Arch;
 use vbi_structure::fe::Model;
-use vbi_verification::scenario_reference::reference_problem;
 
 /// The subcommand's options.
 pub struct ModesArgs<'a> {
@@ -43,11 +42,7 @@ pub fn run(args: ModesArgs) -> Result<()> {
     // model's degrees of freedom and the most modes a scenario keeps).
     let given = count;
     let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
-    if let Some(f) = max_frequency
-        && !(f > 0.0 && f <= 1000.0)
-    {
-        bail!("--max-frequency {f}: give a frequency between 0 and 1000 Hz");
-    }
+    check_max_frequency(max_frequency)?;
     let mut scenario = Scenario::load(path)?;
     let outputs = Outputs::new(&Scenario::files_read_by(path).iter().map(|p| p.as_path()).collect::<Vec<_>>());
     if let Some(file) = export {
@@ -81,54 +76,7 @@ pub fn run(args: ModesArgs) -> Result<()> {
         }
         return write_modes(&scenario, path, export, vtk);
     }
-    let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<Option<f64>>) = match scenario.bridge.model {
-        BridgeModel::Arch2d | BridgeModel::Arch3d | BridgeModel::Frame => {
-            let (frame, _) = frame_of(&scenario)?;
-            if given.is_some_and(|c| c > frame.dofs()) {
-                bail!("--count {count}: the model has {} degrees of freedom", frame.dofs());
-            }
-            let count = count.min(frame.dofs());
-            let modes = frame.modes(count, max_frequency).map_err(anyhow::Error::msg)?;
-            let info = frame.describe(&modes).map_err(anyhow::Error::msg)?;
-            (
-                modes.frequencies(),
-                info.iter().map(|i| i.kind.as_str()).collect(),
-                info.iter().map(|i| Some(i.vertical_mass)).collect(),
-            )
-        }
-        BridgeModel::Modes => {
-            let data = scenario.bridge.modes_data.as_ref().context("no modes file")?;
-            // Without --count or --max-frequency, the modes the scenario keeps.
-            let b = &scenario.bridge;
-            let (count, max_frequency) = match (given, max_frequency) {
-                (None, None) => b.cut_off(),
-                _ => (count, max_frequency),
-            };
-            let track = vbi_structure::imported::track_modes(data, count, max_frequency).map_err(anyhow::Error::msg)?;
-            let n = track.modes();
-            ((0..n).map(|k| track.omega(k) / std::f64::consts::TAU).collect(), vec!["imported"; n], vec![None; n])
-        }
-        BridgeModel::Beam => {
-            if max_frequency.is_some() {
-                bail!(
-                    "--max-frequency is for the finite-element bridges and imported modes; the beam's modes are closed forms"
-                );
-            }
-            // The beam's modes do not depend on the train or the rail.
-            let mut beam_only = scenario.clone();
-            (beam_only.track, beam_only.train.model) = (None, vbi_scenario::TrainModel::OneDof);
-            beam_only.train.wheelbase = None;
-            let (crossing, _) = reference_problem(&beam_only).with_context(|| path.display().to_string())?;
-            let total = crossing.beam.mass_per_length * crossing.beam.length;
-            let effective =
-                |n: usize| if n % 2 == 1 { 8.0 * total / (n as f64 * std::f64::consts::PI).powi(2) } else { 0.0 };
-            (
-                (1..=count).map(|n| crossing.beam.natural_frequency(n)).collect(),
-                vec!["vertical"; count],
-                (1..=count).map(|n| Some(effective(n))).collect(),
-            )
-        }
-    };
+    let ModeTable { frequencies, kinds, masses } = mode_table(&scenario, path, given, max_frequency)?;
     if json {
         println!(
             "{}",
@@ -142,19 +90,6 @@ pub fn run(args: ModesArgs) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// A finite-element bridge's frame and track nodes: the built-in arches' or the frame file's.
-fn frame_of(scenario: &Scenario) -> Result<(Model, Vec<usize>)> {
-    match scenario.bridge.model {
-        BridgeModel::Arch2d => Ok(vbi_structure::arch::frame_of(Arch::Plane)),
-        BridgeModel::Arch3d => Ok(vbi_structure::arch::frame_of(Arch::Space)),
-        BridgeModel::Frame => {
-            let file = scenario.bridge.frame_data.as_ref().context("no frame file")?;
-            vbi_structure::frame_file::model_of(file).map_err(|f| anyhow::anyhow!("frame_file: {f}"))
-        }
-        _ => bail!("the bridge has no frame"),
-    }
 }
 
 /// `--frame`: a finite-element bridge as a frame file, its sections named after the built-in

@@ -6,10 +6,10 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi_cosim::observer::{EnergyMonitor, Interrupt, Observer, RangeGuard, Recorder, StabilityGuard};
-use vbi_cosim::simulate::held_inputs;
+use vbi::scenario_run::{Prepared, Stepping, lead_steps, overridden, prepare, ready_line, step, with_overrides};
+use vbi_cosim::observer::{EnergyMonitor, RangeGuard, Recorder};
 use vbi_cosim::ssp::SspSystem;
-use vbi_cosim::{RunReport, System, simulate_from};
+use vbi_cosim::{RunReport, System};
 use vbi_scenario::{Run, Scenario};
 
 /// Options of the subcommand.
@@ -66,52 +66,6 @@ fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
     Ok(())
 }
 
-/// `run` with the command line's keys laid over it, checked.
-fn overridden(run: &Run, overrides: &toml::Table) -> Result<Run> {
-    let mut table = toml::Table::try_from(run).context("cannot read the [run] settings")?;
-    for (k, v) in overrides {
-        table.insert(k.clone(), v.clone());
-    }
-    let run: Run = table.try_into().context("run settings")?;
-    run.validate().map_err(|(key, reason)| anyhow::anyhow!("{key}: {reason}"))?;
-    Ok(run)
-}
-
-/// The scenario with the command line's `[run]` settings, checked with the file's values by the
-/// same code: a file that fails only for want of them (a creeping train's `end`) runs with them.
-fn with_overrides(path: &Path, overrides: &toml::Table) -> Result<Scenario> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {origin}"))?;
-    let merged = || -> Option<String> {
-        let mut table: toml::Table = toml::from_str(&text).ok()?;
-        let run = table.entry("run").or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        let run = run.as_table_mut()?;
-        for (k, v) in overrides {
-            run.insert(k.clone(), v.clone());
-        }
-        toml::to_string(&table).ok()
-    };
-    let folder = Scenario::folder_of(path);
-    match Scenario::parse_in(&text, &origin, folder) {
-        Ok(mut scenario) => {
-            scenario.run = overridden(&scenario.run, overrides)
-                .with_context(|| format!("{origin}: the command line's run settings"))?;
-            scenario.check(&format!("{origin} with the command line's run settings"))?;
-            Ok(scenario)
-        }
-        Err(e) if overrides.is_empty() => Err(e.into()),
-        Err(e) => {
-            match merged()
-                .map(|m| Scenario::parse_in(&m, &format!("{origin} with the command line's run settings"), folder))
-            {
-                Some(Ok(scenario)) => Ok(scenario),
-                Some(Err(with)) if matches!(e, vbi_scenario::ScenarioError::Invalid { .. }) => Err(with.into()),
-                _ => Err(e.into()),
-            }
-        }
-    }
-}
-
 /// The CSV destination: the file, or standard output.
 fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
     Ok(match out {
@@ -120,60 +74,38 @@ fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
     })
 }
 
-/// Steps the system with a progress bar and the guards, then finishes the recorder whatever happened,
-/// so that what was recorded is on disk.
+/// Steps the system with a progress bar and the guards ([`step`]); SIGINT and SIGTERM stop it at the
+/// next communication point, with the rows so far written.
 #[allow(clippy::too_many_arguments)]
 fn run_system(
     sim: &mut System,
     run: &Run,
-    mut scheme: Box<dyn vbi_cosim::scheme::CouplingScheme>,
-    (lead, end): (usize, f64),
+    scheme: Box<dyn vbi_cosim::scheme::CouplingScheme>,
+    span: (usize, f64),
     recorder: &mut Recorder,
     energy: Option<&mut EnergyMonitor>,
     range: Option<&mut RangeGuard>,
     quiet: bool,
 ) -> Result<RunReport> {
-    if !quiet {
-        for note in held_inputs(sim, scheme.as_ref()) {
-            eprintln!("note: {note}");
-        }
-    }
     let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} steps {elapsed}").expect("template"),
     );
     let started = std::time::Instant::now();
-    let mut observers: Vec<&mut dyn Observer> = vec![recorder];
-    // An explicit scheme that leaves the interface's loops open is checked for their gain.
-    let sequential = run.coupling == vbi_scenario::Coupling::GaussSeidel && sim.len() == 2;
-    let mut guard = StabilityGuard::new(5, run.extrapolation as usize, sequential);
-    if run.coupling != vbi_scenario::Coupling::Implicit && !run.interface_jacobian {
-        observers.push(&mut guard);
-    }
-    if let Some(e) = energy {
-        observers.push(e);
-    }
-    if let Some(r) = range {
-        observers.push(r);
-    }
-    // SIGINT and SIGTERM stop the run at the next communication point; the rows so far are written.
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(signal, stop.clone()).context("cannot watch for SIGINT and SIGTERM")?;
     }
-    let mut interrupt = Interrupt::new(stop, "SIGINT or SIGTERM");
-    observers.push(&mut interrupt);
-    let result = simulate_from(sim, scheme.as_mut(), run.step, lead, end, &mut observers, |done, all| {
+    let mut progress = |done: usize, all: usize| {
         if started.elapsed().as_secs_f64() > 1.0 {
             bar.set_length(all as u64);
             bar.set_position(done as u64);
         }
-    });
+    };
+    let stepping = Stepping { quiet, stop, progress: &mut progress };
+    let report = step(sim, run, scheme, span, recorder, energy, range, stepping);
     bar.finish_and_clear();
-    let finished = recorder.finish();
-    let report = result.context("the co-simulation stopped; what was recorded until then is written")?;
-    finished?;
-    Ok(report)
+    report
 }
 
 /// The summary printed after a run.
@@ -354,33 +286,27 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         bail!("--allow-outside-fmus is for a .ssp; a scenario's FMUs are made for it");
     }
     let scenario = with_overrides(args.scenario, &args.overrides)?;
-    let fmus = ScenarioFmus::new(&scenario)?;
     let end = scenario.end_time();
+    let prepared = prepare(&scenario, &args.variables, args.log)?;
     if let Some(path) = args.ssp {
-        fmus.write_ssp(path, end)?;
+        prepared.fmus.write_ssp(path, end)?;
         if !args.quiet {
             eprintln!("wrote {}", path.display());
         }
     }
-    let mut sim = fmus.system(args.log)?;
-    let names = if args.variables.is_empty() { fmus.default_column_names() } else { args.variables.clone() };
-    let columns = ScenarioFmus::columns(&sim, &names).context("--variables")?;
-    let mut energy = fmus.energy_monitor(&sim)?;
-    let mut range = fmus.range_guard(&sim)?;
-    let scheme = scheme_of(&scenario.run, sim.names())?;
+    let Prepared { mut sim, columns, mut energy, mut range, scheme, .. } = prepared;
     if args.check_only {
-        let n = scenario.contact_count();
-        let what = format!("{n} contact{}, {}", if n == 1 { "" } else { "s" }, scheme.name());
-        let steps = (end / scenario.run.step) as usize + scenario.lead_in_steps();
-        return checked(&args, &what, steps as f64, scenario.run.step, end);
+        if !args.quiet {
+            println!("{}", ready_line(&args.scenario.display().to_string(), &scenario, scheme.as_ref()));
+        }
+        return Ok(());
     }
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
     let report = run_system(
         &mut sim,
         &scenario.run,
         scheme,
-        // The run-in in whole multiples of --every, so that t = 0 is a row of the CSV.
-        (scenario.lead_in_steps().div_ceil(args.every.max(1)) * args.every.max(1), end),
+        (lead_steps(&scenario, args.every), end),
         &mut recorder,
         Some(&mut energy),
         Some(&mut range),

@@ -21,7 +21,7 @@ pub fn cargo_build(args: &[&str]) {
     let status = Command::new(env!("CARGO"))
         .arg("build")
         .arg("--quiet")
-        .args(["--profile", profile(), "--workspace"])
+        .args(["--profile", profile(), "--workspace", "--exclude", "vbi-python"])
         .args(&rest)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .status()
