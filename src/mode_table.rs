@@ -45,6 +45,11 @@ pub fn mode_table(
     max_frequency: Option<f64>,
 ) -> Result<ModeTable> {
     check_max_frequency(max_frequency)?;
+    if let Some(c) = count
+        && !(1..=vbi_scenario::MAX_MODES).contains(&c)
+    {
+        bail!("--count {c}: give 1 to {} (the most modes a scenario keeps)", vbi_scenario::MAX_MODES);
+    }
     let given = count;
     let count = count.unwrap_or(if max_frequency.is_some() { vbi_scenario::MAX_MODES } else { 10 });
     let (frequencies, kinds, masses): (Vec<f64>, Vec<&str>, Vec<Option<f64>>) = match scenario.bridge.model {

@@ -9,7 +9,13 @@ use std::path::{Component, Path};
 /// the caller can refuse them.
 pub fn distinct(paths: &[&Path]) -> Vec<String> {
     let mut parts: Vec<Vec<String>> = paths.iter().map(|p| components(p)).collect();
-    let whole: Vec<Vec<String>> = paths.iter().map(|p| with_extension(p, &components(p))).collect();
+    // Which file each is: its canonical path where it exists (`a/r.csv` and `./a/../a/r.csv` are
+    // one file), else the path as given.
+    let whole: Vec<String> = paths
+        .iter()
+        .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()).display().to_string())
+        .collect();
+    let full: Vec<Vec<String>> = paths.iter().map(|p| with_extension(p, &components(p))).collect();
     let mut depth = vec![1usize; paths.len()];
     loop {
         let names: Vec<String> = parts.iter().zip(&depth).map(|(p, &d)| joined(p, d)).collect();
@@ -22,14 +28,18 @@ pub fn distinct(paths: &[&Path]) -> Vec<String> {
             if depth[i] < parts[i].len() {
                 depth[i] += 1;
                 grew = true;
-            } else if parts[i] != whole[i] {
-                parts[i] = whole[i].clone();
+            } else if parts[i] != full[i] {
+                parts[i] = full[i].clone();
                 depth[i] = 1;
                 grew = true;
             }
         }
         if !grew {
-            return names;
+            // Different files whose given paths end alike (`/a/r.csv`, `a/r.csv`): the paths as given.
+            let clashing = |i: usize| (0..names.len()).any(|j| j != i && names[j] == names[i] && whole[j] != whole[i]);
+            return (0..names.len())
+                .map(|i| if clashing(i) { paths[i].display().to_string() } else { names[i].clone() })
+                .collect();
         }
     }
 }
@@ -91,6 +101,18 @@ mod tests {
     #[test]
     fn the_same_file_twice_keeps_one_name() {
         assert_eq!(names(&["a/r.csv", "a/r.csv"]), ["r", "r"]);
+        // One existing file named two ways.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("a")).unwrap();
+        let file = dir.path().join("a/r.csv");
+        std::fs::write(&file, "").unwrap();
+        let other = dir.path().join("a/../a/r.csv");
+        assert_eq!(distinct(&[&file, &other]), ["r", "r"]);
+    }
+
+    #[test]
+    fn different_files_whose_paths_end_alike_are_named_by_their_paths() {
+        assert_eq!(names(&["/x/a/r.csv", "x/a/r.csv"]), ["/x/a/r.csv", "x/a/r.csv"]);
     }
 
     #[test]

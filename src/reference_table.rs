@@ -23,3 +23,11 @@ pub fn reference_table(solution: &Solution) -> SeriesTable {
     }
     t
 }
+
+/// Solves the reference problem of a parsed scenario; `origin` names it in errors.
+pub fn solve_scenario(scenario: &vbi_scenario::Scenario, origin: &str) -> anyhow::Result<vbi_reference::Solution> {
+    use anyhow::Context;
+    let (crossing, options) = vbi_verification::scenario_reference::reference_problem(scenario)
+        .with_context(|| format!("{origin}: no reference solution for this scenario"))?;
+    vbi_reference::solve(&crossing, &options).with_context(|| format!("{origin}: the reference solution failed"))
+}

@@ -9,7 +9,7 @@ use std::sync::atomic::AtomicBool;
 use anyhow::{Context, Result};
 use vbi_cosim::observer::{Column, EnergyMonitor, Interrupt, Observer, RangeGuard, Recorder, StabilityGuard};
 use vbi_cosim::scheme::CouplingScheme;
-use vbi_cosim::simulate::held_inputs;
+use vbi_cosim::simulate::{begin, held_inputs};
 use vbi_cosim::{RunReport, System, simulate_from};
 use vbi_scenario::{Run, Scenario};
 
@@ -17,6 +17,9 @@ use crate::coupled::{ScenarioFmus, scheme_of};
 
 /// `run` with the `overrides` (`[run]` keys) laid over it, checked.
 pub fn overridden(run: &Run, overrides: &toml::Table) -> Result<Run> {
+    if overrides.contains_key("first") && overrides.contains_key("order") {
+        anyhow::bail!("--first and --order both say who steps first: give one");
+    }
     let mut table = toml::Table::try_from(run).context("cannot read the [run] settings")?;
     for (k, v) in overrides {
         table.insert(k.clone(), v.clone());
@@ -140,22 +143,51 @@ pub fn step(
     let result = simulate_from(sim, scheme.as_mut(), run.step, lead, end, &mut observers, progress);
     drop(observers);
     let finished = recorder.finish();
-    let report = result.context("the co-simulation stopped; what was recorded until then is written")?;
+    let report = match result {
+        Ok(report) => report,
+        // A refusal before the first step (the system's initialization, the scheme's preparation)
+        // reads as `vbi check` gives it.
+        Err(e @ vbi_cosim::Error::AtStep { .. }) => {
+            return Err(
+                anyhow::Error::new(e).context("the co-simulation stopped; what was recorded until then is written")
+            );
+        }
+        Err(e) => return Err(e.into()),
+    };
     finished?;
     Ok(report)
 }
 
-/// What `vbi check` says of a scenario that would run: its contacts, the scheme and the steps.
-pub fn ready_line(origin: &str, scenario: &Scenario, scheme: &dyn CouplingScheme) -> String {
-    let (n, end) = (scenario.contact_count(), scenario.end_time());
-    let steps = (end / scenario.run.step) as usize + scenario.lead_in_steps();
-    format!(
+/// What `vbi check` does after [`prepare`]: the system initialized and the scheme prepared at the
+/// run's start, as the first step would find them (the same refusals), without stepping; the line
+/// it prints (its contacts, the scheme, the steps).
+pub fn ready(prepared: &mut Prepared, origin: &str, scenario: &Scenario) -> Result<String> {
+    let (h, end) = (scenario.run.step, scenario.end_time());
+    let (steps, _) = begin(&mut prepared.sim, prepared.scheme.as_mut(), h, lead_steps(scenario, 1), end)?;
+    let n = scenario.contact_count();
+    Ok(format!(
         "{origin}: ok, {n} contact{}, {}: {steps} steps of {} s to t = {} s",
         if n == 1 { "" } else { "s" },
-        scheme.name(),
-        vbi_scenario::number(scenario.run.step),
+        prepared.scheme.name(),
+        vbi_scenario::number(h),
         vbi_scenario::number(end)
-    )
+    ))
+}
+
+/// A start time as whole steps of `h` before t = 0 (a scenario's run-in, an SSP's startTime).
+pub fn lead_of(start: f64, h: f64) -> Result<usize> {
+    let lead = (-start / h).round();
+    if !(start.is_finite() && start <= 0.0 && (lead * h + start).abs() <= 1e-9 * h.max(start.abs()))
+        || lead > vbi_scenario::MAX_STEPS
+    {
+        anyhow::bail!(
+            "{} s is not 0 or a whole number of {} s steps before it (at most {:e})",
+            vbi_scenario::number(start),
+            vbi_scenario::number(h),
+            vbi_scenario::MAX_STEPS
+        );
+    }
+    Ok(lead as usize)
 }
 
 /// The run-in's steps before t = 0 in whole multiples of `every`, so that t = 0 is a recorded row.

@@ -1,7 +1,10 @@
 //! `vbi check` (issue 25): every shipped scenario passes, and a scenario that `vbi run` refuses
 //! (a value out of its range, keys in conflict, a command-line option that contradicts the file,
-//! damping the Bridge FMU refuses when it initializes) is refused by `vbi check` with the same
-//! message, without a step taken.
+//! damping the Bridge FMU refuses when it is instantiated, a stepping order the scheme refuses when
+//! it is prepared, an archive's start time) is refused by `vbi check` with the same message,
+//! without a step taken.
+
+mod common;
 
 use std::path::Path;
 use std::process::Command;
@@ -53,6 +56,8 @@ fn what_run_refuses_check_refuses_with_the_same_message() {
         (BASE.to_string(), &["--step", "9"], "run.step"),
         (BASE.to_string(), &["--tolerance=-1"], "run.tolerance"),
         (BASE.to_string(), &["--first", "vehicle", "--order", "a,b"], "--first and --order"),
+        // The Gauss–Seidel scheme refuses this order when it is prepared, after the FMUs initialize.
+        (BASE.to_string(), &["--order", "vehicle"], "once"),
         (BASE.replace("[run]", "[rnu]"), &[], "rnu"),
     ];
     for (text, options, named) in cases {
@@ -88,4 +93,30 @@ fn allowed_values_are_those_of_the_scenario() {
     let (code, _, err) = vbi(&["check", "scenarios/demo.toml", "--acceleration", "iqn"]);
     assert_eq!(code, Some(2));
     assert!(err.contains("constant, aitken, iqn-ils"), "{err}");
+}
+
+#[test]
+fn an_archive_is_checked_as_it_is_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/demo.toml");
+    let (ssp, csv) = (dir.path().join("s.ssp"), dir.path().join("s.csv"));
+    let (code, _, err) = vbi(&["run", scenario, "-q", "--out", csv.to_str().unwrap(), "--ssp", ssp.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, out, err) = vbi(&["check", ssp.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("ok, 2 components") && out.contains("1800 steps of 0.001 s"), "{out}");
+    // A start time after 0, and an order of one component: refused alike.
+    let late = dir.path().join("late.ssp");
+    common::with_entry_edited(&ssp, &late, "SystemStructure.ssd", |x| {
+        x.replace("startTime=\"0.0\"", "startTime=\"5.0\"")
+    });
+    for (archive, options) in [(&late, vec![]), (&ssp, vec!["--order", "bridge"])] {
+        let path = archive.to_str().unwrap();
+        let (run_code, _, run_err) =
+            vbi(&[&["run", path, "-q", "--out", dir.path().join("x.csv").to_str().unwrap()], &options[..]].concat());
+        let (check_code, check_out, check_err) = vbi(&[&["check", path], &options[..]].concat());
+        assert!(run_code.is_some_and(|c| c != 0), "{options:?}: {run_err}");
+        assert_eq!((check_code, &check_err), (run_code, &run_err), "{options:?}");
+        assert!(check_out.is_empty(), "{check_out}");
+    }
 }

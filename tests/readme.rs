@@ -49,14 +49,13 @@ fn the_quick_start_commands_run_as_written() {
     }
 }
 
-/// The cells of a table row: split at the pipes that are not escaped or inside code.
+/// The cells of a table row: GitHub splits a row at every pipe that is not escaped, inside code
+/// spans too.
 fn cells(row: &str) -> usize {
-    let (mut count, mut code, mut previous) = (0, false, ' ');
+    let (mut count, mut previous) = (0, ' ');
     for c in row.chars() {
-        match c {
-            '`' => code = !code,
-            '|' if previous != '\\' && !code => count += 1,
-            _ => {}
+        if c == '|' && previous != '\\' {
+            count += 1;
         }
         previous = c;
     }

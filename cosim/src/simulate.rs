@@ -96,6 +96,26 @@ pub fn simulate(
     simulate_from(sim, scheme, h, 0, end, observers, progress)
 }
 
+/// What [`simulate_from`] does before its first step: the steps counted and bounded, the system
+/// initialized at t = −lead · h with its stop time, the scheme prepared. Returns the number of
+/// steps, run-in included, and whether the last is a shorter one that ends at `end`.
+pub fn begin(
+    sim: &mut System,
+    scheme: &mut dyn CouplingScheme,
+    h: f64,
+    lead: usize,
+    end: f64,
+) -> Result<(usize, bool)> {
+    let (steps, tail) = (step_count(h, end)?, has_tail(h, end)?);
+    if lead as f64 + steps as f64 > MAX_STEPS {
+        return Err(Error::Invalid(format!("{lead} steps of run-in and {steps} more are more than {MAX_STEPS:e}")));
+    }
+    let last = if tail { end } else { steps as f64 * h };
+    sim.initialize(-(lead as f64) * h, Some(last))?;
+    scheme.prepare(sim)?;
+    Ok((steps + lead, tail))
+}
+
 /// [`simulate`] from t = −lead · h: `lead` whole macro steps before t = 0 (a train's run-in on the
 /// approach track), so that t = 0 is a communication point and t_k = (k − lead) h exactly.
 pub fn simulate_from(
@@ -108,15 +128,9 @@ pub fn simulate_from(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<RunReport> {
     let started = Instant::now();
-    let (steps, tail) = (step_count(h, end)?, has_tail(h, end)?);
-    if lead as f64 + steps as f64 > MAX_STEPS {
-        return Err(Error::Invalid(format!("{lead} steps of run-in and {steps} more are more than {MAX_STEPS:e}")));
-    }
-    let steps = steps + lead;
+    let (steps, tail) = begin(sim, scheme, h, lead, end)?;
     // t_k = (k − lead) h, and the end itself after a last shorter step.
     let time = |k: usize| if tail && k == steps { end } else { (k as f64 - lead as f64) * h };
-    sim.initialize(time(0), Some(time(steps)))?;
-    scheme.prepare(sim)?;
     for o in observers.iter_mut() {
         o.run_length(steps);
         o.observe(0, time(0), sim)?;

@@ -72,11 +72,37 @@ fn overrides_of(text: &str) -> anyhow::Result<toml::Table> {
     toml::from_str(text).map_err(|e| anyhow::anyhow!("the run options: {e}"))
 }
 
-/// Runs the body with the GIL released; Ctrl-C in Python stops a run at its next communication
-/// point through `stop`.
+/// Runs the body on a thread of its own with the GIL released, while this thread watches for
+/// Ctrl-C: a KeyboardInterrupt sets `stop`, which ends a run at its next communication point (and a
+/// study before its next case), and is raised once the body has returned.
 fn detached<T: Send>(py: Python<'_>, body: impl FnOnce(Arc<AtomicBool>) -> anyhow::Result<T> + Send) -> PyResult<T> {
     let stop = Arc::new(AtomicBool::new(false));
-    py.detach(|| body(stop)).map_err(raised)
+    let (outcome, interrupted) = py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn({
+                let stop = stop.clone();
+                move || body(stop)
+            });
+            let mut interrupted = None;
+            while !worker.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                if interrupted.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    stop.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+            (worker.join(), interrupted)
+        })
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    match outcome {
+        Ok(result) => result.map_err(raised),
+        Err(_) => Err(VbiError::new_err("vbi panicked: a bug, please report it with the scenario")),
+    }
 }
 
 /// `vbi run SCENARIO` with `[run]` keys as TOML text: the recorded columns, bit for bit those of
@@ -115,8 +141,8 @@ fn run(
 fn check(py: Python<'_>, scenario: PathBuf, overrides: &str) -> PyResult<String> {
     detached(py, |_| {
         let parsed = with_overrides(&scenario, &overrides_of(overrides)?)?;
-        let prepared = prepare(&parsed, &[], false)?;
-        Ok(vbi::scenario_run::ready_line(&scenario.display().to_string(), &parsed, prepared.scheme.as_ref()))
+        let mut prepared = prepare(&parsed, &[], false)?;
+        vbi::scenario_run::ready(&mut prepared, &scenario.display().to_string(), &parsed)
     })
 }
 
@@ -125,11 +151,7 @@ fn check(py: Python<'_>, scenario: PathBuf, overrides: &str) -> PyResult<String>
 fn reference(py: Python<'_>, scenario: PathBuf) -> PyResult<(Vec<String>, Vec<Py<PyBytes>>)> {
     let columns = detached(py, |_| {
         let parsed = vbi_scenario::Scenario::load(&scenario)?;
-        let origin = scenario.display().to_string();
-        let (crossing, options) = vbi_verification::scenario_reference::reference_problem(&parsed)
-            .map_err(|e| anyhow::anyhow!("{origin}: no reference solution for this scenario: {e:#}"))?;
-        let solution = vbi_reference::solve(&crossing, &options)
-            .map_err(|e| anyhow::anyhow!("{origin}: the reference solution failed: {e:#}"))?;
+        let solution = vbi::reference_table::solve_scenario(&parsed, &scenario.display().to_string())?;
         let mut bytes = Vec::new();
         vbi::reference_table::reference_table(&solution).write_csv(&mut bytes)?;
         columns_of(&bytes)
@@ -184,48 +206,45 @@ fn sweep(py: Python<'_>, scenario: PathBuf, parameter: &str, values: &str, progr
     .map_err(raised)?;
     let all = study.values.len();
     let done = AtomicUsize::new(0);
-    let finished = AtomicBool::new(false);
-    let outcome = py.detach(|| {
+    let cancel = AtomicBool::new(false);
+    let (outcome, interrupted) = py.detach(|| {
         std::thread::scope(|scope| {
             let worker = scope.spawn(|| {
-                let result = (|| -> anyhow::Result<Vec<vbi::sweep::CaseResult>> {
-                    let fmus = ScenarioFmus::new(&study.scenario)?;
-                    (0..all)
-                        .into_par_iter()
-                        .map(|i| {
-                            let case =
-                                study.run_case(&fmus, i).map_err(|e| e.context(format!("{origin}: case {}", i + 1)));
-                            done.fetch_add(1, Ordering::Relaxed);
-                            case
-                        })
-                        .collect()
-                })();
-                finished.store(true, Ordering::Release);
-                result
+                let fmus = ScenarioFmus::new(&study.scenario)?;
+                (0..all)
+                    .into_par_iter()
+                    .map(|i| {
+                        if cancel.load(Ordering::Relaxed) {
+                            anyhow::bail!("the study was interrupted");
+                        }
+                        let case = study.run_case(&fmus, i).map_err(|e| e.context(format!("{origin}: case {}", i + 1)));
+                        done.fetch_add(1, Ordering::Relaxed);
+                        case
+                    })
+                    .collect::<anyhow::Result<Vec<vbi::sweep::CaseResult>>>()
             });
-            let mut reported = usize::MAX;
-            let mut interrupted = None;
-            while !finished.load(Ordering::Acquire) {
+            let (mut reported, mut interrupted) = (usize::MAX, None);
+            while !worker.is_finished() {
                 std::thread::sleep(std::time::Duration::from_millis(100));
                 let now = done.load(Ordering::Relaxed);
-                if now != reported {
+                if interrupted.is_none() && now != reported {
                     reported = now;
                     if let Err(e) = Python::attach(|py| progress.call1(py, (now, all)).and_then(|_| py.check_signals()))
                     {
+                        cancel.store(true, Ordering::Relaxed);
                         interrupted = Some(e);
-                        break;
                     }
                 }
             }
             (worker.join(), interrupted)
         })
     });
-    if let (_, Some(e)) = outcome {
+    if let Some(e) = interrupted {
         return Err(e);
     }
-    let cases = match outcome.0 {
+    let cases = match outcome {
         Ok(result) => result.map_err(raised)?,
-        Err(_) => return Err(VbiError::new_err("a case of the study panicked")),
+        Err(_) => return Err(VbiError::new_err("a case of the study panicked: a bug, please report it")),
     };
     progress.call1(py, (all, all))?;
     serde_json::to_string(&cases).map_err(|e| raised(e.into()))
@@ -268,7 +287,7 @@ fn cosim(
         let names = if variables.is_empty() { outputs_of(&fmus, &opened) } else { variables.clone() };
         let recorded = ScenarioFmus::columns(&sim, &names)?;
         let scheme = scheme_of(&run, sim.names())?;
-        let lead = lead_of(start, run.step)?;
+        let lead = vbi::scenario_run::lead_of(start, run.step).map_err(|e| anyhow::anyhow!("start: {e:#}"))?;
         let buffer = SharedBuffer::default();
         let mut recorder = Recorder::to_csv(recorded, every, Box::new(buffer.clone()))?;
         let stepping = Stepping { quiet: true, stop, progress: &mut |_, _| {} };
@@ -290,15 +309,6 @@ fn outputs_of(fmus: &[(String, PathBuf)], opened: &[Fmu]) -> Vec<String> {
         }
     }
     names
-}
-
-/// A start time as whole steps before t = 0, as `vbi run SYSTEM.ssp` takes a startTime.
-fn lead_of(start: f64, h: f64) -> anyhow::Result<usize> {
-    let lead = (-start / h).round();
-    if !(start.is_finite() && start <= 0.0 && (lead * h + start).abs() <= 1e-9 * h.max(start.abs())) {
-        anyhow::bail!("start {start} s is not 0 or a whole number of {h} s steps before it");
-    }
-    Ok(lead as usize)
 }
 
 /// The FMU libraries' folder when the extension was built in the source tree (the wheel carries

@@ -156,6 +156,8 @@ class Study:
             for c in cases
         ]
         pandas = _pandas() if frame is not False else None
+        if frame is True and pandas is None:
+            raise VbiError("frame=True needs pandas: pip install pandas")
         if pandas is not None:
             return pandas.DataFrame(rows).rename(columns={"value": parameter})
         return cases

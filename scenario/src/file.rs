@@ -285,9 +285,9 @@ pub enum Coupling {
 pub enum FirstFmu {
     /// The vehicle.
     Vehicle,
-    /// The bridge (the default: the vehicle, whose wheel loads respond at once to the rail through
+    /// The bridge, the default: the vehicle, whose wheel loads respond at once to the rail through
     /// its primary suspension, then steps on rail inputs interpolated through the bridge's new
-    /// samples; with the vehicle first, extrapolated rail velocities of degree 2 make the VIRM-6
+    /// samples (with the vehicle first, extrapolated rail velocities of degree 2 make the VIRM-6
     /// unstable).
     #[default]
     Bridge,

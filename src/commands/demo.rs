@@ -13,7 +13,8 @@ use vbi_cosim::simulate;
 use vbi_reference::peak;
 use vbi_scenario::Scenario;
 
-use super::reference::{solve_scenario, write_results};
+use super::reference::write_results;
+use vbi::reference_table::solve_scenario;
 
 /// `println!` unless -q.
 macro_rules! say {

@@ -4,17 +4,10 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use vbi::reference_table::reference_table;
+use vbi::reference_table::solve_scenario;
 use vbi::summary::{reference_summary, reference_summary_json};
-use vbi_reference::{Solution, solve};
+use vbi_reference::Solution;
 use vbi_scenario::Scenario;
-use vbi_verification::scenario_reference::reference_problem;
-
-/// Solves the reference problem of a parsed scenario.
-pub fn solve_scenario(scenario: &Scenario, origin: &str) -> Result<Solution> {
-    let (crossing, options) =
-        reference_problem(scenario).with_context(|| format!("{origin}: no reference solution for this scenario"))?;
-    solve(&crossing, &options).with_context(|| format!("{origin}: the reference solution failed"))
-}
 
 /// Writes the solution's table as CSV to `out`, or to standard output.
 pub fn write_results(solution: &Solution, out: Option<&Path>) -> Result<()> {

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi::scenario_run::{Prepared, Stepping, lead_steps, overridden, prepare, ready_line, step, with_overrides};
+use vbi::scenario_run::{Prepared, Stepping, lead_of, lead_steps, overridden, prepare, ready, step, with_overrides};
 use vbi_cosim::observer::{EnergyMonitor, RangeGuard, Recorder};
 use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System};
@@ -59,10 +59,6 @@ fn check_outputs(args: &RunArgs<'_>) -> Result<()> {
     if args.scenario.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp")) && args.ssp.is_some() {
         bail!("--ssp writes the system of a scenario; {} is a system already", args.scenario.display());
     }
-    let key = |k: &str| args.overrides.contains_key(k);
-    if key("first") && key("order") {
-        bail!("--first and --order both say who steps first: give one");
-    }
     Ok(())
 }
 
@@ -72,6 +68,17 @@ fn csv_sink(out: Option<&Path>) -> Result<Box<dyn Write + Send>> {
         Some(p) => Box::new(std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?),
         None => Box::new(std::io::stdout()),
     })
+}
+
+/// A run that stopped before its first row (the system's initialization or the scheme's
+/// preparation refused it) leaves no CSV of its own behind: the file made for it is removed.
+fn without_empty_output<T>(out: Option<&Path>, made: bool, recorder: &Recorder, result: Result<T>) -> Result<T> {
+    if let (Err(_), Some(path), true) = (&result, out, made)
+        && recorder.is_empty()
+    {
+        let _ = std::fs::remove_file(path);
+    }
+    result
 }
 
 /// Steps the system with a progress bar and the guards ([`step`]); SIGINT and SIGTERM stop it at the
@@ -197,7 +204,8 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     if let Some(step) = system.structure.step {
         defaults.step = step;
     }
-    let file_run = match args.settings {
+    // The settings file's [run] keys, then the command line's, checked once together.
+    let settings = match args.settings {
         Some(path) => {
             #[derive(serde::Deserialize)]
             #[serde(deny_unknown_fields)]
@@ -206,13 +214,18 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
                 run: toml::Table,
             }
             let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-            let settings = toml::from_str::<Settings>(&text).with_context(|| format!("{}", path.display()))?;
-            overridden(&defaults, &settings.run).with_context(|| format!("{}", path.display()))?
+            toml::from_str::<Settings>(&text).with_context(|| format!("{}", path.display()))?.run
         }
-        None => defaults,
+        None => toml::Table::new(),
     };
-    let run = overridden(&file_run, &args.overrides)?;
-    let (end, source) = match (args.overrides.get("end").and(run.end), file_run.end, system.structure.stop_time) {
+    let mut merged = settings.clone();
+    merged.extend(args.overrides.clone());
+    let run = overridden(&defaults, &merged).with_context(|| match args.settings {
+        Some(path) => format!("{} with the command line's run settings", path.display()),
+        None => "the command line's run settings".to_string(),
+    })?;
+    let file_end = settings.get("end").and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
+    let (end, source) = match (args.overrides.get("end").and(run.end), file_end, system.structure.stop_time) {
         (Some(end), _, _) => (end, "--end".to_string()),
         (None, Some(end), _) => {
             (end, format!("run.end of {}", args.settings.map_or(String::new(), |p| p.display().to_string())))
@@ -235,41 +248,30 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     let mut sim = system.system(args.log).with_context(|| format!("{}", args.scenario.display()))?;
     let names = if args.variables.is_empty() { system.output_names() } else { args.variables.clone() };
     let columns = ScenarioFmus::columns(&sim, &names)?;
-    let scheme = scheme_of(&run, sim.names())?;
-    if args.check_only {
-        return checked(args, &format!("{} components, {}", sim.len(), scheme.name()), end / run.step, run.step, end);
-    }
-    let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
+    let mut scheme = scheme_of(&run, sim.names())?;
     // A startTime before 0 (a scenario's run-in) is a whole number of steps before t = 0.
-    let start = system.structure.start_time;
-    let lead = (-start / run.step).round();
-    if !(start.is_finite() && start <= 0.0 && (lead * run.step + start).abs() <= 1e-9 * run.step.max(start.abs()))
-        || lead > vbi_scenario::MAX_STEPS
-    {
-        bail!(
-            "{}: the DefaultExperiment's startTime {} s is not 0 or a whole number of {} s steps before it",
-            args.scenario.display(),
-            vbi_scenario::number(start),
-            vbi_scenario::number(run.step)
-        );
+    let lead = lead_of(system.structure.start_time, run.step)
+        .with_context(|| format!("{}: the DefaultExperiment's startTime", args.scenario.display()))?;
+    if args.check_only {
+        let (steps, _) = vbi_cosim::simulate::begin(&mut sim, scheme.as_mut(), run.step, lead, end)?;
+        if !args.quiet {
+            println!(
+                "{}: ok, {} components, {}: {steps} steps of {} s to t = {} s",
+                args.scenario.display(),
+                sim.len(),
+                scheme.name(),
+                vbi_scenario::number(run.step),
+                vbi_scenario::number(end)
+            );
+        }
+        return Ok(());
     }
-    let lead = (lead as usize).div_ceil(args.every.max(1)) * args.every.max(1);
-    let report = run_system(&mut sim, &run, scheme, (lead, end), &mut recorder, None, None, args.quiet)?;
+    let made = args.out.is_some_and(|p| !p.exists());
+    let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
+    let lead = lead.div_ceil(args.every.max(1)) * args.every.max(1);
+    let report = run_system(&mut sim, &run, scheme, (lead, end), &mut recorder, None, None, args.quiet);
+    let report = without_empty_output(args.out, made, &recorder, report)?;
     print_summary(args, summary(&report, run.step, &recorder, None), summary_json(&report, run.step, &recorder, None));
-    Ok(())
-}
-
-/// What `vbi check` prints of a system that would run.
-fn checked(args: &RunArgs<'_>, what: &str, steps: f64, h: f64, end: f64) -> Result<()> {
-    if !args.quiet {
-        println!(
-            "{}: ok, {what}: {} steps of {} s to t = {} s",
-            args.scenario.display(),
-            steps.round(),
-            vbi_scenario::number(h),
-            vbi_scenario::number(end)
-        );
-    }
     Ok(())
 }
 
@@ -294,13 +296,16 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
             eprintln!("wrote {}", path.display());
         }
     }
-    let Prepared { mut sim, columns, mut energy, mut range, scheme, .. } = prepared;
+    let mut prepared = prepared;
     if args.check_only {
+        let line = ready(&mut prepared, &args.scenario.display().to_string(), &scenario)?;
         if !args.quiet {
-            println!("{}", ready_line(&args.scenario.display().to_string(), &scenario, scheme.as_ref()));
+            println!("{line}");
         }
         return Ok(());
     }
+    let Prepared { mut sim, columns, mut energy, mut range, scheme, .. } = prepared;
+    let made = args.out.is_some_and(|p| !p.exists());
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
     let report = run_system(
         &mut sim,
@@ -311,7 +316,8 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
         Some(&mut energy),
         Some(&mut range),
         args.quiet,
-    )?;
+    );
+    let report = without_empty_output(args.out, made, &recorder, report)?;
     let (h, energy) = (scenario.run.step, Some(&energy));
     print_summary(&args, summary(&report, h, &recorder, energy), summary_json(&report, h, &recorder, energy));
     Ok(())
@@ -334,7 +340,7 @@ pub struct RunOptions {
     #[serde(skip_serializing_if = "Option::is_none")]
     coupling: Option<vbi_scenario::Coupling>,
     /// Degree of input extrapolation.
-    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<u8>::new().range(0..=2))]
+    #[arg(long, value_parser = clap::builder::TypedValueParser::map(clap::builder::PossibleValuesParser::new(["0", "1", "2"]), |d| d.parse::<u8>().unwrap_or(1)))]
     #[serde(skip_serializing_if = "Option::is_none")]
     extrapolation: Option<u8>,
     /// Gauss–Seidel: the FMU that steps first.

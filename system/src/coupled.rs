@@ -383,7 +383,8 @@ impl ScenarioFmus {
             })
             .collect();
         // A scenario's run-in starts the experiment before t = 0.
-        let start_time = self.origin.as_ref().map_or(0.0, |(s, _)| s.start_time());
+        // (+ 0.0: no run-in writes 0.0, not −0.0.)
+        let start_time = self.origin.as_ref().map_or(0.0, |(s, _)| s.start_time()) + 0.0;
         let step = self.origin.as_ref().map(|(s, _)| s.run.step);
         SystemStructure { name: "vbi".into(), components, connections, stop_time: Some(stop_time), start_time, step }
     }

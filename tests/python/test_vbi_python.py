@@ -20,7 +20,16 @@ DEMO = ROOT / "scenarios" / "demo.toml"
 
 
 def cli(*args, cwd=ROOT):
-    return subprocess.run(vbi_command() + [str(a) for a in args], cwd=cwd, capture_output=True, text=True)
+    """The command line, with its own FMU libraries (not the wheel's, which `import vbi` points to)."""
+    env = {k: v for k, v in os.environ.items() if k != "VBI_FMU_LIB_DIR"}
+    return subprocess.run(vbi_command() + [str(a) for a in args], cwd=cwd, capture_output=True, text=True, env=env)
+
+
+def test_the_wheel_carries_its_fmu_libraries():
+    libs = Path(vbi.__file__).with_name("_libs")
+    assert sorted(p.name for p in libs.iterdir()) == ["libbridge.so", "libvehicle.so"]
+    assert os.environ["VBI_FMU_LIB_DIR"] == str(libs)
+    assert vbi.__version__ == "0.1.0"
 
 
 def read_csv(path):
@@ -184,3 +193,18 @@ def test_the_example_reproduces_the_demo_and_plots_it(tmp_path):
     assert "governs" in done.stdout and "largest difference from the reference" in done.stdout
     reported = float(done.stdout.split("largest difference from the reference ")[1].split(" m")[0])
     assert reported < 1e-6, "co-simulation and reference agree on the 25 m beam to a micrometre"
+
+
+def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
+    # 10⁷ steps (about half a minute): Ctrl-C after a second ends it at the next communication point.
+    script = f"import vbi\nvbi.run({str(DEMO)!r}, end=10000.0)\nprint('finished')\n"
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    import signal
+    import time
+
+    time.sleep(2.0)
+    started = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=20)
+    assert time.monotonic() - started < 5.0
+    assert child.returncode != 0 and "KeyboardInterrupt" in err and "finished" not in out, err
