@@ -1,5 +1,5 @@
 //! The co-simulation's invariants as properties (issue 12, item 3): random beams and trains through
-//! both FMUs with the default coupling, 64 cases each (`PROPTEST_CASES` raises it; a failing case is
+//! both FMUs with the default coupling, 32 cases each in the fast tier (`PROPTEST_CASES` raises it; a failing case is
 //! shrunk and printed with its inputs).
 //! - The response is linear in gravity: twice g gives twice every output, to rounding.
 //! - A force creeping over a beam gives its static deflection, P L³ / 48 EI at midspan, within
@@ -24,7 +24,7 @@ use vbi_scenario::Scenario;
 use vbi_verification::report::peak;
 
 fn cases() -> ProptestConfig {
-    common::proptest_config(64)
+    common::proptest_config(32)
 }
 
 /// A simply supported beam: span, EI, mass per length, damping ratio.
