@@ -57,16 +57,9 @@ enum Command {
         /// Also write the system as an SSP 1.0 archive (both FMUs, connections) for other tools.
         #[arg(long)]
         ssp: Option<PathBuf>,
-        /// How to run: the `[run]` keys from the command line.
+        /// How to run.
         #[command(flatten)]
-        options: commands::run::RunOptions,
-        /// A TOML file whose [run] table says how to run a .ssp (same keys as a scenario's).
-        #[arg(long)]
-        settings: Option<PathBuf>,
-        /// For a .ssp: load components whose FMU lies outside the archive (`../x.fmu`, an absolute
-        /// path); refused without it, as an archive should carry what it runs.
-        #[arg(long)]
-        allow_outside_fmus: bool,
+        how: HowToRun,
     },
     /// Checks a scenario (or a .ssp) as `vbi run` would, up to the FMUs instantiated and
     /// initialized, without stepping: the same refusals with the same messages, or what would run.
@@ -76,15 +69,9 @@ enum Command {
         /// Variables that would be recorded (checked against the FMUs' names).
         #[arg(long, value_delimiter = ',')]
         variables: Vec<String>,
-        /// The `[run]` keys from the command line, as for `vbi run`.
+        /// How it would run.
         #[command(flatten)]
-        options: commands::run::RunOptions,
-        /// For a .ssp: the TOML file of its [run] table.
-        #[arg(long)]
-        settings: Option<PathBuf>,
-        /// For a .ssp: allow components whose FMU lies outside the archive.
-        #[arg(long)]
-        allow_outside_fmus: bool,
+        how: HowToRun,
     },
     /// The independent reference solution of a scenario: the beam or imported modes (an arch's or a
     /// frame's by `vbi modes --export`) under the train's 1-DOF, bogie or full-coach vehicles, or
@@ -236,6 +223,21 @@ enum Command {
     },
 }
 
+/// What `vbi run` and `vbi check` take alike: the `[run]` keys, and a .ssp's settings.
+#[derive(clap::Args)]
+struct HowToRun {
+    /// The `[run]` keys from the command line.
+    #[command(flatten)]
+    options: commands::run::RunOptions,
+    /// A TOML file whose [run] table says how to run a .ssp (same keys as a scenario's).
+    #[arg(long)]
+    settings: Option<PathBuf>,
+    /// For a .ssp: load components whose FMU lies outside the archive (`../x.fmu`, an absolute
+    /// path); refused without it, as an archive should carry what it runs.
+    #[arg(long)]
+    allow_outside_fmus: bool,
+}
+
 /// `vbi sweep`.
 #[derive(clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -310,6 +312,33 @@ fn sweep(cli: SweepCli, quiet: bool) -> anyhow::Result<()> {
     })
 }
 
+/// `vbi run`, or with `check_only` `vbi check`.
+fn run_or_check(
+    scenario: &std::path::Path,
+    variables: Vec<String>,
+    how: HowToRun,
+    output: commands::run::Output<'_>,
+    quiet: bool,
+    log: bool,
+    check_only: bool,
+) -> anyhow::Result<()> {
+    let overrides = how.options.overrides()?;
+    commands::run::run(commands::run::RunArgs {
+        scenario,
+        out: output.out,
+        every: output.every,
+        variables,
+        quiet,
+        log,
+        json: output.json,
+        check_only,
+        ssp: output.ssp,
+        settings: how.settings.as_deref(),
+        overrides,
+        allow_outside_fmus: how.allow_outside_fmus,
+    })
+}
+
 /// A shipped scenario: `scenarios/NAME` of the working folder if it is there (the source tree),
 /// else of the install ([`vbi::package::shipped_scenarios`]).
 fn shipped(name: &str) -> PathBuf {
@@ -341,41 +370,13 @@ fn main() -> ExitCode {
     let quiet = cli.quiet;
     let result = match cli.command {
         Command::Demo { out } => commands::demo::run(&out, quiet),
-        Command::Run { scenario, out, every, variables, log, json, ssp, options, settings, allow_outside_fmus } => {
-            options.overrides().and_then(|overrides| {
-                commands::run::run(commands::run::RunArgs {
-                    scenario: &scenario,
-                    out: out.as_deref(),
-                    every,
-                    variables,
-                    quiet,
-                    log: log || cli.verbose > 0,
-                    json,
-                    check_only: false,
-                    ssp: ssp.as_deref(),
-                    settings: settings.as_deref(),
-                    overrides,
-                    allow_outside_fmus,
-                })
-            })
+        Command::Run { scenario, out, every, variables, log, json, ssp, how } => {
+            let output = commands::run::Output { out: out.as_deref(), every, json, ssp: ssp.as_deref() };
+            run_or_check(&scenario, variables, how, output, quiet, log || cli.verbose > 0, false)
         }
-        Command::Check { scenario, variables, options, settings, allow_outside_fmus } => {
-            options.overrides().and_then(|overrides| {
-                commands::run::run(commands::run::RunArgs {
-                    scenario: &scenario,
-                    out: None,
-                    every: 1,
-                    variables,
-                    quiet,
-                    log: cli.verbose > 0,
-                    json: false,
-                    check_only: true,
-                    ssp: None,
-                    settings: settings.as_deref(),
-                    overrides,
-                    allow_outside_fmus,
-                })
-            })
+        Command::Check { scenario, variables, how } => {
+            let output = commands::run::Output { out: None, every: 1, json: false, ssp: None };
+            run_or_check(&scenario, variables, how, output, quiet, cli.verbose > 0, true)
         }
         Command::Reference { scenario, out, json } => commands::reference::run(&scenario, out.as_deref(), quiet, json),
         Command::Fmu { scenario, out } => commands::fmu::run(&scenario, &out, quiet),

@@ -12,6 +12,19 @@ use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System};
 use vbi_scenario::{Run, Scenario};
 
+/// What `vbi run` writes: the CSV (standard output if none) of every `every`-th step, the summary
+/// as JSON, the system as SSP.
+pub struct Output<'a> {
+    /// `--out`.
+    pub out: Option<&'a Path>,
+    /// `--every`.
+    pub every: usize,
+    /// `--json`.
+    pub json: bool,
+    /// `--ssp`.
+    pub ssp: Option<&'a Path>,
+}
+
 /// Options of the subcommand.
 pub struct RunArgs<'a> {
     /// The scenario file, or a .ssp.
