@@ -41,6 +41,13 @@ def read_csv(path):
     return header, {name: np.array([float(r[k]) for r in rows[1:]]) for k, name in enumerate(header)}
 
 
+def cli_csv(out, command, scenario, *options):
+    """The columns of `vbi COMMAND SCENARIO --out OUT OPTIONS…`, which must succeed."""
+    done = cli(command, scenario, "--quiet", "--out", out, *options)
+    assert done.returncode == 0, done.stderr
+    return read_csv(out)[1]
+
+
 def assert_same_bits(ours, theirs):
     assert list(ours) == list(theirs)
     for name in theirs:
@@ -50,27 +57,17 @@ def assert_same_bits(ours, theirs):
 
 
 def test_run_on_the_demo_equals_the_cli_csv_bit_for_bit(tmp_path):
-    out = tmp_path / "demo.csv"
-    done = cli("run", DEMO, "--quiet", "--out", out)
-    assert done.returncode == 0, done.stderr
-    header, theirs = read_csv(out)
-    assert_same_bits(vbi.run(DEMO, frame=False), theirs)
+    assert_same_bits(vbi.run(DEMO, frame=False), cli_csv(tmp_path / "demo.csv", "run", DEMO))
     # With the command line's options as keywords, and as a DataFrame (pandas is installed).
-    out2 = tmp_path / "implicit.csv"
-    done = cli("run", DEMO, "--quiet", "--out", out2, "--coupling", "implicit", "--step", "0.002", "--every", "3")
-    assert done.returncode == 0, done.stderr
+    options = ("--coupling", "implicit", "--step", "0.002", "--every", "3")
+    theirs = cli_csv(tmp_path / "implicit.csv", "run", DEMO, *options)
     frame = vbi.run(DEMO, coupling="implicit", step=0.002, every=3)
     assert type(frame).__name__ == "DataFrame"
-    _, theirs = read_csv(out2)
     assert_same_bits({name: frame[name].to_numpy() for name in frame.columns}, theirs)
 
 
 def test_reference_equals_the_cli_csv_bit_for_bit(tmp_path):
-    out = tmp_path / "reference.csv"
-    done = cli("reference", DEMO, "--quiet", "--out", out)
-    assert done.returncode == 0, done.stderr
-    _, theirs = read_csv(out)
-    assert_same_bits(vbi.reference(DEMO, frame=False), theirs)
+    assert_same_bits(vbi.reference(DEMO, frame=False), cli_csv(tmp_path / "reference.csv", "reference", DEMO))
 
 
 def test_modes_and_comfort_equal_the_cli_json(tmp_path):
