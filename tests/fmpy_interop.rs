@@ -8,13 +8,14 @@ use std::process::Command;
 fn fmpy_tests_pass() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let python = std::env::var("VBI_PYTHON").unwrap_or_else(|_| root.join(".venv/bin/python").display().to_string());
-    let probe = Command::new(&python).args(["-c", "import fmpy, pytest, numpy"]).status();
+    let probe = Command::new(&python).args(["-c", "import fmpy, pytest, xdist, numpy"]).status();
     assert!(
         probe.is_ok_and(|s| s.success()),
-        "no Python with fmpy, pytest and numpy at {python}: run `scripts/test` (it makes .venv), or set VBI_PYTHON"
+        "no Python with fmpy, pytest, pytest-xdist and numpy at {python}: run `scripts/test` (it makes .venv), or set VBI_PYTHON"
     );
     let out = Command::new(&python)
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
+        // Two workers: the two cores of the test machine.
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "2", "tests/python"])
         .env("VBI_BIN", env!("CARGO_BIN_EXE_vbi"))
         .current_dir(root)
         .output()
