@@ -66,9 +66,18 @@ enum Command {
     Check {
         /// The scenario file (TOML), or a .ssp.
         scenario: PathBuf,
+        /// Where the CSV would go (checked against the output policy; nothing is written).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// As for `vbi run`.
+        #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+        every: usize,
         /// Variables that would be recorded (checked against the FMUs' names).
         #[arg(long, value_delimiter = ',')]
         variables: Vec<String>,
+        /// Where the system's SSP archive would go (checked; nothing is written).
+        #[arg(long)]
+        ssp: Option<PathBuf>,
         /// How it would run.
         #[command(flatten)]
         how: HowToRun,
@@ -374,8 +383,8 @@ fn main() -> ExitCode {
             let output = commands::run::Output { out: out.as_deref(), every, json, ssp: ssp.as_deref() };
             run_or_check(&scenario, variables, how, output, quiet, log || cli.verbose > 0, false)
         }
-        Command::Check { scenario, variables, how } => {
-            let output = commands::run::Output { out: None, every: 1, json: false, ssp: None };
+        Command::Check { scenario, out, every, variables, ssp, how } => {
+            let output = commands::run::Output { out: out.as_deref(), every, json: false, ssp: ssp.as_deref() };
             run_or_check(&scenario, variables, how, output, quiet, cli.verbose > 0, true)
         }
         Command::Reference { scenario, out, json } => commands::reference::run(&scenario, out.as_deref(), quiet, json),
@@ -385,8 +394,10 @@ fn main() -> ExitCode {
         }
         Command::Sweep(cli) => sweep(cli, quiet),
         Command::Completions { shell } => {
-            clap_complete::generate(shell, &mut Cli::command(), "vbi", &mut std::io::stdout());
-            Ok(())
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "vbi", &mut script);
+            use std::io::Write;
+            std::io::stdout().write_all(&script).map_err(|e| anyhow::anyhow!("cannot write to standard output: {e}"))
         }
         Command::Man { out } => commands::man::run(Cli::command(), out.as_deref(), quiet),
         Command::Cache { action } => commands::cache::run(action),

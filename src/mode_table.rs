@@ -100,6 +100,9 @@ pub fn mode_table(
             )
         }
     };
+    if let (Some(f), true) = (max_frequency, frequencies.is_empty()) {
+        bail!("--max-frequency {f}: no mode of the bridge lies at or below {f} Hz");
+    }
     Ok(ModeTable { frequencies, kinds, masses })
 }
 

@@ -88,6 +88,9 @@ pub fn prepare(scenario: &Scenario, variables: &[String], log: bool) -> Result<P
     let fmus = ScenarioFmus::new(scenario)?;
     let sim = fmus.system(log)?;
     let names = if variables.is_empty() { fmus.default_column_names() } else { variables.to_vec() };
+    if let Some(twice) = names.iter().enumerate().find_map(|(k, n)| names[..k].contains(n).then_some(n)) {
+        anyhow::bail!("--variables: `{twice}` is named twice");
+    }
     let columns = ScenarioFmus::columns(&sim, &names).context("--variables")?;
     let energy = fmus.energy_monitor(&sim)?;
     let range = fmus.range_guard(&sim)?;
@@ -172,6 +175,23 @@ pub fn ready(prepared: &mut Prepared, origin: &str, scenario: &Scenario) -> Resu
         vbi_scenario::number(h),
         vbi_scenario::number(end)
     ))
+}
+
+/// Refuses an end time that is not > 0, or that `h` steps reach in more than
+/// [`vbi_scenario::MAX_STEPS`] steps, as a scenario's `run.end` is refused.
+pub fn check_end(end: f64, h: f64) -> Result<()> {
+    if !(end.is_finite() && end > 0.0) {
+        anyhow::bail!("end: must be a number > 0, got {}", vbi_scenario::number(end));
+    }
+    if end / h > vbi_scenario::MAX_STEPS {
+        anyhow::bail!(
+            "end: {} s steps reach {} s in more than {:e} steps",
+            vbi_scenario::number(h),
+            vbi_scenario::number(end),
+            vbi_scenario::MAX_STEPS
+        );
+    }
+    Ok(())
 }
 
 /// A start time as whole steps of `h` before t = 0 (a scenario's run-in, an SSP's startTime).

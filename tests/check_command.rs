@@ -59,6 +59,7 @@ fn what_run_refuses_check_refuses_with_the_same_message() {
         // The Gauss–Seidel scheme refuses this order when it is prepared, after the FMUs initialize.
         (BASE.to_string(), &["--order", "vehicle"], "once"),
         (BASE.replace("[run]", "[rnu]"), &[], "rnu"),
+        (BASE.to_string(), &["--variables", "bridge.midspan.u,bridge.midspan.u"], "named twice"),
     ];
     for (text, options, named) in cases {
         let path = dir.path().join("case.toml");
@@ -81,6 +82,14 @@ fn what_run_refuses_check_refuses_with_the_same_message() {
     let (code, out, err) = vbi(&["check", path.to_str().unwrap(), "--coupling", "implicit"]);
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains("1 contact, implicit"), "{out}");
+    // The command line of a run checks as it stands, its outputs against the output policy but
+    // not written.
+    let csv = dir.path().join("would.csv");
+    let (code, _, err) = vbi(&["check", path.to_str().unwrap(), "--every", "5", "--out", csv.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!csv.exists());
+    let (code, _, err) = vbi(&["check", path.to_str().unwrap(), "--out", path.to_str().unwrap()]);
+    assert!(code == Some(1) && err.contains("--out"), "{err}");
 }
 
 #[test]
@@ -110,7 +119,7 @@ fn an_archive_is_checked_as_it_is_run() {
     common::with_entry_edited(&ssp, &late, "SystemStructure.ssd", |x| {
         x.replace("startTime=\"0.0\"", "startTime=\"5.0\"")
     });
-    for (archive, options) in [(&late, vec![]), (&ssp, vec!["--order", "bridge"])] {
+    for (archive, options) in [(&late, vec![]), (&ssp, vec!["--order", "bridge"]), (&ssp, vec!["--step", "10"])] {
         let path = archive.to_str().unwrap();
         let (run_code, _, run_err) =
             vbi(&[&["run", path, "-q", "--out", dir.path().join("x.csv").to_str().unwrap()], &options[..]].concat());

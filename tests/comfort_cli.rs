@@ -164,6 +164,14 @@ fn bad_input_is_refused_by_name() {
     std::fs::write(&path, "1,5;0,1\n1,6;0,2\n").unwrap();
     let (ok, _, err) = vbi(&["comfort", path.to_str().unwrap(), "--column", "x"]);
     assert!(!ok && err.contains("is a measurement"), "{err}");
+    // Sampled every 0.1 s: too coarse for the weightings (10 Hz), refused rather than rated.
+    let coarse = dir.path().join("coarse.csv");
+    let text: String = std::iter::once("time,vehicle.body[1].a\n".to_string())
+        .chain((0..600).map(|k| format!("{},{}\n", k as f64 * 0.1, 0.5 * (k as f64 * 0.1).sin())))
+        .collect();
+    std::fs::write(&coarse, text).unwrap();
+    let (ok, _, err) = vbi(&["comfort", coarse.to_str().unwrap()]);
+    assert!(!ok && err.contains("20 Hz"), "{err}");
 }
 
 #[test]

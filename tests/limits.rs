@@ -26,6 +26,7 @@ fn constants() -> Vec<(&'static str, f64)> {
         ("vbi_bridge_files::frame::MAX_MEMBERS", files::frame::MAX_MEMBERS as f64),
         ("vbi::accelerations::MAX_RECORD_BYTES", vbi::accelerations::MAX_RECORD_BYTES as f64),
         ("vbi_comfort::MAX_SAMPLES", vbi_comfort::MAX_SAMPLES as f64),
+        ("vbi_comfort::MAX_INTERVAL", vbi_comfort::MAX_INTERVAL),
         ("vbi_comfort::MAX_ACCELERATION", vbi_comfort::MAX_ACCELERATION),
         ("vbi_track::spec::MAX_SEED", vbi_scenario::track::spec::MAX_SEED as f64),
     ]

@@ -45,6 +45,7 @@ fn no_command_writes_over_its_input_or_the_cache() {
         (vec!["run", s, "--out", in_cache.to_str().unwrap()], "inside the FMU cache"),
         (vec!["fmu", vehicle.to_str().unwrap(), "--out-dir", fmus.to_str().unwrap()], "--out "),
         (vec!["fmu", s, "--out-dir", cache.to_str().unwrap()], "inside the FMU cache"),
+        (vec!["demo", "--out", cache.to_str().unwrap()], "inside the FMU cache"),
         (vec!["profile", s, "--out", link.to_str().unwrap()], "--out"),
         (vec!["sweep", inside.to_str().unwrap(), "--speeds", "100:110:10", "--out", study.to_str().unwrap()], "--out"),
         (vec!["verify", "--quick", "--out", cache.to_str().unwrap()], "inside the FMU cache"),

@@ -29,6 +29,9 @@ fn commands(dir: &Path) -> Vec<Vec<String>> {
         vec!["run", &demo, "--quiet"],
         vec!["comfort", &csv],
         vec!["verify", "matlab"],
+        vec!["completions", "bash"],
+        vec!["man"],
+        vec!["check", &demo],
     ]
     .into_iter()
     .map(|a| a.into_iter().map(String::from).collect())

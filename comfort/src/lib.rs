@@ -23,6 +23,11 @@ pub const MAX_SAMPLES: usize = 1 << 22;
 /// only costs memory: resample it).
 pub const MIN_INTERVAL: f64 = 1e-5;
 
+/// The longest sampling interval taken, s (20 Hz: its Nyquist frequency, 10 Hz, lies above the 4–8 Hz
+/// band where ISO 2631-1's Wb and Wk weigh most; a coarser record would rate as comfortable what it
+/// cannot resolve).
+pub const MAX_INTERVAL: f64 = 0.05;
+
 /// Every measure of one vertical acceleration record, SI units (m/s², VDV m/s^1.75).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Assessment {
@@ -75,6 +80,11 @@ pub fn assess(a: &[f64], dt: f64) -> Result<Assessment, String> {
     }
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(format!("the sampling interval {dt} s is not a positive number"));
+    }
+    if dt > MAX_INTERVAL {
+        return Err(format!(
+            "sampled every {dt:e} s: comfort needs a sample at least every {MAX_INTERVAL} s (20 Hz) to resolve the 4–8 Hz band the weightings weigh most"
+        ));
     }
     if dt < MIN_INTERVAL || a.len() > MAX_SAMPLES {
         return Err(format!(

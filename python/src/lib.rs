@@ -272,6 +272,7 @@ fn cosim(
     }
     let columns = detached(py, |stop| {
         let run = overridden(&vbi_scenario::Run::default(), &overrides_of(settings)?)?;
+        vbi::scenario_run::check_end(end, run.step)?;
         let opened: Vec<Fmu> = fmus
             .iter()
             .map(|(name, path)| Fmu::open(path).map_err(|e| anyhow::anyhow!("{name}: {e:#}")))

@@ -64,6 +64,15 @@ def _pandas():
     return pandas
 
 
+def _names(variables):
+    """Variable names: one name, or a list of them."""
+    if variables is None:
+        return []
+    if isinstance(variables, str):
+        return [variables]
+    return [str(v) for v in variables]
+
+
 def _table(columns, frame):
     names, data = columns
     arrays = {name: np.frombuffer(bytes_, dtype="<f8") for name, bytes_ in zip(names, data)}
@@ -80,7 +89,7 @@ def run(scenario, *, variables=None, every=1, frame=None, **options):
     over the file's as the command line's options are. `variables` names the recorded columns
     (default: the contract set); every `every`-th step is recorded.
     """
-    columns = _vbi.run(os.fspath(scenario), _options(options), list(variables or []), every)
+    columns = _vbi.run(os.fspath(scenario), _options(options), _names(variables), every)
     return _table(columns, frame)
 
 
@@ -109,6 +118,8 @@ def comfort(signal, dt):
     """`vbi comfort` of one vertical acceleration (m/s²) sampled every `dt` s: peak, RMS, Wb and Wk
     RMS, VDV, MTVV, crest factor, EN 12299's a_ZP95 and N_MV, and the verdicts of EN 1990 A2, ISO
     2631-1 and EN 12299."""
+    if signal is None or np.ndim(signal) != 1:
+        raise TypeError("signal: a one-dimensional sequence of accelerations, m/s²")
     values = np.ascontiguousarray(signal, dtype=float).tolist()
     return json.loads(_vbi.comfort(values, float(dt)))
 
@@ -125,7 +136,7 @@ def cosim(fmus, connections, end, *, start=0.0, variables=None, every=1, frame=N
     """
     pairs = [(str(name), os.fspath(path)) for name, path in dict(fmus).items()]
     links = [(str(a), str(b)) for a, b in connections]
-    columns = _vbi.cosim(pairs, links, float(end), _options(settings), list(variables or []), float(start), every)
+    columns = _vbi.cosim(pairs, links, float(end), _options(settings), _names(variables), float(start), every)
     return _table(columns, frame)
 
 

@@ -43,6 +43,11 @@ pub const VIRM6_SCENARIO: &str = include_str!("../../scenarios/virm6-coach-arch2
 
 /// The subcommand.
 pub fn run(out_dir: &Path, quiet: bool) -> Result<()> {
+    vbi::outputs::Outputs::new(&[]).check_folder(
+        "--out",
+        out_dir,
+        &["scenario.toml", "reference.csv", "cosim.csv", "virm6.csv", "Vehicle.fmu", "Bridge.fmu"],
+    )?;
     let scenario = Scenario::parse(DEMO_SCENARIO, "built-in demo scenario")?;
     if let Some(d) = &scenario.description {
         say!(quiet, "{}", d.trim());

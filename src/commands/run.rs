@@ -249,6 +249,14 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
         }
     };
     let steps = end / run.step;
+    if end.is_finite() && end > 0.0 && run.step > end {
+        bail!(
+            "{}: run.step: a step of {} s is longer than the run, which ends at t = {} s ({source}): give a smaller step",
+            args.scenario.display(),
+            vbi_scenario::number(run.step),
+            vbi_scenario::number(end)
+        );
+    }
     if !(end.is_finite() && end > 0.0) || steps > vbi_scenario::MAX_STEPS {
         bail!(
             "{}: {source} is {} s: a run needs an end time > 0 that {} s steps reach in at most {:e} steps",
@@ -303,7 +311,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
     let scenario = with_overrides(args.scenario, &args.overrides)?;
     let end = scenario.end_time();
     let prepared = prepare(&scenario, &args.variables, args.log)?;
-    if let Some(path) = args.ssp {
+    if let Some(path) = args.ssp.filter(|_| !args.check_only) {
         prepared.fmus.write_ssp(path, end)?;
         if !args.quiet {
             eprintln!("wrote {}", path.display());
@@ -341,7 +349,7 @@ pub fn run(args: RunArgs<'_>) -> Result<()> {
 #[derive(clap::Args, serde::Serialize, Clone, Debug, Default)]
 pub struct RunOptions {
     /// Macro step, s (overrides [run].step; for a .ssp, its DefaultExperiment's step, else 1 ms).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     #[serde(skip_serializing_if = "Option::is_none")]
     step: Option<f64>,
     /// End time, s (overrides [run].end; a .ssp's stopTime by default).
@@ -369,7 +377,7 @@ pub struct RunOptions {
     #[serde(skip_serializing_if = "Option::is_none")]
     acceleration: Option<vbi_scenario::Acceleration>,
     /// Implicit: convergence tolerance.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     #[serde(skip_serializing_if = "Option::is_none")]
     tolerance: Option<f64>,
     /// Implicit: iteration limit per macro step.

@@ -205,3 +205,14 @@ def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
     out, err = child.communicate(timeout=20)
     assert time.monotonic() - started < 5.0
     assert child.returncode != 0 and "KeyboardInterrupt" in err and "finished" not in out, err
+
+
+def test_python_arguments_are_checked_as_python(tmp_path):
+    one = vbi.run(DEMO, variables="bridge.midspan.u", frame=False)
+    assert list(one) == ["time", "bridge.midspan.u"]
+    with pytest.raises(TypeError):
+        vbi.comfort(None, 0.001)
+    with pytest.raises(vbi.VbiError, match="end: must be a number > 0"):
+        vbi.cosim({"osc": tmp_path / "missing.fmu"}, [], 0.0)
+    with pytest.raises(vbi.VbiError, match="20 Hz"):
+        vbi.comfort(np.zeros(100), 0.1)
