@@ -168,13 +168,17 @@ pub fn ready(prepared: &mut Prepared, origin: &str, scenario: &Scenario) -> Resu
     let (h, end) = (scenario.run.step, scenario.end_time());
     let (steps, _) = begin(&mut prepared.sim, prepared.scheme.as_mut(), h, lead_steps(scenario, 1), end)?;
     let n = scenario.contact_count();
-    Ok(format!(
-        "{origin}: ok, {n} contact{}, {}: {steps} steps of {} s to t = {} s",
-        if n == 1 { "" } else { "s" },
-        prepared.scheme.name(),
+    let what = format!("{n} contact{}, {}", if n == 1 { "" } else { "s" }, prepared.scheme.name());
+    Ok(ready_line(origin, &what, steps, h, end))
+}
+
+/// The line `vbi check` prints of a system that would run: what it couples and how, and its steps.
+pub fn ready_line(origin: &str, what: &str, steps: usize, h: f64, end: f64) -> String {
+    format!(
+        "{origin}: ok, {what}: {steps} steps of {} s to t = {} s",
         vbi_scenario::number(h),
         vbi_scenario::number(end)
-    ))
+    )
 }
 
 /// Refuses an end time that is not > 0, or that `h` steps reach in more than
@@ -212,5 +216,10 @@ pub fn lead_of(start: f64, h: f64) -> Result<usize> {
 
 /// The run-in's steps before t = 0 in whole multiples of `every`, so that t = 0 is a recorded row.
 pub fn lead_steps(scenario: &Scenario, every: usize) -> usize {
-    scenario.lead_in_steps().div_ceil(every.max(1)) * every.max(1)
+    whole_rows(scenario.lead_in_steps(), every)
+}
+
+/// `lead` steps of run-in rounded up to a whole multiple of `every`, so that t = 0 is a recorded row.
+pub fn whole_rows(lead: usize, every: usize) -> usize {
+    lead.div_ceil(every.max(1)) * every.max(1)
 }

@@ -76,6 +76,16 @@ fn overrides_of(text: &str) -> anyhow::Result<toml::Table> {
 /// Ctrl-C: a KeyboardInterrupt sets `stop`, which ends a run at its next communication point (and a
 /// study before its next case), and is raised once the body has returned.
 fn detached<T: Send>(py: Python<'_>, body: impl FnOnce(Arc<AtomicBool>) -> anyhow::Result<T> + Send) -> PyResult<T> {
+    watched(py, body, |_| Ok(()))
+}
+
+/// [`detached`], calling `tick` with the GIL every 50 ms while the body runs (a study's progress);
+/// an error of `tick` stops the body as Ctrl-C does.
+fn watched<T: Send>(
+    py: Python<'_>,
+    body: impl FnOnce(Arc<AtomicBool>) -> anyhow::Result<T> + Send,
+    mut tick: impl FnMut(Python<'_>) -> PyResult<()> + Send,
+) -> PyResult<T> {
     let stop = Arc::new(AtomicBool::new(false));
     let (outcome, interrupted) = py.detach(|| {
         std::thread::scope(|scope| {
@@ -87,7 +97,7 @@ fn detached<T: Send>(py: Python<'_>, body: impl FnOnce(Arc<AtomicBool>) -> anyho
             while !worker.is_finished() {
                 std::thread::sleep(std::time::Duration::from_millis(50));
                 if interrupted.is_none()
-                    && let Err(e) = Python::attach(|py| py.check_signals())
+                    && let Err(e) = Python::attach(|py| tick(py).and_then(|_| py.check_signals()))
                 {
                     stop.store(true, Ordering::Relaxed);
                     interrupted = Some(e);
@@ -206,46 +216,33 @@ fn sweep(py: Python<'_>, scenario: PathBuf, parameter: &str, values: &str, progr
     .map_err(raised)?;
     let all = study.values.len();
     let done = AtomicUsize::new(0);
-    let cancel = AtomicBool::new(false);
-    let (outcome, interrupted) = py.detach(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                let fmus = ScenarioFmus::new(&study.scenario)?;
-                (0..all)
-                    .into_par_iter()
-                    .map(|i| {
-                        if cancel.load(Ordering::Relaxed) {
-                            anyhow::bail!("the study was interrupted");
-                        }
-                        let case = study.run_case(&fmus, i).map_err(|e| e.context(format!("{origin}: case {}", i + 1)));
-                        done.fetch_add(1, Ordering::Relaxed);
-                        case
-                    })
-                    .collect::<anyhow::Result<Vec<vbi::sweep::CaseResult>>>()
-            });
-            let (mut reported, mut interrupted) = (usize::MAX, None);
-            while !worker.is_finished() {
-                std::thread::sleep(std::time::Duration::from_millis(100));
-                let now = done.load(Ordering::Relaxed);
-                if interrupted.is_none() && now != reported {
-                    reported = now;
-                    if let Err(e) = Python::attach(|py| progress.call1(py, (now, all)).and_then(|_| py.check_signals()))
-                    {
-                        cancel.store(true, Ordering::Relaxed);
-                        interrupted = Some(e);
-                    }
-                }
-            }
-            (worker.join(), interrupted)
-        })
-    });
-    if let Some(e) = interrupted {
-        return Err(e);
-    }
-    let cases = match outcome {
-        Ok(result) => result.map_err(raised)?,
-        Err(_) => return Err(VbiError::new_err("a case of the study panicked: a bug, please report it")),
+    let mut reported = usize::MAX;
+    let tick = |py: Python<'_>| {
+        let now = done.load(Ordering::Relaxed);
+        if now != reported {
+            reported = now;
+            progress.call1(py, (now, all))?;
+        }
+        Ok(())
     };
+    let cases = watched(
+        py,
+        |cancel| {
+            let fmus = ScenarioFmus::new(&study.scenario)?;
+            (0..all)
+                .into_par_iter()
+                .map(|i| {
+                    if cancel.load(Ordering::Relaxed) {
+                        anyhow::bail!("the study was interrupted");
+                    }
+                    let case = study.run_case(&fmus, i).map_err(|e| e.context(format!("{origin}: case {}", i + 1)));
+                    done.fetch_add(1, Ordering::Relaxed);
+                    case
+                })
+                .collect::<anyhow::Result<Vec<vbi::sweep::CaseResult>>>()
+        },
+        tick,
+    )?;
     progress.call1(py, (all, all))?;
     serde_json::to_string(&cases).map_err(|e| raised(e.into()))
 }
@@ -292,7 +289,16 @@ fn cosim(
         let buffer = SharedBuffer::default();
         let mut recorder = Recorder::to_csv(recorded, every, Box::new(buffer.clone()))?;
         let stepping = Stepping { quiet: true, stop, progress: &mut |_, _| {} };
-        step(&mut sim, &run, scheme, (lead.div_ceil(every) * every, end), &mut recorder, None, None, stepping)?;
+        step(
+            &mut sim,
+            &run,
+            scheme,
+            (vbi::scenario_run::whole_rows(lead, every), end),
+            &mut recorder,
+            None,
+            None,
+            stepping,
+        )?;
         drop(recorder);
         drop(sim);
         drop(opened);

@@ -6,7 +6,9 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use vbi::coupled::{ScenarioFmus, scheme_of};
-use vbi::scenario_run::{Prepared, Stepping, lead_of, lead_steps, overridden, prepare, ready, step, with_overrides};
+use vbi::scenario_run::{
+    Prepared, Stepping, lead_of, lead_steps, overridden, prepare, ready, ready_line, step, whole_rows, with_overrides,
+};
 use vbi_cosim::observer::{EnergyMonitor, RangeGuard, Recorder};
 use vbi_cosim::ssp::SspSystem;
 use vbi_cosim::{RunReport, System};
@@ -276,20 +278,14 @@ fn run_ssp(args: &RunArgs<'_>) -> Result<()> {
     if args.check_only {
         let (steps, _) = vbi_cosim::simulate::begin(&mut sim, scheme.as_mut(), run.step, lead, end)?;
         if !args.quiet {
-            println!(
-                "{}: ok, {} components, {}: {steps} steps of {} s to t = {} s",
-                args.scenario.display(),
-                sim.len(),
-                scheme.name(),
-                vbi_scenario::number(run.step),
-                vbi_scenario::number(end)
-            );
+            let what = format!("{} components, {}", sim.len(), scheme.name());
+            println!("{}", ready_line(&args.scenario.display().to_string(), &what, steps, run.step, end));
         }
         return Ok(());
     }
     let made = args.out.is_some_and(|p| !p.exists());
     let mut recorder = Recorder::to_csv(columns, args.every, csv_sink(args.out)?)?;
-    let lead = lead.div_ceil(args.every.max(1)) * args.every.max(1);
+    let lead = whole_rows(lead, args.every);
     let report = run_system(&mut sim, &run, scheme, (lead, end), &mut recorder, None, None, args.quiet);
     let report = without_empty_output(args.out, made, &recorder, report)?;
     print_summary(args, summary(&report, run.step, &recorder, None), summary_json(&report, run.step, &recorder, None));
